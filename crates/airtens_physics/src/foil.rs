@@ -1,0 +1,378 @@
+//! Flat triangular foil aerodynamics (report Appendix B, restated in NOTES.md).
+//!
+//! [`foil_aero`] gives the lift and drag of a triangle in a relative wind and
+//! where they act (the centre of pressure, [`centre_of_pressure`]);
+//! [`split_onto_anchors`] turns that force into three anchor forces by treating
+//! the anchors as one virtual rigid body.
+
+use crate::Vec3;
+use nalgebra::Matrix3;
+use std::f64::consts::PI;
+
+/// Fraction of each chordwise section from its leading edge at which its
+/// force acts (quarter chord).
+pub const QUARTER_CHORD: f64 = 0.25;
+
+/// The orthonormal frame of a foil in the wind: binormal (spanwise), tangent
+/// (the wind projected into the foil plane) and the normal on the wind's side.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct FoilFrame {
+    /// Spanwise unit vector `B = normalize(W x N)`.
+    pub binormal: Vec3,
+    /// In-plane unit vector along the wind `T = normalize(N x B)`.
+    pub tangent: Vec3,
+    /// Unit normal on the side the wind blows toward (`N . W > 0`).
+    pub normal: Vec3,
+}
+
+/// Everything [`foil_aero`] computes for one foil.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct FoilAero {
+    /// Total aerodynamic force `L + D`, N.
+    pub force: Vec3,
+    /// Lift, N.
+    pub lift: Vec3,
+    /// Drag, N.
+    pub drag: Vec3,
+    /// Centre of pressure, m.
+    pub centre_of_pressure: Vec3,
+    /// Angle of attack, rad, in `[0, pi/2]`.
+    pub alpha: f64,
+    /// Lift coefficient.
+    pub c_l: f64,
+    /// Drag coefficient.
+    pub c_d: f64,
+    /// Area, m^2.
+    pub area: f64,
+    /// Aspect ratio `span^2 / area`.
+    pub aspect: f64,
+    /// The foil's frame in the wind.
+    pub frame: FoilFrame,
+}
+
+/// Area of the triangle `x`, m^2.
+pub fn triangle_area(x: &[Vec3; 3]) -> f64 {
+    (x[1] - x[0]).cross(&(x[0] - x[2])).norm() / 2.0
+}
+
+/// Lift and drag coefficients at angle of attack `alpha` for aspect ratio `aspect`:
+/// `c_l0 = 2 pi alpha`, `c_d0 = 1.28 sin alpha`, `c_l = c_l0 / (1 + c_l0 / (pi a))`,
+/// `c_d = c_d0 + c_l^2 / (0.7 pi a)`.
+pub fn coefficients(alpha: f64, aspect: f64) -> (f64, f64) {
+    let c_l0 = 2.0 * PI * alpha;
+    let c_d0 = 1.28 * alpha.sin();
+    let c_l = c_l0 / (1.0 + c_l0 / (PI * aspect));
+    let c_d = c_d0 + c_l * c_l / (0.7 * PI * aspect);
+    (c_l, c_d)
+}
+
+/// Aerodynamic force on the triangle with corners `x` moving at `v` in wind
+/// `wind` (m/s), air density `rho` (kg/m^3). `None` when the triangle is
+/// degenerate, there is no relative wind, or the wind lies in its plane.
+pub fn foil_aero(x: &[Vec3; 3], v: &[Vec3; 3], wind: &Vec3, rho: f64) -> Option<FoilAero> {
+    let w = wind - (v[0] + v[1] + v[2]) / 3.0;
+    let speed = w.norm();
+    let n = (x[1] - x[0]).cross(&(x[0] - x[2]));
+    let twice_area = n.norm();
+    if speed <= f64::MIN_POSITIVE || twice_area <= f64::MIN_POSITIVE {
+        return None;
+    }
+    let side = n.dot(&w);
+    if side == 0.0 || !side.is_finite() {
+        return None;
+    }
+    let normal = n * side.signum() / twice_area;
+    let w_hat = w / speed;
+    let frame = frame_in_wind(x, &normal, &w_hat);
+    let alpha = normal.dot(&w_hat).clamp(0.0, 1.0).asin();
+    let lift_dir = normal - w_hat * normal.dot(&w_hat);
+    let lift_norm = lift_dir.norm();
+    let lift_hat = if lift_norm > 1e-12 {
+        lift_dir / lift_norm
+    } else {
+        Vec3::zeros()
+    };
+    let area = twice_area / 2.0;
+    let span = [x[1] - x[0], x[2] - x[1], x[0] - x[2]]
+        .iter()
+        .map(|e| e.dot(&frame.binormal).abs())
+        .fold(0.0, f64::max);
+    let aspect = span * span / area;
+    let (c_l, c_d) = coefficients(alpha, aspect);
+    let q_area = 0.5 * rho * speed * speed * area;
+    let lift = lift_hat * (c_l * q_area);
+    let drag = w_hat * (c_d * q_area);
+    Some(FoilAero {
+        force: lift + drag,
+        lift,
+        drag,
+        centre_of_pressure: centre_of_pressure(x, &frame, QUARTER_CHORD),
+        alpha,
+        c_l,
+        c_d,
+        area,
+        aspect,
+        frame,
+    })
+}
+
+/// The frame `B = W x N`, `T = N x B`; when the wind is along the normal
+/// (`B` vanishes) any in-plane pair will do, taken from the first edge.
+fn frame_in_wind(x: &[Vec3; 3], normal: &Vec3, w_hat: &Vec3) -> FoilFrame {
+    let b = w_hat.cross(normal);
+    let binormal = if b.norm() > 1e-9 {
+        b.normalize()
+    } else {
+        let e = x[1] - x[0];
+        (e - normal * e.dot(normal)).normalize()
+    };
+    FoilFrame {
+        binormal,
+        tangent: normal.cross(&binormal).normalize(),
+        normal: *normal,
+    }
+}
+
+/// Centre of pressure of the triangle `x` in `frame`: each spanwise section
+/// carries force in proportion to its chord, acting `quarter` of the chord
+/// behind its leading edge (smaller tangent coordinate). Exact: the integrands
+/// are quadratic on each side of the middle vertex, where Simpson's rule is exact.
+pub fn centre_of_pressure(x: &[Vec3; 3], frame: &FoilFrame, quarter: f64) -> Vec3 {
+    let bt = |q: &Vec3| (q.dot(&frame.binormal), q.dot(&frame.tangent));
+    let mut pts = [bt(&x[0]), bt(&x[1]), bt(&x[2])];
+    pts.sort_by(|p, q| p.0.total_cmp(&q.0));
+    let (k_b, k_t) = pts[1];
+    let (j_b, j_t) = (pts[0].0 - k_b, pts[0].1 - k_t);
+    let (l_b, l_t) = (pts[2].0 - k_b, pts[2].1 - k_t);
+    let lerp = |b: f64, b0: f64, t0: f64, b1: f64, t1: f64| {
+        if b1 == b0 { t0 } else { t0 + (t1 - t0) * (b - b0) / (b1 - b0) }
+    };
+    // Section at b: (chord, leading edge), on the J-side or the L-side piece.
+    let section = |b: f64, l_side: bool| {
+        let t_long = lerp(b, j_b, j_t, l_b, l_t);
+        let t_short = if l_side {
+            lerp(b, 0.0, 0.0, l_b, l_t)
+        } else {
+            lerp(b, j_b, j_t, 0.0, 0.0)
+        };
+        ((t_long - t_short).abs(), t_long.min(t_short))
+    };
+    let (mut area, mut moment_b, mut moment_t) = (0.0, 0.0, 0.0);
+    for (lo, hi, l_side) in [(j_b, 0.0, false), (0.0, l_b, true)] {
+        let h = hi - lo;
+        if h <= 0.0 {
+            continue;
+        }
+        for (b, weight) in [(lo, 1.0), ((lo + hi) / 2.0, 4.0), (hi, 1.0)] {
+            let (chord, lead) = section(b, l_side);
+            let w = weight * h / 6.0;
+            area += w * chord;
+            moment_b += w * b * chord;
+            moment_t += w * chord * (lead + quarter * chord);
+        }
+    }
+    let (p_b, p_t) = (k_b + moment_b / area, k_t + moment_t / area);
+    // The normal coordinate is that of the plane through the corners.
+    let p_n = x[0].dot(&frame.normal);
+    frame.binormal * p_b + frame.tangent * p_t + frame.normal * p_n
+}
+
+/// Splits a force `force` acting at `point` onto three anchors at `x` with
+/// velocities `v` and masses `m`, as if they were one rigid body: each gets
+/// `m_i (a_G + alpha x r_i)` with `a_G = F / M` and `I alpha = p x F - omega x I omega`.
+/// `None` when the inertia is singular (collinear anchors or a zero mass).
+pub fn split_onto_anchors(
+    x: &[Vec3; 3],
+    v: &[Vec3; 3],
+    m: &[f64; 3],
+    force: &Vec3,
+    point: &Vec3,
+) -> Option<[Vec3; 3]> {
+    let total = m[0] + m[1] + m[2];
+    let g = (x[0] * m[0] + x[1] * m[1] + x[2] * m[2]) / total;
+    let v_g = (v[0] * m[0] + v[1] * m[1] + v[2] * m[2]) / total;
+    let r = [x[0] - g, x[1] - g, x[2] - g];
+    let mut inertia = Matrix3::zeros();
+    let mut momentum = Vec3::zeros();
+    for i in 0..3 {
+        inertia += (Matrix3::identity() * r[i].norm_squared() - r[i] * r[i].transpose()) * m[i];
+        momentum += r[i].cross(&(v[i] - v_g)) * m[i];
+    }
+    let chol = inertia.cholesky()?;
+    let omega = chol.solve(&momentum);
+    let torque = (point - g).cross(force) - omega.cross(&(inertia * omega));
+    let alpha = chol.solve(&torque);
+    let a_g = force / total;
+    let out = [
+        (a_g + alpha.cross(&r[0])) * m[0],
+        (a_g + alpha.cross(&r[1])) * m[1],
+        (a_g + alpha.cross(&r[2])) * m[2],
+    ];
+    out.iter().all(|f| f.iter().all(|c| c.is_finite())).then_some(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const RHO: f64 = 1.225;
+
+    fn flat_triangle() -> [Vec3; 3] {
+        // In the y-z plane, apex upwind.
+        [Vec3::new(0.0, 0.0, -1.0), Vec3::new(0.0, 0.0, 1.0), Vec3::new(0.0, 2.0, 0.0)]
+    }
+
+    /// Rotates the points about the z axis by `angle`.
+    fn rotate_z(x: &[Vec3; 3], angle: f64) -> [Vec3; 3] {
+        let r = nalgebra::Rotation3::from_axis_angle(&Vec3::z_axis(), angle);
+        [r * x[0], r * x[1], r * x[2]]
+    }
+
+    #[test]
+    fn angle_coefficients_and_directions_at_several_angles() {
+        let z = [Vec3::zeros(); 3];
+        let wind = Vec3::new(6.0, 0.0, 0.0);
+        // A plate in the x-z plane (normal along y), tilted nose-up by alpha about z
+        // (the wind blows along +x, so nose-up lowers the +x end).
+        let plate = [Vec3::new(-1.0, 0.0, -1.0), Vec3::new(-1.0, 0.0, 1.0), Vec3::new(1.0, 0.0, 0.0)];
+        for deg in [5.0f64, 15.0, 30.0, 60.0, 85.0] {
+            let a = deg.to_radians();
+            let x = rotate_z(&plate, -a);
+            let aero = foil_aero(&x, &z, &wind, RHO).unwrap();
+            assert!((aero.alpha - a).abs() < 1e-12, "alpha at {deg}");
+            // Area 2 m^2; span along z is 2 m, aspect 2.
+            assert!((aero.area - 2.0).abs() < 1e-12);
+            assert!((aero.aspect - 2.0).abs() < 1e-12);
+            let c_l0 = 2.0 * PI * a;
+            let c_l = c_l0 / (1.0 + c_l0 / (2.0 * PI));
+            let c_d = 1.28 * a.sin() + c_l * c_l / (0.7 * PI * 2.0);
+            assert!((aero.c_l - c_l).abs() < 1e-12 && (aero.c_d - c_d).abs() < 1e-12);
+            let q = 0.5 * RHO * 36.0 * 2.0;
+            // Drag along the wind; lift perpendicular to it, upward for a nose-up plate.
+            assert!((aero.drag - Vec3::new(c_d * q, 0.0, 0.0)).norm() < 1e-9);
+            assert!((aero.lift - Vec3::new(0.0, c_l * q, 0.0)).norm() < 1e-9, "{deg}: {:?}", aero.lift);
+        }
+    }
+
+    #[test]
+    fn no_force_edge_on_or_without_wind() {
+        let z = [Vec3::zeros(); 3];
+        let plate = [Vec3::new(-1.0, 0.0, -1.0), Vec3::new(-1.0, 0.0, 1.0), Vec3::new(1.0, 0.0, 0.0)];
+        assert!(foil_aero(&plate, &z, &Vec3::new(6.0, 0.0, 0.0), RHO).is_none());
+        assert!(foil_aero(&plate, &z, &Vec3::zeros(), RHO).is_none());
+        let line = [Vec3::zeros(), Vec3::x(), Vec3::x() * 2.0];
+        assert!(foil_aero(&line, &z, &Vec3::y(), RHO).is_none());
+    }
+
+    #[test]
+    fn flat_plate_across_the_wind_has_pure_drag() {
+        let z = [Vec3::zeros(); 3];
+        let aero = foil_aero(&flat_triangle(), &z, &Vec3::new(5.0, 0.0, 0.0), RHO).unwrap();
+        assert!((aero.alpha - PI / 2.0).abs() < 1e-9);
+        assert!(aero.lift.norm() < 1e-6);
+        assert!(aero.drag.x > 0.0);
+    }
+
+    #[test]
+    fn relative_wind_uses_the_mean_corner_velocity() {
+        let plate = rotate_z(
+            &[Vec3::new(-1.0, 0.0, -1.0), Vec3::new(-1.0, 0.0, 1.0), Vec3::new(1.0, 0.0, 0.0)],
+            0.2,
+        );
+        let v = [Vec3::new(1.0, 0.0, 0.0), Vec3::new(2.0, 0.0, 0.0), Vec3::new(0.0, 0.0, 0.0)];
+        let moving = foil_aero(&plate, &v, &Vec3::new(7.0, 0.0, 0.0), RHO).unwrap();
+        let still = foil_aero(&plate, &[Vec3::zeros(); 3], &Vec3::new(6.0, 0.0, 0.0), RHO).unwrap();
+        assert!((moving.force - still.force).norm() < 1e-9);
+    }
+
+    /// Centre of pressure by dense midpoint quadrature over spanwise slices,
+    /// intersecting each slice with the three edges directly.
+    fn cop_by_quadrature(x: &[Vec3; 3], frame: &FoilFrame) -> Vec3 {
+        let pts: Vec<(f64, f64)> = x.iter().map(|q| (q.dot(&frame.binormal), q.dot(&frame.tangent))).collect();
+        let b_min = pts.iter().map(|p| p.0).fold(f64::INFINITY, f64::min);
+        let b_max = pts.iter().map(|p| p.0).fold(f64::NEG_INFINITY, f64::max);
+        let slices = 200_000;
+        let h = (b_max - b_min) / slices as f64;
+        let (mut area, mut mb, mut mt) = (0.0, 0.0, 0.0);
+        for s in 0..slices {
+            let b = b_min + (s as f64 + 0.5) * h;
+            let mut ts = vec![];
+            for e in 0..3 {
+                let (p, q) = (pts[e], pts[(e + 1) % 3]);
+                let (lo, hi) = if p.0 < q.0 { (p, q) } else { (q, p) };
+                if b >= lo.0 && b <= hi.0 && hi.0 > lo.0 {
+                    ts.push(lo.1 + (hi.1 - lo.1) * (b - lo.0) / (hi.0 - lo.0));
+                }
+            }
+            let u = ts.iter().cloned().fold(f64::INFINITY, f64::min);
+            let v = ts.iter().cloned().fold(f64::NEG_INFINITY, f64::max);
+            let c = v - u;
+            area += c * h;
+            mb += b * c * h;
+            mt += c * (u + QUARTER_CHORD * c) * h;
+        }
+        frame.binormal * (mb / area) + frame.tangent * (mt / area) + frame.normal * x[0].dot(&frame.normal)
+    }
+
+    #[test]
+    fn centre_of_pressure_matches_dense_quadrature() {
+        let z = [Vec3::zeros(); 3];
+        let triangles = [
+            [Vec3::new(0.3, 0.1, -1.2), Vec3::new(-0.2, 0.4, 1.7), Vec3::new(2.1, -0.3, 0.2)],
+            [Vec3::new(0.0, 0.0, 0.0), Vec3::new(1.0, 0.2, 3.0), Vec3::new(-0.5, 0.1, 2.9)],
+            [Vec3::new(1.0, 2.0, 3.0), Vec3::new(1.5, 2.8, 3.1), Vec3::new(0.2, 2.2, 4.5)],
+        ];
+        for (i, x) in triangles.iter().enumerate() {
+            for wind in [Vec3::new(6.0, 0.0, 0.0), Vec3::new(4.0, 2.0, -1.0), Vec3::new(-1.0, 0.5, 3.0)] {
+                let Some(aero) = foil_aero(x, &z, &wind, RHO) else { continue };
+                let exact = aero.centre_of_pressure;
+                let dense = cop_by_quadrature(x, &aero.frame);
+                assert!((exact - dense).norm() < 1e-8, "triangle {i}, wind {wind:?}: {exact:?} vs {dense:?}");
+                // The spanwise coordinate is the centroid's.
+                let centroid = (x[0] + x[1] + x[2]) / 3.0;
+                assert!((exact - centroid).dot(&aero.frame.binormal).abs() < 1e-12);
+            }
+        }
+    }
+
+    #[test]
+    fn centre_of_pressure_of_a_simple_triangle_by_hand() {
+        // Apex upwind at t = 0, base at t = 2 spanning b in [-1, 1]: the section at
+        // b runs from u = 2|b| to 2, chord c = 2 - 2|b|. On [0, 1]:
+        // int c u db = 2/3, int c^2/4 db = 1/3, int c db = 1, so P_t = 1, P_b = 0.
+        let x = [Vec3::new(0.0, 0.0, 0.0), Vec3::new(-1.0, 0.0, 2.0), Vec3::new(1.0, 0.0, 2.0)];
+        let frame = FoilFrame {
+            binormal: Vec3::x(),
+            tangent: Vec3::z(),
+            normal: Vec3::y(),
+        };
+        let p = centre_of_pressure(&x, &frame, 0.25);
+        assert!((p - Vec3::new(0.0, 0.0, 1.0)).norm() < 1e-12, "{p:?}");
+    }
+
+    #[test]
+    fn split_reproduces_force_and_moment() {
+        let x = [Vec3::new(0.3, 0.1, -1.2), Vec3::new(-0.2, 0.4, 1.7), Vec3::new(2.1, -0.3, 0.2)];
+        let m = [0.1, 0.25, 0.05];
+        let f = Vec3::new(3.0, 10.0, -2.0);
+        let p = Vec3::new(0.5, 0.1, 0.4);
+        let still = [Vec3::zeros(); 3];
+        let parts = split_onto_anchors(&x, &still, &m, &f, &p).unwrap();
+        let sum: Vec3 = parts.iter().sum();
+        assert!((sum - f).norm() < 1e-12);
+        let g = (x[0] * m[0] + x[1] * m[1] + x[2] * m[2]) / (m[0] + m[1] + m[2]);
+        let moment: Vec3 = (0..3).map(|i| (x[i] - g).cross(&parts[i])).sum();
+        assert!((moment - (p - g).cross(&f)).norm() < 1e-12);
+        // Spinning: the total force is still exact.
+        let v = [Vec3::new(0.0, 1.0, 0.0), Vec3::new(0.0, -1.0, 0.5), Vec3::new(1.0, 0.0, 0.0)];
+        let spun = split_onto_anchors(&x, &v, &m, &f, &p).unwrap();
+        let sum: Vec3 = spun.iter().sum();
+        assert!((sum - f).norm() < 1e-12);
+    }
+
+    #[test]
+    fn split_refuses_collinear_anchors() {
+        let x = [Vec3::zeros(), Vec3::x(), Vec3::x() * 2.0];
+        assert!(split_onto_anchors(&x, &[Vec3::zeros(); 3], &[1.0; 3], &Vec3::y(), &Vec3::x()).is_none());
+    }
+}

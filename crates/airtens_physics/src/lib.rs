@@ -1,0 +1,36 @@
+//! # airtens_physics
+//!
+//! The Bevy-free physics core of airtens, a simulator of tensegrity kites.
+//! Everything here is a plain function over plain data, in SI units and
+//! `f64`, with Y up and the ground at `y = 0`:
+//!
+//! - [`spring`]: linear spring-dampers and tension-only cables;
+//! - [`bending`]: the report's torsion spring and a damped discrete-curvature law;
+//! - [`rod`]: a rod of N point masses from its six parameters, per-node constants;
+//! - [`parabola`]: the initial bowed shape of a rod (Newton on the parabola);
+//! - [`foil`]: flat triangular foil aerodynamics, centre of pressure and the split
+//!   of the force onto the three anchors;
+//! - [`attachment`]: points that sit between two particles (positions along a rod);
+//! - [`wind`]: steady and stochastic wind from a seeded, portable generator;
+//! - [`ground`]: contact of a sphere with the ground plane, with friction;
+//! - [`integrator`]: the symplectic Euler kernel and its stability limit;
+//! - [`motor`]: a length actuator with a speed limit and end stops;
+//! - [`blueprint`]: a named, validated description of a structure.
+//!
+//! There is no world or scheduler here: the Bevy plugin (`bevy_airtens`) puts
+//! a simulation together and steps it.
+
+pub mod attachment;
+pub mod bending;
+pub mod blueprint;
+pub mod foil;
+pub mod ground;
+pub mod integrator;
+pub mod motor;
+pub mod parabola;
+pub mod rod;
+pub mod spring;
+pub mod wind;
+
+/// A 3-D vector in metres, metres per second or newtons.
+pub type Vec3 = nalgebra::Vector3<f64>;
