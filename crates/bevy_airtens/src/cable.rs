@@ -1,0 +1,57 @@
+//! Tension-only cables and the motors that change their rest length.
+
+use crate::attachment::Attachment;
+use crate::registry::{Kind, track};
+use bevy::prelude::*;
+
+/// A tension-only cable between two points: `T = c (x - l) + d xdot` when
+/// taut, never negative.
+#[derive(Component, Reflect, Clone, Debug, PartialEq)]
+#[reflect(Component)]
+#[component(on_add = track(Kind::Cable, true), on_remove = track(Kind::Cable, false))]
+pub struct Cable {
+    /// First end.
+    pub a: Attachment,
+    /// Second end.
+    pub b: Attachment,
+    /// Rest length, m (changed by a [`CableActuator`] if there is one).
+    pub rest_length: f64,
+    /// Stiffness, N/m.
+    pub stiffness: f64,
+    /// Damping, N s/m.
+    pub damping: f64,
+    /// Tension in the last substep, N (an output).
+    pub tension: f64,
+    /// Length in the last substep, m (an output).
+    pub length: f64,
+}
+
+impl Cable {
+    /// A cable between `a` and `b`.
+    pub fn new(a: Attachment, b: Attachment, rest_length: f64, stiffness: f64, damping: f64) -> Self {
+        Cable {
+            a,
+            b,
+            rest_length,
+            stiffness,
+            damping,
+            tension: 0.0,
+            length: 0.0,
+        }
+    }
+}
+
+/// A motor on a [`Cable`]'s entity that moves its rest length toward
+/// `target_length` at no more than `max_speed`, between the end stops.
+#[derive(Component, Reflect, Clone, Debug, PartialEq)]
+#[reflect(Component)]
+pub struct CableActuator {
+    /// Where the motor drives the rest length, m.
+    pub target_length: f64,
+    /// Speed limit, m/s.
+    pub max_speed: f64,
+    /// Shortest rest length, m.
+    pub min_length: f64,
+    /// Longest rest length, m.
+    pub max_length: f64,
+}

@@ -1,0 +1,20 @@
+//! Simulated time.
+
+use bevy::prelude::*;
+
+/// How far the simulation has run, and with what step.
+#[derive(Resource, Reflect, Clone, Debug, Default, PartialEq)]
+#[reflect(Resource)]
+pub struct SimulationClock {
+    /// Simulated time, s.
+    pub time: f64,
+    /// Physics steps taken.
+    pub steps: u64,
+    /// The physics step in use, s.
+    pub dt: f64,
+    /// Largest step the explicit integrator is estimated to tolerate, s
+    /// (Gershgorin bound over the current structures).
+    pub stable_dt: f64,
+    /// Fractional steps carried to the next tick when `time_scale` is not whole.
+    pub(crate) pending_steps: f64,
+}

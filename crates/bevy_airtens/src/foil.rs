@@ -1,0 +1,52 @@
+//! Triangular foils.
+
+use crate::attachment::Attachment;
+use crate::registry::{Kind, track};
+use bevy::math::DVec3;
+use bevy::prelude::*;
+
+/// A flat triangular sail on three points. Its aerodynamic force acts at the
+/// centre of pressure and is split onto the corners as a virtual rigid body
+/// with masses `split_masses` (or, if `None`, the corners' interpolated
+/// particle masses, which change with a rod's N).
+#[derive(Component, Reflect, Clone, Debug, PartialEq)]
+#[reflect(Component)]
+#[component(on_add = track(Kind::Foil, true), on_remove = track(Kind::Foil, false))]
+pub struct Foil {
+    /// The three corners.
+    pub corners: [Attachment; 3],
+    /// Masses for the force split, kg.
+    pub split_masses: Option<[f64; 3]>,
+    /// Aerodynamics of the last substep (an output).
+    pub state: FoilState,
+}
+
+impl Foil {
+    /// A foil on three corners that splits by particle masses.
+    pub fn new(corners: [Attachment; 3]) -> Self {
+        Foil {
+            corners,
+            split_masses: None,
+            state: FoilState::default(),
+        }
+    }
+}
+
+/// What a foil felt in the last substep.
+#[derive(Reflect, Clone, Copy, Debug, Default, PartialEq)]
+pub struct FoilState {
+    /// Total aerodynamic force, N.
+    pub force: DVec3,
+    /// Lift, N.
+    pub lift: DVec3,
+    /// Drag, N.
+    pub drag: DVec3,
+    /// Centre of pressure, m.
+    pub centre_of_pressure: DVec3,
+    /// Unit normal on the wind side.
+    pub normal: DVec3,
+    /// Angle of attack, rad.
+    pub alpha: f64,
+    /// Area, m^2.
+    pub area: f64,
+}

@@ -1,0 +1,57 @@
+//! The point mass every other element acts on.
+
+use crate::registry::{Kind, track};
+use bevy::math::DVec3;
+use bevy::prelude::*;
+
+/// A point mass with its own physics state (f64, SI). The simulation copies
+/// its position into `Transform::translation` after each fixed step; it
+/// never reads `Transform`. Write `position` or `velocity` to teleport it.
+#[derive(Component, Reflect, Clone, Debug, PartialEq)]
+#[reflect(Component)]
+#[require(Transform)]
+#[component(on_add = track(Kind::Particle, true), on_remove = track(Kind::Particle, false))]
+pub struct Particle {
+    /// Mass, kg (positive).
+    pub mass: f64,
+    /// Position, m.
+    pub position: DVec3,
+    /// Velocity, m/s.
+    pub velocity: DVec3,
+    /// Total force of the last substep, N (an output).
+    pub force: DVec3,
+    /// A force the user applies every substep, N.
+    pub external_force: DVec3,
+    /// Sphere radius for ground contact, m.
+    pub radius: f64,
+    /// Held still: set by the simulation when its structure went non-finite,
+    /// or by the user to pin it.
+    pub frozen: bool,
+}
+
+impl Particle {
+    /// A particle of `mass` at rest at `position`.
+    pub fn new(mass: f64, position: DVec3) -> Self {
+        Particle {
+            mass,
+            position,
+            velocity: DVec3::ZERO,
+            force: DVec3::ZERO,
+            external_force: DVec3::ZERO,
+            radius: 0.0,
+            frozen: false,
+        }
+    }
+
+    /// With a contact radius.
+    pub fn with_radius(mut self, radius: f64) -> Self {
+        self.radius = radius;
+        self
+    }
+
+    /// With an initial velocity.
+    pub fn with_velocity(mut self, velocity: DVec3) -> Self {
+        self.velocity = velocity;
+        self
+    }
+}

@@ -1,0 +1,18 @@
+//! A bending rod: a chain of particles with axial springs, bending triples
+//! and an optional end-to-end damper.
+
+use crate::registry::{Kind, track};
+use airtens_physics::rod::RodSpec;
+use bevy::prelude::*;
+
+/// A rod over `nodes` (particles, in order from node 0). Its per-node
+/// constants follow from `spec` (the report's six parameters and the bending
+/// law); the node masses are the particles' own.
+#[derive(Component, Clone, Debug)]
+#[component(on_add = track(Kind::Rod, true), on_remove = track(Kind::Rod, false))]
+pub struct Rod {
+    /// The node particles, node 0 first.
+    pub nodes: Vec<Entity>,
+    /// The rod's parameters.
+    pub spec: RodSpec,
+}

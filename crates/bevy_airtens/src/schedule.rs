@@ -1,0 +1,99 @@
+//! The system sets, the substep schedule and the system that drives it.
+
+use crate::buffers::SimulationBuffers;
+use crate::clock::SimulationClock;
+use crate::settings::PhysicsSettings;
+use bevy::ecs::schedule::ScheduleLabel;
+use bevy::prelude::*;
+
+/// The plugin's sets in its fixed schedule, chained in this order.
+#[derive(SystemSet, Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum PhysicsSet {
+    /// Rebuild the layout if elements changed; copy components into the arrays.
+    /// Steering systems go before this set.
+    Prepare,
+    /// Run [`PhysicsSubstep`] once per substep.
+    Step,
+    /// Copy the arrays back into components and `Transform`; send messages.
+    Writeback,
+}
+
+/// The sets of [`PhysicsSubstep`], chained in this order.
+#[derive(SystemSet, Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum SubstepSet {
+    /// Motors change cable rest lengths; tethers reel.
+    Actuate,
+    /// The wind is sampled.
+    Wind,
+    /// Forces are accumulated (see [`ForceSet`]).
+    Forces,
+    /// Symplectic Euler step.
+    Integrate,
+    /// Ground contact.
+    Contacts,
+    /// Non-finite states are caught and their structures frozen.
+    Validate,
+}
+
+/// The force sets inside [`SubstepSet::Forces`], chained in this order. A
+/// custom force system goes in any of them (or after `Tether`) and adds to
+/// [`SimulationBuffers`].
+#[derive(SystemSet, Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum ForceSet {
+    /// Forces start from each particle's external force.
+    Clear,
+    /// `m g`.
+    Gravity,
+    /// Rod segments, end dampers and cables.
+    Springs,
+    /// Rod bending.
+    Bending,
+    /// Foil lift and drag.
+    Aero,
+    /// Tethers.
+    Tether,
+}
+
+/// The schedule run once per physics substep.
+#[derive(ScheduleLabel, Debug, Clone, PartialEq, Eq, Hash)]
+pub struct PhysicsSubstep;
+
+/// Runs this tick's substeps: `substeps` per tick at a time scale of 1, and
+/// proportionally more or fewer otherwise (the step stays the same).
+pub(crate) fn run_substeps(world: &mut World) {
+    let tick = world.resource::<Time>().delta_secs_f64();
+    let mut settings = world.resource_mut::<PhysicsSettings>();
+    let substeps = settings.substeps.max(1);
+    let single = std::mem::take(&mut settings.single_step);
+    let (paused, scale) = (settings.paused, settings.time_scale.max(0.0));
+    if tick <= 0.0 {
+        return;
+    }
+    let dt = tick / substeps as f64;
+    let mut clock = world.resource_mut::<SimulationClock>();
+    let steps = if paused {
+        if single { substeps as u64 } else { 0 }
+    } else {
+        clock.pending_steps += scale * substeps as f64;
+        let whole = clock.pending_steps.floor();
+        clock.pending_steps -= whole;
+        whole as u64
+    };
+    if clock.dt != dt {
+        clock.dt = dt;
+        if dt > clock.stable_dt {
+            warn!(
+                "physics step {:.3e} s exceeds the explicit stability estimate {:.3e} s: raise \
+                 PhysicsSettings::substeps or the fixed rate",
+                dt, clock.stable_dt
+            );
+        }
+    }
+    world.resource_mut::<SimulationBuffers>().dt = dt;
+    for _ in 0..steps {
+        world.run_schedule(PhysicsSubstep);
+        let mut clock = world.resource_mut::<SimulationClock>();
+        clock.steps += 1;
+        clock.time = clock.steps as f64 * dt;
+    }
+}

@@ -1,0 +1,47 @@
+//! The simulation's settings.
+
+use airtens_physics::ground::GroundMaterial;
+use bevy::math::DVec3;
+use bevy::prelude::*;
+
+/// Settings read every fixed tick.
+#[derive(Resource, Reflect, Clone, Debug, PartialEq)]
+#[reflect(Resource)]
+pub struct PhysicsSettings {
+    /// Physics steps per fixed tick: `dt = tick / substeps`.
+    pub substeps: u32,
+    /// Gravity, m/s^2.
+    pub gravity: DVec3,
+    /// Air density, kg/m^3.
+    pub air_density: f64,
+    /// Simulated seconds per fixed-tick second (0.1 to 10 in the examples).
+    /// The step stays the same; more or fewer steps run per tick.
+    pub time_scale: f64,
+    /// When true no steps run (but see `single_step`).
+    pub paused: bool,
+    /// Set to run one tick's worth of steps while paused; cleared when done.
+    pub single_step: bool,
+    /// Whether the ground plane `y = 0` exists.
+    pub ground: bool,
+    /// Restitution of the ground, in `[0, 1]`.
+    pub ground_restitution: f64,
+    /// Friction coefficient of the ground.
+    pub ground_friction: f64,
+}
+
+impl Default for PhysicsSettings {
+    fn default() -> Self {
+        let g = GroundMaterial::default();
+        PhysicsSettings {
+            substeps: 16,
+            gravity: DVec3::new(0.0, -9.81, 0.0),
+            air_density: 1.225,
+            time_scale: 1.0,
+            paused: false,
+            single_step: false,
+            ground: true,
+            ground_restitution: g.restitution,
+            ground_friction: g.friction,
+        }
+    }
+}

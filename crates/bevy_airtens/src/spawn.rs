@@ -1,0 +1,120 @@
+//! Spawning a validated [`Blueprint`] as entities.
+
+use crate::attachment::Attachment;
+use crate::cable::{Cable, CableActuator};
+use crate::convert::to_dvec;
+use crate::foil::Foil;
+use crate::particle::Particle;
+use crate::rod::Rod;
+use crate::tether::{GroundAnchor, Tether};
+use airtens_physics::blueprint::{Blueprint, BlueprintPoint};
+use bevy::prelude::*;
+
+/// The root entity of a spawned structure; its parts are its children, so
+/// despawning it removes them all.
+#[derive(Component, Reflect, Clone, Debug, PartialEq)]
+#[reflect(Component)]
+#[require(Transform)]
+pub struct Structure {
+    /// The structure's name.
+    pub name: String,
+}
+
+/// Spawns `blueprint` under a new root entity and returns the root. Rod nodes
+/// are named `rod[i]`; every element carries its blueprint name.
+pub fn spawn_blueprint(commands: &mut Commands, blueprint: &Blueprint) -> Entity {
+    let root = commands
+        .spawn((Structure { name: blueprint.name.clone() }, Name::new(blueprint.name.clone())))
+        .id();
+    let particles: Vec<Entity> = blueprint
+        .particles
+        .iter()
+        .map(|p| {
+            commands
+                .spawn((
+                    Name::new(p.name.clone()),
+                    Particle::new(p.mass, to_dvec(&p.position)).with_radius(p.radius),
+                    ChildOf(root),
+                ))
+                .id()
+        })
+        .collect();
+    let mut rods = Vec::new();
+    for (entry, nodes) in &blueprint.rods {
+        let m = entry.spec.mass / entry.spec.nodes as f64;
+        let node_entities: Vec<Entity> = nodes
+            .iter()
+            .enumerate()
+            .map(|(i, x)| {
+                commands
+                    .spawn((
+                        Name::new(format!("{}[{i}]", entry.name)),
+                        Particle::new(m, to_dvec(x)).with_radius(entry.spec.node_radius),
+                        ChildOf(root),
+                    ))
+                    .id()
+            })
+            .collect();
+        let rod = commands
+            .spawn((
+                Name::new(entry.name.clone()),
+                Rod { nodes: node_entities, spec: entry.spec.clone() },
+                ChildOf(root),
+            ))
+            .id();
+        rods.push(rod);
+    }
+    let point = |p: &BlueprintPoint| match *p {
+        BlueprintPoint::Particle(i) => Attachment::Particle(particles[i]),
+        BlueprintPoint::OnRod { rod, fraction } => Attachment::OnRod { rod: rods[rod], fraction },
+    };
+    for (entry, ends, params) in &blueprint.cables {
+        let mut cable = commands.spawn((
+            Name::new(entry.name.clone()),
+            Cable::new(point(&ends[0]), point(&ends[1]), params.rest_length, params.stiffness, params.damping),
+            ChildOf(root),
+        ));
+        if let Some(m) = entry.actuator {
+            cable.insert(CableActuator {
+                target_length: params.rest_length,
+                max_speed: m.max_speed,
+                min_length: m.min_length,
+                max_length: m.max_length,
+            });
+        }
+    }
+    for (entry, corners) in &blueprint.foils {
+        commands.spawn((
+            Name::new(entry.name.clone()),
+            Foil { split_masses: entry.split_masses, ..Foil::new(corners.map(|c| point(&c))) },
+            ChildOf(root),
+        ));
+    }
+    for (entry, end) in &blueprint.tethers {
+        let anchor = commands
+            .spawn((
+                Name::new(format!("{} anchor", entry.name)),
+                GroundAnchor { position: to_dvec(&entry.anchor) },
+                ChildOf(root),
+            ))
+            .id();
+        commands.spawn((
+            Name::new(entry.name.clone()),
+            Tether {
+                anchor,
+                end: point(end),
+                rest_length: entry.spring.rest_length,
+                stiffness: entry.spring.stiffness,
+                damping: entry.spring.damping,
+                reel_rate: 0.0,
+                max_reel_speed: entry.reel.max_speed,
+                min_length: entry.reel.min_length,
+                max_length: entry.reel.max_length,
+                tension: 0.0,
+                length: 0.0,
+            },
+            ChildOf(root),
+        ));
+    }
+    root
+}
