@@ -15,15 +15,30 @@ fn mass_on_a_spring_has_the_analytic_period_and_conserves_energy() {
     let mut app = headless_app(64.0, 16);
     app.world_mut().resource_mut::<PhysicsSettings>().ground = false;
     let world = app.world_mut();
-    let top = world.spawn(Particle { frozen: true, ..Particle::new(1.0, DVec3::new(0.0, 10.0, 0.0)) }).id();
+    let top = world
+        .spawn(Particle {
+            frozen: true,
+            ..Particle::new(1.0, DVec3::new(0.0, 10.0, 0.0))
+        })
+        .id();
     // Equilibrium 1 + mg/c below the top; start 5 cm below it so the cable stays taut.
     let y_eq = 10.0 - rest - mass * g / stiffness;
-    let bob = world.spawn(Particle::new(mass, DVec3::new(0.0, y_eq - 0.05, 0.0))).id();
-    world.spawn(Cable::new(Attachment::Particle(top), Attachment::Particle(bob), rest, stiffness, 0.0));
+    let bob = world
+        .spawn(Particle::new(mass, DVec3::new(0.0, y_eq - 0.05, 0.0)))
+        .id();
+    world.spawn(Cable::new(
+        Attachment::Particle(top),
+        Attachment::Particle(bob),
+        rest,
+        stiffness,
+        0.0,
+    ));
 
     let energy = |p: &Particle| {
         let stretch = 10.0 - p.position.y - rest;
-        0.5 * mass * p.velocity.length_squared() + 0.5 * stiffness * stretch * stretch + mass * g * p.position.y
+        0.5 * mass * p.velocity.length_squared()
+            + 0.5 * stiffness * stretch * stretch
+            + mass * g * p.position.y
     };
     let e0 = energy(&particle(&app, bob));
     let mut crossings = vec![];
@@ -46,8 +61,14 @@ fn mass_on_a_spring_has_the_analytic_period_and_conserves_energy() {
     let measured = (crossings[periods] - crossings[0]) / periods as f64;
     let analytic = 2.0 * std::f64::consts::PI * (mass / stiffness).sqrt();
     assert!(periods >= 10, "{periods} periods");
-    assert!((measured - analytic).abs() / analytic < 0.01, "period {measured} vs {analytic}");
+    assert!(
+        (measured - analytic).abs() / analytic < 0.01,
+        "period {measured} vs {analytic}"
+    );
     // Symplectic Euler keeps the energy error bounded (it oscillates, it does not grow).
     assert!(max_drift < 1e-3, "relative energy drift {max_drift}");
-    assert!(particle(&app, top).position == DVec3::new(0.0, 10.0, 0.0), "a frozen particle stays put");
+    assert!(
+        particle(&app, top).position == DVec3::new(0.0, 10.0, 0.0),
+        "a frozen particle stays put"
+    );
 }

@@ -27,7 +27,10 @@ pub fn run(app: &mut App, ticks: usize) {
 
 /// The particle of `entity`.
 pub fn particle(app: &App, entity: Entity) -> Particle {
-    app.world().get::<Particle>(entity).expect("particle").clone()
+    app.world()
+        .get::<Particle>(entity)
+        .expect("particle")
+        .clone()
 }
 
 /// Spawns a blueprint and applies the commands.
@@ -51,5 +54,7 @@ pub fn messages<M: Message + Clone>(app: &App) -> Vec<M> {
 /// Every particle of the app, in spawn order, with its name.
 pub fn named_particles(app: &mut App) -> Vec<(String, Particle)> {
     let mut q = app.world_mut().query::<(&Name, &Particle)>();
-    q.iter(app.world()).map(|(n, p)| (n.to_string(), p.clone())).collect()
+    q.iter(app.world())
+        .map(|(n, p)| (n.to_string(), p.clone()))
+        .collect()
 }

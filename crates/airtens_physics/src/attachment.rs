@@ -60,7 +60,11 @@ mod tests {
     #[test]
     fn interpolates_and_shares_by_the_same_weights() {
         let x = [Vec3::new(0.0, 0.0, 0.0), Vec3::new(4.0, 0.0, 0.0)];
-        let p = AttachPoint { i: 0, j: 1, w: 0.25 };
+        let p = AttachPoint {
+            i: 0,
+            j: 1,
+            w: 0.25,
+        };
         assert_eq!(p.sample(&x), Vec3::new(1.0, 0.0, 0.0));
         assert_eq!(p.sample_scalar(&[2.0, 6.0]), 3.0);
         let mut f = [Vec3::zeros(); 2];

@@ -147,10 +147,20 @@ mod tests {
     #[test]
     fn report_torsion_zero_at_rest_and_finite_when_degenerate() {
         let z = Vec3::zeros();
-        let straight = report_torsion(&Vec3::new(-1.0, 0.0, 0.0), &z, &Vec3::new(1.0, 0.0, 0.0), 5.0);
+        let straight = report_torsion(
+            &Vec3::new(-1.0, 0.0, 0.0),
+            &z,
+            &Vec3::new(1.0, 0.0, 0.0),
+            5.0,
+        );
         assert!(straight.iter().all(|f| f.norm() == 0.0));
         // Folded back: A and B on the same side of P.
-        let folded = report_torsion(&Vec3::new(1.0, 0.0, 0.0), &z, &Vec3::new(2.0, 0.0, 0.0), 5.0);
+        let folded = report_torsion(
+            &Vec3::new(1.0, 0.0, 0.0),
+            &z,
+            &Vec3::new(2.0, 0.0, 0.0),
+            5.0,
+        );
         assert!(folded.iter().all(|f| f.iter().all(|c| c.is_finite())));
         // Coincident nodes.
         let coincident = report_torsion(&z, &z, &Vec3::new(1.0, 0.0, 0.0), 5.0);
@@ -172,7 +182,12 @@ mod tests {
         let c = curvature_bending([&a, &p, &b], [&z, &z, &z], k, 0.0, 1.0);
         for i in 0..3 {
             // Relative difference of the order of the sag.
-            assert!((r[i] - c[i]).norm() < 2e-3 * r[i].norm(), "{i}: {:?} vs {:?}", r[i], c[i]);
+            assert!(
+                (r[i] - c[i]).norm() < 2e-3 * r[i].norm(),
+                "{i}: {:?} vs {:?}",
+                r[i],
+                c[i]
+            );
         }
     }
 
@@ -187,12 +202,24 @@ mod tests {
         // Damping alone dissipates: power is -g/l^2 |bend rate|^2 <= 0.
         let z = Vec3::zeros();
         let straight = [Vec3::new(-1.0, 0.0, 0.0), z, Vec3::new(1.0, 0.0, 0.0)];
-        let fd = curvature_bending([&straight[0], &straight[1], &straight[2]], [&va, &vp, &vb], 0.0, 0.7, 1.0);
+        let fd = curvature_bending(
+            [&straight[0], &straight[1], &straight[2]],
+            [&va, &vp, &vb],
+            0.0,
+            0.7,
+            1.0,
+        );
         let power = fd[0].dot(&va) + fd[1].dot(&vp) + fd[2].dot(&vb);
         let rate = va - 2.0 * vp + vb;
         assert!((power + 0.7 * rate.norm_squared()).abs() < 1e-12);
         // At the straight rest shape and at rest: no force at all.
-        let rest = curvature_bending([&straight[0], &straight[1], &straight[2]], [&z, &z, &z], 3.0, 0.7, 1.0);
+        let rest = curvature_bending(
+            [&straight[0], &straight[1], &straight[2]],
+            [&z, &z, &z],
+            3.0,
+            0.7,
+            1.0,
+        );
         assert!(rest.iter().all(|f| f.norm() == 0.0));
     }
 

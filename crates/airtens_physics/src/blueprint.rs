@@ -178,7 +178,8 @@ impl Blueprint {
 
     /// Total mass of particles and rods, kg.
     pub fn total_mass(&self) -> f64 {
-        self.particles.iter().map(|p| p.mass).sum::<f64>() + self.rods.iter().map(|(r, _)| r.spec.mass).sum::<f64>()
+        self.particles.iter().map(|p| p.mass).sum::<f64>()
+            + self.rods.iter().map(|(r, _)| r.spec.mass).sum::<f64>()
     }
 }
 
@@ -266,27 +267,51 @@ impl StructureBuilder {
         }
         for p in &self.particles {
             if !(p.mass > 0.0 && p.mass.is_finite()) {
-                return Err(BuildError::invalid(format!("particle '{}'", p.name), "mass", "positive", p.mass));
+                return Err(BuildError::invalid(
+                    format!("particle '{}'", p.name),
+                    "mass",
+                    "positive",
+                    p.mass,
+                ));
             }
             if !(p.radius >= 0.0 && p.radius.is_finite()) {
-                return Err(BuildError::invalid(format!("particle '{}'", p.name), "radius", "zero or positive", p.radius));
+                return Err(BuildError::invalid(
+                    format!("particle '{}'", p.name),
+                    "radius",
+                    "zero or positive",
+                    p.radius,
+                ));
             }
             if !p.position.iter().all(|c| c.is_finite()) {
-                return Err(BuildError::NonFinitePosition { element: format!("particle '{}'", p.name) });
+                return Err(BuildError::NonFinitePosition {
+                    element: format!("particle '{}'", p.name),
+                });
             }
         }
         let mut rods = Vec::with_capacity(self.rods.len());
         for r in &self.rods {
             r.spec.validate(&r.name)?;
             let pl = &r.placement;
-            let finite = pl.centre.iter().chain(pl.axis.iter()).chain(pl.bow.iter()).all(|c| c.is_finite());
+            let finite = pl
+                .centre
+                .iter()
+                .chain(pl.axis.iter())
+                .chain(pl.bow.iter())
+                .all(|c| c.is_finite());
             if !finite || pl.axis.norm() < 1e-12 || pl.bow.norm() < 1e-12 {
-                return Err(BuildError::BadPlacement { rod: r.name.clone() });
+                return Err(BuildError::BadPlacement {
+                    rod: r.name.clone(),
+                });
             }
             if let Some(chord) = pl.chord
                 && !(chord > 0.0 && chord <= r.spec.length)
             {
-                return Err(BuildError::invalid(format!("rod '{}'", r.name), "chord", "in (0, L]", chord));
+                return Err(BuildError::invalid(
+                    format!("rod '{}'", r.name),
+                    "chord",
+                    "in (0, L]",
+                    chord,
+                ));
             }
             let placement = RodPlacement {
                 axis: pl.axis.normalize(),
@@ -294,7 +319,13 @@ impl StructureBuilder {
                 ..*pl
             };
             let nodes = r.spec.node_positions(&placement);
-            rods.push((RodEntry { placement, ..r.clone() }, nodes));
+            rods.push((
+                RodEntry {
+                    placement,
+                    ..r.clone()
+                },
+                nodes,
+            ));
         }
         let mut bp = Blueprint {
             name: self.name.clone(),
@@ -304,30 +335,42 @@ impl StructureBuilder {
             foils: vec![],
             tethers: vec![],
         };
-        let resolve = |bp: &Blueprint, element: String, p: &PointRef| -> Result<BlueprintPoint, BuildError> {
-            match p {
-                PointRef::Particle(name) => bp
-                    .particles
-                    .iter()
-                    .position(|q| &q.name == name)
-                    .map(BlueprintPoint::Particle)
-                    .ok_or_else(|| BuildError::UnknownPoint { element, point: p.clone() }),
-                PointRef::OnRod { rod, fraction } => {
-                    let index = bp
-                        .rods
+        let resolve =
+            |bp: &Blueprint, element: String, p: &PointRef| -> Result<BlueprintPoint, BuildError> {
+                match p {
+                    PointRef::Particle(name) => bp
+                        .particles
                         .iter()
-                        .position(|(r, _)| &r.name == rod)
+                        .position(|q| &q.name == name)
+                        .map(BlueprintPoint::Particle)
                         .ok_or_else(|| BuildError::UnknownPoint {
-                            element: element.clone(),
+                            element,
                             point: p.clone(),
-                        })?;
-                    if !(0.0..=1.0).contains(fraction) {
-                        return Err(BuildError::invalid(element, "rod fraction", "in [0, 1]", *fraction));
+                        }),
+                    PointRef::OnRod { rod, fraction } => {
+                        let index = bp
+                            .rods
+                            .iter()
+                            .position(|(r, _)| &r.name == rod)
+                            .ok_or_else(|| BuildError::UnknownPoint {
+                                element: element.clone(),
+                                point: p.clone(),
+                            })?;
+                        if !(0.0..=1.0).contains(fraction) {
+                            return Err(BuildError::invalid(
+                                element,
+                                "rod fraction",
+                                "in [0, 1]",
+                                *fraction,
+                            ));
+                        }
+                        Ok(BlueprintPoint::OnRod {
+                            rod: index,
+                            fraction: *fraction,
+                        })
                     }
-                    Ok(BlueprintPoint::OnRod { rod: index, fraction: *fraction })
                 }
-            }
-        };
+            };
         for c in &self.cables {
             let label = format!("cable '{}'", c.name);
             let ends = [
@@ -335,13 +378,26 @@ impl StructureBuilder {
                 resolve(&bp, format!("{label} end b"), &c.b)?,
             ];
             if ends[0] == ends[1] {
-                return Err(BuildError::RepeatedPoint { element: label, point: c.a.clone() });
+                return Err(BuildError::RepeatedPoint {
+                    element: label,
+                    point: c.a.clone(),
+                });
             }
             if !(c.stiffness > 0.0 && c.stiffness.is_finite()) {
-                return Err(BuildError::invalid(label, "stiffness", "positive", c.stiffness));
+                return Err(BuildError::invalid(
+                    label,
+                    "stiffness",
+                    "positive",
+                    c.stiffness,
+                ));
             }
             if !(c.damping >= 0.0 && c.damping.is_finite()) {
-                return Err(BuildError::invalid(label, "damping", "zero or positive", c.damping));
+                return Err(BuildError::invalid(
+                    label,
+                    "damping",
+                    "zero or positive",
+                    c.damping,
+                ));
             }
             let built = (bp.position(&ends[0]) - bp.position(&ends[1])).norm();
             let rest = match c.rest {
@@ -352,11 +408,18 @@ impl StructureBuilder {
                 return Err(BuildError::invalid(label, "rest length", "positive", rest));
             }
             if let Some(m) = &c.actuator
-                && !(m.max_speed >= 0.0 && m.min_length > 0.0 && m.min_length <= m.max_length && m.max_length.is_finite())
+                && !(m.max_speed >= 0.0
+                    && m.min_length > 0.0
+                    && m.min_length <= m.max_length
+                    && m.max_length.is_finite())
             {
                 return Err(BuildError::BadMotor { element: label });
             }
-            let params = SpringParams { rest_length: rest, stiffness: c.stiffness, damping: c.damping };
+            let params = SpringParams {
+                rest_length: rest,
+                stiffness: c.stiffness,
+                damping: c.damping,
+            };
             bp.cables.push((c.clone(), ends, params));
         }
         for f in &self.foils {
@@ -365,19 +428,33 @@ impl StructureBuilder {
             for (k, p) in f.corners.iter().enumerate() {
                 corners[k] = resolve(&bp, format!("{label} corner {}", k + 1), p)?;
                 if corners[..k].contains(&corners[k]) {
-                    return Err(BuildError::RepeatedPoint { element: label, point: p.clone() });
+                    return Err(BuildError::RepeatedPoint {
+                        element: label,
+                        point: p.clone(),
+                    });
                 }
             }
             let x = corners.map(|c| bp.position(&c));
             let area = triangle_area(&x);
-            let scale = (x[1] - x[0]).norm().max((x[2] - x[0]).norm()).max((x[2] - x[1]).norm());
+            let scale = (x[1] - x[0])
+                .norm()
+                .max((x[2] - x[0]).norm())
+                .max((x[2] - x[1]).norm());
             if !(area > 1e-9 * scale * scale) {
-                return Err(BuildError::DegenerateFoil { foil: f.name.clone(), area });
+                return Err(BuildError::DegenerateFoil {
+                    foil: f.name.clone(),
+                    area,
+                });
             }
             if let Some(m) = f.split_masses
                 && !m.iter().all(|&m| m > 0.0 && m.is_finite())
             {
-                return Err(BuildError::invalid(label, "split masses", "positive", m.iter().cloned().fold(f64::INFINITY, f64::min)));
+                return Err(BuildError::invalid(
+                    label,
+                    "split masses",
+                    "positive",
+                    m.iter().cloned().fold(f64::INFINITY, f64::min),
+                ));
             }
             bp.foils.push((f.clone(), corners));
         }
@@ -385,13 +462,28 @@ impl StructureBuilder {
             let label = format!("tether '{}'", t.name);
             let end = resolve(&bp, format!("{label} end"), &t.end)?;
             if !(t.spring.stiffness > 0.0 && t.spring.stiffness.is_finite()) {
-                return Err(BuildError::invalid(label, "stiffness", "positive", t.spring.stiffness));
+                return Err(BuildError::invalid(
+                    label,
+                    "stiffness",
+                    "positive",
+                    t.spring.stiffness,
+                ));
             }
             if !(t.spring.rest_length > 0.0 && t.spring.rest_length.is_finite()) {
-                return Err(BuildError::invalid(label, "length", "positive", t.spring.rest_length));
+                return Err(BuildError::invalid(
+                    label,
+                    "length",
+                    "positive",
+                    t.spring.rest_length,
+                ));
             }
             if !(t.spring.damping >= 0.0 && t.spring.damping.is_finite()) {
-                return Err(BuildError::invalid(label, "damping", "zero or positive", t.spring.damping));
+                return Err(BuildError::invalid(
+                    label,
+                    "damping",
+                    "zero or positive",
+                    t.spring.damping,
+                ));
             }
             if !t.anchor.iter().all(|c| c.is_finite()) {
                 return Err(BuildError::NonFinitePosition { element: label });
@@ -399,7 +491,9 @@ impl StructureBuilder {
             bp.tethers.push((t.clone(), end));
         }
         if bp.total_mass() <= 0.0 {
-            return Err(BuildError::NoMass { structure: self.name.clone() });
+            return Err(BuildError::NoMass {
+                structure: self.name.clone(),
+            });
         }
         Ok(bp)
     }
@@ -480,7 +574,12 @@ pub enum BuildError {
 
 impl BuildError {
     fn invalid(element: String, field: &'static str, must_be: &'static str, value: f64) -> Self {
-        BuildError::Invalid { element, field, must_be, value }
+        BuildError::Invalid {
+            element,
+            field,
+            must_be,
+            value,
+        }
     }
 }
 
@@ -495,27 +594,57 @@ impl fmt::Display for BuildError {
         match self {
             BuildError::Rod(e) => e.fmt(f),
             BuildError::EmptyName { kind } => write!(f, "a {kind} has an empty name"),
-            BuildError::DuplicateName { name, first, second } => {
-                write!(f, "the name '{name}' is used twice (a {first} and a {second})")
+            BuildError::DuplicateName {
+                name,
+                first,
+                second,
+            } => {
+                write!(
+                    f,
+                    "the name '{name}' is used twice (a {first} and a {second})"
+                )
             }
-            BuildError::Invalid { element, field, must_be, value } => {
-                write!(f, "{element}: {field} must be {must_be} and finite, got {value}")
+            BuildError::Invalid {
+                element,
+                field,
+                must_be,
+                value,
+            } => {
+                write!(
+                    f,
+                    "{element}: {field} must be {must_be} and finite, got {value}"
+                )
             }
-            BuildError::NonFinitePosition { element } => write!(f, "{element}: position is not finite"),
+            BuildError::NonFinitePosition { element } => {
+                write!(f, "{element}: position is not finite")
+            }
             BuildError::BadPlacement { rod } => {
-                write!(f, "rod '{rod}': placement needs a finite centre and non-zero axis and bow directions")
+                write!(
+                    f,
+                    "rod '{rod}': placement needs a finite centre and non-zero axis and bow directions"
+                )
             }
             BuildError::UnknownPoint { element, point } => {
                 write!(f, "{element}: no particle or rod named {point}")
             }
-            BuildError::RepeatedPoint { element, point } => write!(f, "{element}: names the point {point} twice"),
+            BuildError::RepeatedPoint { element, point } => {
+                write!(f, "{element}: names the point {point} twice")
+            }
             BuildError::DegenerateFoil { foil, area } => {
-                write!(f, "foil '{foil}': its corners are collinear (area {area:.3e} m^2)")
+                write!(
+                    f,
+                    "foil '{foil}': its corners are collinear (area {area:.3e} m^2)"
+                )
             }
             BuildError::BadMotor { element } => {
-                write!(f, "{element}: motor needs max_speed >= 0 and 0 < min_length <= max_length")
+                write!(
+                    f,
+                    "{element}: motor needs max_speed >= 0 and 0 < min_length <= max_length"
+                )
             }
-            BuildError::NoMass { structure } => write!(f, "structure '{structure}' has zero total mass"),
+            BuildError::NoMass { structure } => {
+                write!(f, "structure '{structure}' has zero total mass")
+            }
         }
     }
 }
@@ -531,11 +660,24 @@ mod tests {
     }
 
     fn placement() -> RodPlacement {
-        RodPlacement { centre: Vec3::zeros(), axis: Vec3::x(), bow: Vec3::y(), chord: None }
+        RodPlacement {
+            centre: Vec3::zeros(),
+            axis: Vec3::x(),
+            bow: Vec3::y(),
+            chord: None,
+        }
     }
 
     fn cable(name: &str, a: PointRef, b: PointRef) -> CableEntry {
-        CableEntry { name: name.into(), a, b, rest: RestLength::OfBuiltLength(1.0), stiffness: 100.0, damping: 1.0, actuator: None }
+        CableEntry {
+            name: name.into(),
+            a,
+            b,
+            rest: RestLength::OfBuiltLength(1.0),
+            stiffness: 100.0,
+            damping: 1.0,
+            actuator: None,
+        }
     }
 
     fn base() -> StructureBuilder {
@@ -547,10 +689,18 @@ mod tests {
     #[test]
     fn resolves_points_and_rest_lengths() {
         let bp = base()
-            .cable(cable("leg", PointRef::particle("bridle"), PointRef::on_rod("spine", 0.5)))
+            .cable(cable(
+                "leg",
+                PointRef::particle("bridle"),
+                PointRef::on_rod("spine", 0.5),
+            ))
             .foil(FoilEntry {
                 name: "sail".into(),
-                corners: [PointRef::on_rod("spine", 0.0), PointRef::on_rod("spine", 1.0), PointRef::particle("bridle")],
+                corners: [
+                    PointRef::on_rod("spine", 0.0),
+                    PointRef::on_rod("spine", 1.0),
+                    PointRef::particle("bridle"),
+                ],
                 split_masses: None,
             })
             .build()
@@ -564,13 +714,34 @@ mod tests {
     #[test]
     fn errors_name_the_element() {
         let cases: Vec<(StructureBuilder, &str)> = vec![
-            (StructureBuilder::new("s").rod("spine", rod(2), placement()), "rod 'spine': N = 2"),
-            (base().cable(cable("c1", PointRef::particle("nope"), PointRef::particle("bridle"))), "cable 'c1' end a: no particle or rod named 'nope'"),
-            (base().cable(cable("c2", PointRef::particle("bridle"), PointRef::particle("bridle"))), "cable 'c2': names the point 'bridle' twice"),
+            (
+                StructureBuilder::new("s").rod("spine", rod(2), placement()),
+                "rod 'spine': N = 2",
+            ),
+            (
+                base().cable(cable(
+                    "c1",
+                    PointRef::particle("nope"),
+                    PointRef::particle("bridle"),
+                )),
+                "cable 'c1' end a: no particle or rod named 'nope'",
+            ),
+            (
+                base().cable(cable(
+                    "c2",
+                    PointRef::particle("bridle"),
+                    PointRef::particle("bridle"),
+                )),
+                "cable 'c2': names the point 'bridle' twice",
+            ),
             (
                 base().foil(FoilEntry {
                     name: "f".into(),
-                    corners: [PointRef::on_rod("spine", 0.0), PointRef::on_rod("spine", 0.0), PointRef::particle("bridle")],
+                    corners: [
+                        PointRef::on_rod("spine", 0.0),
+                        PointRef::on_rod("spine", 0.0),
+                        PointRef::particle("bridle"),
+                    ],
                     split_masses: None,
                 }),
                 "foil 'f': names the point 'spine' at 0 twice",
@@ -578,16 +749,47 @@ mod tests {
             (
                 base().foil(FoilEntry {
                     name: "flat".into(),
-                    corners: [PointRef::on_rod("spine", 0.0), PointRef::on_rod("spine", 0.5), PointRef::on_rod("spine", 1.0)],
+                    corners: [
+                        PointRef::on_rod("spine", 0.0),
+                        PointRef::on_rod("spine", 0.5),
+                        PointRef::on_rod("spine", 1.0),
+                    ],
                     split_masses: None,
                 }),
                 "foil 'flat': its corners are collinear",
             ),
-            (base().particle("heavy", Vec3::zeros(), -1.0, 0.0), "particle 'heavy': mass must be positive"),
-            (base().particle("spine", Vec3::zeros(), 1.0, 0.0), "the name 'spine' is used twice"),
-            (StructureBuilder::new("s").rod("r", RodSpec::new(5, 1.0, 0.0, 1.0, 0.0, 0.0), placement()), "rod 'r': length L must be positive"),
-            (StructureBuilder::new("s").rod("r", RodSpec::new(5, 1.0, 1.0, -5.0, 0.0, 0.0), placement()), "rod 'r': stiffness C must be positive"),
-            (base().cable(cable("c3", PointRef::on_rod("spine", 1.5), PointRef::particle("bridle"))), "rod fraction must be in [0, 1]"),
+            (
+                base().particle("heavy", Vec3::zeros(), -1.0, 0.0),
+                "particle 'heavy': mass must be positive",
+            ),
+            (
+                base().particle("spine", Vec3::zeros(), 1.0, 0.0),
+                "the name 'spine' is used twice",
+            ),
+            (
+                StructureBuilder::new("s").rod(
+                    "r",
+                    RodSpec::new(5, 1.0, 0.0, 1.0, 0.0, 0.0),
+                    placement(),
+                ),
+                "rod 'r': length L must be positive",
+            ),
+            (
+                StructureBuilder::new("s").rod(
+                    "r",
+                    RodSpec::new(5, 1.0, 1.0, -5.0, 0.0, 0.0),
+                    placement(),
+                ),
+                "rod 'r': stiffness C must be positive",
+            ),
+            (
+                base().cable(cable(
+                    "c3",
+                    PointRef::on_rod("spine", 1.5),
+                    PointRef::particle("bridle"),
+                )),
+                "rod fraction must be in [0, 1]",
+            ),
         ];
         for (builder, expected) in cases {
             let e = builder.build().unwrap_err().to_string();
@@ -598,6 +800,11 @@ mod tests {
     #[test]
     fn empty_structure_has_no_mass() {
         let e = StructureBuilder::new("void").build().unwrap_err();
-        assert_eq!(e, BuildError::NoMass { structure: "void".into() });
+        assert_eq!(
+            e,
+            BuildError::NoMass {
+                structure: "void".into()
+            }
+        );
     }
 }

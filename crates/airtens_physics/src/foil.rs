@@ -145,7 +145,11 @@ pub fn centre_of_pressure(x: &[Vec3; 3], frame: &FoilFrame, quarter: f64) -> Vec
     let (j_b, j_t) = (pts[0].0 - k_b, pts[0].1 - k_t);
     let (l_b, l_t) = (pts[2].0 - k_b, pts[2].1 - k_t);
     let lerp = |b: f64, b0: f64, t0: f64, b1: f64, t1: f64| {
-        if b1 == b0 { t0 } else { t0 + (t1 - t0) * (b - b0) / (b1 - b0) }
+        if b1 == b0 {
+            t0
+        } else {
+            t0 + (t1 - t0) * (b - b0) / (b1 - b0)
+        }
     };
     // Section at b: (chord, leading edge), on the J-side or the L-side piece.
     let section = |b: f64, l_side: bool| {
@@ -208,7 +212,9 @@ pub fn split_onto_anchors(
         (a_g + alpha.cross(&r[1])) * m[1],
         (a_g + alpha.cross(&r[2])) * m[2],
     ];
-    out.iter().all(|f| f.iter().all(|c| c.is_finite())).then_some(out)
+    out.iter()
+        .all(|f| f.iter().all(|c| c.is_finite()))
+        .then_some(out)
 }
 
 #[cfg(test)]
@@ -219,7 +225,11 @@ mod tests {
 
     fn flat_triangle() -> [Vec3; 3] {
         // In the y-z plane, apex upwind.
-        [Vec3::new(0.0, 0.0, -1.0), Vec3::new(0.0, 0.0, 1.0), Vec3::new(0.0, 2.0, 0.0)]
+        [
+            Vec3::new(0.0, 0.0, -1.0),
+            Vec3::new(0.0, 0.0, 1.0),
+            Vec3::new(0.0, 2.0, 0.0),
+        ]
     }
 
     /// Rotates the points about the z axis by `angle`.
@@ -234,7 +244,11 @@ mod tests {
         let wind = Vec3::new(6.0, 0.0, 0.0);
         // A plate in the x-z plane (normal along y), tilted nose-up by alpha about z
         // (the wind blows along +x, so nose-up lowers the +x end).
-        let plate = [Vec3::new(-1.0, 0.0, -1.0), Vec3::new(-1.0, 0.0, 1.0), Vec3::new(1.0, 0.0, 0.0)];
+        let plate = [
+            Vec3::new(-1.0, 0.0, -1.0),
+            Vec3::new(-1.0, 0.0, 1.0),
+            Vec3::new(1.0, 0.0, 0.0),
+        ];
         for deg in [5.0f64, 15.0, 30.0, 60.0, 85.0] {
             let a = deg.to_radians();
             let x = rotate_z(&plate, -a);
@@ -250,14 +264,22 @@ mod tests {
             let q = 0.5 * RHO * 36.0 * 2.0;
             // Drag along the wind; lift perpendicular to it, upward for a nose-up plate.
             assert!((aero.drag - Vec3::new(c_d * q, 0.0, 0.0)).norm() < 1e-9);
-            assert!((aero.lift - Vec3::new(0.0, c_l * q, 0.0)).norm() < 1e-9, "{deg}: {:?}", aero.lift);
+            assert!(
+                (aero.lift - Vec3::new(0.0, c_l * q, 0.0)).norm() < 1e-9,
+                "{deg}: {:?}",
+                aero.lift
+            );
         }
     }
 
     #[test]
     fn no_force_edge_on_or_without_wind() {
         let z = [Vec3::zeros(); 3];
-        let plate = [Vec3::new(-1.0, 0.0, -1.0), Vec3::new(-1.0, 0.0, 1.0), Vec3::new(1.0, 0.0, 0.0)];
+        let plate = [
+            Vec3::new(-1.0, 0.0, -1.0),
+            Vec3::new(-1.0, 0.0, 1.0),
+            Vec3::new(1.0, 0.0, 0.0),
+        ];
         assert!(foil_aero(&plate, &z, &Vec3::new(6.0, 0.0, 0.0), RHO).is_none());
         assert!(foil_aero(&plate, &z, &Vec3::zeros(), RHO).is_none());
         let line = [Vec3::zeros(), Vec3::x(), Vec3::x() * 2.0];
@@ -276,10 +298,18 @@ mod tests {
     #[test]
     fn relative_wind_uses_the_mean_corner_velocity() {
         let plate = rotate_z(
-            &[Vec3::new(-1.0, 0.0, -1.0), Vec3::new(-1.0, 0.0, 1.0), Vec3::new(1.0, 0.0, 0.0)],
+            &[
+                Vec3::new(-1.0, 0.0, -1.0),
+                Vec3::new(-1.0, 0.0, 1.0),
+                Vec3::new(1.0, 0.0, 0.0),
+            ],
             0.2,
         );
-        let v = [Vec3::new(1.0, 0.0, 0.0), Vec3::new(2.0, 0.0, 0.0), Vec3::new(0.0, 0.0, 0.0)];
+        let v = [
+            Vec3::new(1.0, 0.0, 0.0),
+            Vec3::new(2.0, 0.0, 0.0),
+            Vec3::new(0.0, 0.0, 0.0),
+        ];
         let moving = foil_aero(&plate, &v, &Vec3::new(7.0, 0.0, 0.0), RHO).unwrap();
         let still = foil_aero(&plate, &[Vec3::zeros(); 3], &Vec3::new(6.0, 0.0, 0.0), RHO).unwrap();
         assert!((moving.force - still.force).norm() < 1e-9);
@@ -288,7 +318,10 @@ mod tests {
     /// Centre of pressure by dense midpoint quadrature over spanwise slices,
     /// intersecting each slice with the three edges directly.
     fn cop_by_quadrature(x: &[Vec3; 3], frame: &FoilFrame) -> Vec3 {
-        let pts: Vec<(f64, f64)> = x.iter().map(|q| (q.dot(&frame.binormal), q.dot(&frame.tangent))).collect();
+        let pts: Vec<(f64, f64)> = x
+            .iter()
+            .map(|q| (q.dot(&frame.binormal), q.dot(&frame.tangent)))
+            .collect();
         let b_min = pts.iter().map(|p| p.0).fold(f64::INFINITY, f64::min);
         let b_max = pts.iter().map(|p| p.0).fold(f64::NEG_INFINITY, f64::max);
         let slices = 200_000;
@@ -311,23 +344,46 @@ mod tests {
             mb += b * c * h;
             mt += c * (u + QUARTER_CHORD * c) * h;
         }
-        frame.binormal * (mb / area) + frame.tangent * (mt / area) + frame.normal * x[0].dot(&frame.normal)
+        frame.binormal * (mb / area)
+            + frame.tangent * (mt / area)
+            + frame.normal * x[0].dot(&frame.normal)
     }
 
     #[test]
     fn centre_of_pressure_matches_dense_quadrature() {
         let z = [Vec3::zeros(); 3];
         let triangles = [
-            [Vec3::new(0.3, 0.1, -1.2), Vec3::new(-0.2, 0.4, 1.7), Vec3::new(2.1, -0.3, 0.2)],
-            [Vec3::new(0.0, 0.0, 0.0), Vec3::new(1.0, 0.2, 3.0), Vec3::new(-0.5, 0.1, 2.9)],
-            [Vec3::new(1.0, 2.0, 3.0), Vec3::new(1.5, 2.8, 3.1), Vec3::new(0.2, 2.2, 4.5)],
+            [
+                Vec3::new(0.3, 0.1, -1.2),
+                Vec3::new(-0.2, 0.4, 1.7),
+                Vec3::new(2.1, -0.3, 0.2),
+            ],
+            [
+                Vec3::new(0.0, 0.0, 0.0),
+                Vec3::new(1.0, 0.2, 3.0),
+                Vec3::new(-0.5, 0.1, 2.9),
+            ],
+            [
+                Vec3::new(1.0, 2.0, 3.0),
+                Vec3::new(1.5, 2.8, 3.1),
+                Vec3::new(0.2, 2.2, 4.5),
+            ],
         ];
         for (i, x) in triangles.iter().enumerate() {
-            for wind in [Vec3::new(6.0, 0.0, 0.0), Vec3::new(4.0, 2.0, -1.0), Vec3::new(-1.0, 0.5, 3.0)] {
-                let Some(aero) = foil_aero(x, &z, &wind, RHO) else { continue };
+            for wind in [
+                Vec3::new(6.0, 0.0, 0.0),
+                Vec3::new(4.0, 2.0, -1.0),
+                Vec3::new(-1.0, 0.5, 3.0),
+            ] {
+                let Some(aero) = foil_aero(x, &z, &wind, RHO) else {
+                    continue;
+                };
                 let exact = aero.centre_of_pressure;
                 let dense = cop_by_quadrature(x, &aero.frame);
-                assert!((exact - dense).norm() < 1e-8, "triangle {i}, wind {wind:?}: {exact:?} vs {dense:?}");
+                assert!(
+                    (exact - dense).norm() < 1e-8,
+                    "triangle {i}, wind {wind:?}: {exact:?} vs {dense:?}"
+                );
                 // The spanwise coordinate is the centroid's.
                 let centroid = (x[0] + x[1] + x[2]) / 3.0;
                 assert!((exact - centroid).dot(&aero.frame.binormal).abs() < 1e-12);
@@ -340,7 +396,11 @@ mod tests {
         // Apex upwind at t = 0, base at t = 2 spanning b in [-1, 1]: the section at
         // b runs from u = 2|b| to 2, chord c = 2 - 2|b|. On [0, 1]:
         // int c u db = 2/3, int c^2/4 db = 1/3, int c db = 1, so P_t = 1, P_b = 0.
-        let x = [Vec3::new(0.0, 0.0, 0.0), Vec3::new(-1.0, 0.0, 2.0), Vec3::new(1.0, 0.0, 2.0)];
+        let x = [
+            Vec3::new(0.0, 0.0, 0.0),
+            Vec3::new(-1.0, 0.0, 2.0),
+            Vec3::new(1.0, 0.0, 2.0),
+        ];
         let frame = FoilFrame {
             binormal: Vec3::x(),
             tangent: Vec3::z(),
@@ -352,7 +412,11 @@ mod tests {
 
     #[test]
     fn split_reproduces_force_and_moment() {
-        let x = [Vec3::new(0.3, 0.1, -1.2), Vec3::new(-0.2, 0.4, 1.7), Vec3::new(2.1, -0.3, 0.2)];
+        let x = [
+            Vec3::new(0.3, 0.1, -1.2),
+            Vec3::new(-0.2, 0.4, 1.7),
+            Vec3::new(2.1, -0.3, 0.2),
+        ];
         let m = [0.1, 0.25, 0.05];
         let f = Vec3::new(3.0, 10.0, -2.0);
         let p = Vec3::new(0.5, 0.1, 0.4);
@@ -364,7 +428,11 @@ mod tests {
         let moment: Vec3 = (0..3).map(|i| (x[i] - g).cross(&parts[i])).sum();
         assert!((moment - (p - g).cross(&f)).norm() < 1e-12);
         // Spinning: the total force is still exact.
-        let v = [Vec3::new(0.0, 1.0, 0.0), Vec3::new(0.0, -1.0, 0.5), Vec3::new(1.0, 0.0, 0.0)];
+        let v = [
+            Vec3::new(0.0, 1.0, 0.0),
+            Vec3::new(0.0, -1.0, 0.5),
+            Vec3::new(1.0, 0.0, 0.0),
+        ];
         let spun = split_onto_anchors(&x, &v, &m, &f, &p).unwrap();
         let sum: Vec3 = spun.iter().sum();
         assert!((sum - f).norm() < 1e-12);
@@ -373,6 +441,9 @@ mod tests {
     #[test]
     fn split_refuses_collinear_anchors() {
         let x = [Vec3::zeros(), Vec3::x(), Vec3::x() * 2.0];
-        assert!(split_onto_anchors(&x, &[Vec3::zeros(); 3], &[1.0; 3], &Vec3::y(), &Vec3::x()).is_none());
+        assert!(
+            split_onto_anchors(&x, &[Vec3::zeros(); 3], &[1.0; 3], &Vec3::y(), &Vec3::x())
+                .is_none()
+        );
     }
 }

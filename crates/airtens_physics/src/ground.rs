@@ -4,7 +4,8 @@
 //! on it, its downward velocity is reversed and scaled by the restitution, and
 //! Coulomb friction removes tangential velocity up to `mu` times the normal
 //! velocity change (an impulse model: a resting particle feels friction
-//! `mu m g`, a sliding one slows at `mu g`).
+//! `mu m g`, a sliding one slows at `mu g`). Below `rest_speed` an impact does
+//! not bounce, so a resting particle comes to rest instead of jittering.
 
 use crate::Vec3;
 
@@ -15,6 +16,8 @@ pub struct GroundMaterial {
     pub restitution: f64,
     /// Coulomb friction coefficient.
     pub friction: f64,
+    /// Approach speed below which an impact does not bounce, m/s.
+    pub rest_speed: f64,
 }
 
 impl Default for GroundMaterial {
@@ -22,6 +25,7 @@ impl Default for GroundMaterial {
         GroundMaterial {
             restitution: 0.2,
             friction: 0.6,
+            rest_speed: 0.1,
         }
     }
 }
@@ -37,7 +41,12 @@ pub struct GroundHit {
 
 /// Keeps a sphere of `radius` at `x` with velocity `v` above the ground.
 /// Returns what happened if it touched.
-pub fn resolve_ground(x: &mut Vec3, v: &mut Vec3, radius: f64, ground: &GroundMaterial) -> Option<GroundHit> {
+pub fn resolve_ground(
+    x: &mut Vec3,
+    v: &mut Vec3,
+    radius: f64,
+    ground: &GroundMaterial,
+) -> Option<GroundHit> {
     let depth = radius - x.y;
     if depth < 0.0 {
         return None;
@@ -46,8 +55,13 @@ pub fn resolve_ground(x: &mut Vec3, v: &mut Vec3, radius: f64, ground: &GroundMa
     let approach = -v.y;
     let mut dvn = 0.0;
     if approach > 0.0 {
-        dvn = approach * (1.0 + ground.restitution);
-        v.y = ground.restitution * approach;
+        let e = if approach > ground.rest_speed {
+            ground.restitution
+        } else {
+            0.0
+        };
+        dvn = approach * (1.0 + e);
+        v.y = e * approach;
     }
     let tangential = Vec3::new(v.x, 0.0, v.z);
     let speed = tangential.norm();
@@ -80,6 +94,7 @@ mod tests {
         let g = GroundMaterial {
             restitution: 0.5,
             friction: 0.0,
+            rest_speed: 0.1,
         };
         let mut x = Vec3::new(0.0, -0.05, 0.0);
         let mut v = Vec3::new(2.0, -4.0, 0.0);
@@ -91,10 +106,20 @@ mod tests {
     }
 
     #[test]
+    fn slow_impacts_do_not_bounce() {
+        let g = GroundMaterial::default();
+        let mut x = Vec3::new(0.0, -0.001, 0.0);
+        let mut v = Vec3::new(0.0, -0.05, 0.0);
+        resolve_ground(&mut x, &mut v, 0.0, &g);
+        assert_eq!(v.y, 0.0);
+    }
+
+    #[test]
     fn friction_slows_by_mu_times_normal_change_and_never_reverses() {
         let g = GroundMaterial {
             restitution: 0.0,
             friction: 0.5,
+            rest_speed: 0.1,
         };
         let mut x = Vec3::new(0.0, 0.0, 0.0);
         let mut v = Vec3::new(3.0, -2.0, 4.0);

@@ -64,7 +64,11 @@ impl StabilityBound {
 /// Largest `dt` with `omega2 dt^2 + 2 gamma dt < 4`.
 pub fn max_stable_dt(omega2: f64, gamma: f64) -> f64 {
     if omega2 <= 0.0 {
-        return if gamma > 0.0 { 2.0 / gamma } else { f64::INFINITY };
+        return if gamma > 0.0 {
+            2.0 / gamma
+        } else {
+            f64::INFINITY
+        };
     }
     (-gamma + (gamma * gamma + 4.0 * omega2).sqrt()) / omega2
 }

@@ -15,7 +15,8 @@
 //! - [`ground`]: contact of a sphere with the ground plane, with friction;
 //! - [`integrator`]: the symplectic Euler kernel and its stability limit;
 //! - [`motor`]: a length actuator with a speed limit and end stops;
-//! - [`blueprint`]: a named, validated description of a structure.
+//! - [`blueprint`]: a named, validated description of a structure;
+//! - [`presets`]: ready-made structures (the bench kite).
 //!
 //! There is no world or scheduler here: the Bevy plugin (`bevy_airtens`) puts
 //! a simulation together and steps it.
@@ -28,6 +29,7 @@ pub mod ground;
 pub mod integrator;
 pub mod motor;
 pub mod parabola;
+pub mod presets;
 pub mod rod;
 pub mod spring;
 pub mod wind;

@@ -46,7 +46,11 @@ impl Parabola {
         assert!(chord > 0.0 && chord <= length, "chord must lie in (0, L]");
         let ratio = length / chord;
         if ratio - 1.0 <= 1e-15 {
-            return Parabola { a: 0.0, b: 0.0, chord };
+            return Parabola {
+                a: 0.0,
+                b: 0.0,
+                chord,
+            };
         }
         // Start from the small-bow series U ~ 1 + V^2/6, which overestimates V
         // for deep bows; Newton on the convex U converges from above.
@@ -120,7 +124,13 @@ mod tests {
     /// Arc length of the parabola between two x by composite Gauss-Legendre
     /// quadrature: independent of the closed form.
     fn quadrature_arc(p: &Parabola, x0: f64, x1: f64) -> f64 {
-        let g = [(-0.906_179_845_938_664, 0.236_926_885_056_189), (-0.538_469_310_105_683, 0.478_628_670_499_366), (0.0, 0.568_888_888_888_889), (0.538_469_310_105_683, 0.478_628_670_499_366), (0.906_179_845_938_664, 0.236_926_885_056_189)];
+        let g = [
+            (-0.906_179_845_938_664, 0.236_926_885_056_189),
+            (-0.538_469_310_105_683, 0.478_628_670_499_366),
+            (0.0, 0.568_888_888_888_889),
+            (0.538_469_310_105_683, 0.478_628_670_499_366),
+            (0.906_179_845_938_664, 0.236_926_885_056_189),
+        ];
         let pieces = 200;
         let h = (x1 - x0) / pieces as f64;
         let mut total = 0.0;
@@ -136,7 +146,12 @@ mod tests {
 
     #[test]
     fn bowed_rod_nodes_are_equidistant_with_the_right_chord_and_length() {
-        for &(length, chord, n) in &[(5.0, 4.65, 10), (5.8, 5.5, 20), (2.0, 1.2, 7), (1.0, 0.999, 40)] {
+        for &(length, chord, n) in &[
+            (5.0, 4.65, 10),
+            (5.8, 5.5, 20),
+            (2.0, 1.2, 7),
+            (1.0, 0.999, 40),
+        ] {
             let p = Parabola::bowed(length, chord);
             let nodes = p.nodes(length, n);
             // Ends on the chord.

@@ -39,7 +39,14 @@ pub struct RodSpec {
 
 impl RodSpec {
     /// A rod with the six report parameters and defaults for the rest.
-    pub fn new(nodes: usize, mass: f64, length: f64, stiffness: f64, damping: f64, bending: f64) -> Self {
+    pub fn new(
+        nodes: usize,
+        mass: f64,
+        length: f64,
+        stiffness: f64,
+        damping: f64,
+        bending: f64,
+    ) -> Self {
         RodSpec {
             nodes,
             mass,
@@ -209,13 +216,22 @@ impl fmt::Display for RodError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
             RodError::TooFewNodes { rod, nodes } => {
-                write!(f, "rod '{rod}': N = {nodes} nodes, but a rod needs N >= 3 to bend")
+                write!(
+                    f,
+                    "rod '{rod}': N = {nodes} nodes, but a rod needs N >= 3 to bend"
+                )
             }
             RodError::NotPositive { rod, field, value } => {
-                write!(f, "rod '{rod}': {field} must be positive and finite, got {value}")
+                write!(
+                    f,
+                    "rod '{rod}': {field} must be positive and finite, got {value}"
+                )
             }
             RodError::Negative { rod, field, value } => {
-                write!(f, "rod '{rod}': {field} must be zero or positive and finite, got {value}")
+                write!(
+                    f,
+                    "rod '{rod}': {field} must be zero or positive and finite, got {value}"
+                )
             }
         }
     }
@@ -244,7 +260,13 @@ mod tests {
     fn validation_names_the_rod_and_field() {
         let spec = RodSpec::new(2, 0.35, 5.8, 20000.0, 2.0, 600.0);
         let e = spec.validate("spine").unwrap_err();
-        assert_eq!(e, RodError::TooFewNodes { rod: "spine".into(), nodes: 2 });
+        assert_eq!(
+            e,
+            RodError::TooFewNodes {
+                rod: "spine".into(),
+                nodes: 2
+            }
+        );
         assert!(e.to_string().contains("spine") && e.to_string().contains("N >= 3"));
         for (spec, field) in [
             (RodSpec::new(5, 0.0, 1.0, 1.0, 0.0, 0.0), "mass M"),
@@ -260,8 +282,18 @@ mod tests {
             }
         }
         let negative_bend = RodSpec::new(5, 1.0, 1.0, 1.0, 0.0, -3.0);
-        assert!(matches!(negative_bend.validate("x"), Err(RodError::Negative { field: "bending stiffness K", .. })));
-        assert!(RodSpec::new(3, 1.0, 1.0, 1.0, 0.0, 0.0).validate("ok").is_ok());
+        assert!(matches!(
+            negative_bend.validate("x"),
+            Err(RodError::Negative {
+                field: "bending stiffness K",
+                ..
+            })
+        ));
+        assert!(
+            RodSpec::new(3, 1.0, 1.0, 1.0, 0.0, 0.0)
+                .validate("ok")
+                .is_ok()
+        );
     }
 
     #[test]

@@ -114,7 +114,8 @@ impl WindSampler {
                 let (ns, na) = (self.normal(), self.normal());
                 self.gust_speed = self.gust_speed * decay + speed_sigma * spread * ns;
                 self.gust_angle = self.gust_angle * decay + direction_sigma * spread * na;
-                let turned = nalgebra::Rotation3::from_axis_angle(&Vec3::y_axis(), self.gust_angle) * dir;
+                let turned =
+                    nalgebra::Rotation3::from_axis_angle(&Vec3::y_axis(), self.gust_angle) * dir;
                 turned * (spec.speed + self.gust_speed).max(0.0)
             }
         }

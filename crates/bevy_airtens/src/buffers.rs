@@ -76,9 +76,8 @@ pub struct SimulationBuffers {
     pub(crate) group_names: Vec<String>,
     /// Groups frozen this tick because their state went non-finite.
     pub(crate) group_frozen: Vec<bool>,
-    /// State at the start of the tick, restored into a group that goes non-finite.
+    /// Positions at the start of the tick, restored into a group that goes non-finite.
     pub(crate) tick_start_position: Vec<Vec3>,
-    pub(crate) tick_start_velocity: Vec<Vec3>,
     pub(crate) rods: Vec<RodRuntime>,
     pub(crate) cables: Vec<CableRuntime>,
     pub(crate) foils: Vec<FoilRuntime>,

@@ -28,7 +28,13 @@ pub struct Cable {
 
 impl Cable {
     /// A cable between `a` and `b`.
-    pub fn new(a: Attachment, b: Attachment, rest_length: f64, stiffness: f64, damping: f64) -> Self {
+    pub fn new(
+        a: Attachment,
+        b: Attachment,
+        rest_length: f64,
+        stiffness: f64,
+        damping: f64,
+    ) -> Self {
         Cable {
             a,
             b,

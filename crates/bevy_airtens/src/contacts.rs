@@ -36,13 +36,16 @@ pub(crate) fn ground_contacts(
     let ground = GroundMaterial {
         restitution: settings.ground_restitution,
         friction: settings.ground_friction,
+        rest_speed: settings.ground_rest_speed,
     };
     let b = &mut *buffers;
     for i in 0..b.position.len() {
         if b.pinned[i] {
             continue;
         }
-        if let Some(hit) = resolve_ground(&mut b.position[i], &mut b.velocity[i], b.radius[i], &ground) {
+        if let Some(hit) =
+            resolve_ground(&mut b.position[i], &mut b.velocity[i], b.radius[i], &ground)
+        {
             let entity = b.entities[i];
             match contacts.contacts.iter_mut().find(|c| c.entity == entity) {
                 Some(c) => {

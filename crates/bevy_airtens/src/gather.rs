@@ -14,6 +14,7 @@ use crate::registry::Registry;
 use crate::rod::Rod;
 use crate::settings::PhysicsSettings;
 use crate::tether::{GroundAnchor, Tether};
+use crate::validate::freeze_non_finite;
 use airtens_physics::Vec3;
 use airtens_physics::attachment::AttachPoint;
 use airtens_physics::integrator::StabilityBound;
@@ -40,7 +41,11 @@ pub(crate) fn rebuild_layout(world: &mut World) {
     let mut errors: Vec<(Entity, String)> = Vec::new();
     let registry = world.resource::<Registry>();
     let (rod_list, particle_list) = (registry.rods.clone(), registry.particles.clone());
-    let (cable_list, foil_list, tether_list) = (registry.cables.clone(), registry.foils.clone(), registry.tethers.clone());
+    let (cable_list, foil_list, tether_list) = (
+        registry.cables.clone(),
+        registry.foils.clone(),
+        registry.tethers.clone(),
+    );
 
     // Rod nodes first, each rod contiguous, then the free particles.
     let mut entities: Vec<Entity> = Vec::with_capacity(particle_list.len());
@@ -48,20 +53,42 @@ pub(crate) fn rebuild_layout(world: &mut World) {
     let mut rods = Vec::new();
     let mut rod_index: HashMap<Entity, (usize, usize)> = HashMap::default();
     for &rod_entity in &rod_list {
-        let rod = world.get::<Rod>(rod_entity).expect("registered rod has a Rod");
+        let rod = world
+            .get::<Rod>(rod_entity)
+            .expect("registered rod has a Rod");
         let problem = if rod.nodes.len() < 3 {
             Some(format!("has {} nodes, needs at least 3", rod.nodes.len()))
         } else if rod.nodes.len() != rod.spec.nodes {
-            Some(format!("lists {} nodes but its spec says N = {}", rod.nodes.len(), rod.spec.nodes))
-        } else if let Some(&bad) = rod.nodes.iter().find(|&&e| world.get::<Particle>(e).is_none()) {
+            Some(format!(
+                "lists {} nodes but its spec says N = {}",
+                rod.nodes.len(),
+                rod.spec.nodes
+            ))
+        } else if let Some(&bad) = rod
+            .nodes
+            .iter()
+            .find(|&&e| world.get::<Particle>(e).is_none())
+        {
             Some(format!("node {} has no Particle", label(world, bad)))
         } else if let Some(&taken) = rod.nodes.iter().find(|e| index.contains_key(*e)) {
-            Some(format!("node {} already belongs to another rod", label(world, taken)))
+            Some(format!(
+                "node {} already belongs to another rod",
+                label(world, taken)
+            ))
         } else {
-            rod.spec.validate(&label(world, rod_entity)).err().map(|e| e.to_string())
+            rod.spec
+                .validate(&label(world, rod_entity))
+                .err()
+                .map(|e| e.to_string())
         };
         if let Some(problem) = problem {
-            errors.push((rod_entity, format!("rod {} {problem}; it is not simulated", label(world, rod_entity))));
+            errors.push((
+                rod_entity,
+                format!(
+                    "rod {} {problem}; it is not simulated",
+                    label(world, rod_entity)
+                ),
+            ));
             continue;
         }
         let first = entities.len();
@@ -84,22 +111,42 @@ pub(crate) fn rebuild_layout(world: &mut World) {
         }
     }
 
-    let resolve = |world: &World, owner: Entity, what: &str, att: &Attachment| -> Result<AttachPoint, String> {
+    let resolve = |world: &World,
+                   owner: Entity,
+                   what: &str,
+                   att: &Attachment|
+     -> Result<AttachPoint, String> {
         match *att {
-            Attachment::Particle(e) => index
-                .get(&e)
-                .map(|&i| AttachPoint::on(i))
-                .ok_or_else(|| format!("{what} of {} names {}, which is not a particle", label(world, owner), label(world, e))),
+            Attachment::Particle(e) => {
+                index.get(&e).map(|&i| AttachPoint::on(i)).ok_or_else(|| {
+                    format!(
+                        "{what} of {} names {}, which is not a particle",
+                        label(world, owner),
+                        label(world, e)
+                    )
+                })
+            }
             Attachment::OnRod { rod, fraction } => {
                 let Some(&(r, first)) = rod_index.get(&rod) else {
-                    return Err(format!("{what} of {} names {}, which is not a simulated rod", label(world, owner), label(world, rod)));
+                    return Err(format!(
+                        "{what} of {} names {}, which is not a simulated rod",
+                        label(world, owner),
+                        label(world, rod)
+                    ));
                 };
                 if !(0.0..=1.0).contains(&fraction) {
-                    return Err(format!("{what} of {}: rod fraction {fraction} is outside [0, 1]", label(world, owner)));
+                    return Err(format!(
+                        "{what} of {}: rod fraction {fraction} is outside [0, 1]",
+                        label(world, owner)
+                    ));
                 }
                 let spec = &world.get::<Rod>(rods[r].entity).expect("rod").spec;
                 let (i, j, w) = spec.point_at(fraction);
-                Ok(AttachPoint { i: first + i, j: first + j, w })
+                Ok(AttachPoint {
+                    i: first + i,
+                    j: first + j,
+                    w,
+                })
             }
         }
     };
@@ -107,17 +154,29 @@ pub(crate) fn rebuild_layout(world: &mut World) {
     let mut cables = Vec::new();
     for &e in &cable_list {
         let c = world.get::<Cable>(e).expect("registered cable");
-        match (resolve(world, e, "end a", &c.a), resolve(world, e, "end b", &c.b)) {
-            (Ok(a), Ok(b)) if a == b => errors.push((e, format!("cable {} has both ends on the same point", label(world, e)))),
+        match (
+            resolve(world, e, "end a", &c.a),
+            resolve(world, e, "end b", &c.b),
+        ) {
+            (Ok(a), Ok(b)) if a == b => errors.push((
+                e,
+                format!("cable {} has both ends on the same point", label(world, e)),
+            )),
             (Ok(a), Ok(b)) => cables.push(CableRuntime {
                 entity: e,
                 ends: [a, b],
-                params: SpringParams { rest_length: c.rest_length, stiffness: c.stiffness, damping: c.damping },
+                params: SpringParams {
+                    rest_length: c.rest_length,
+                    stiffness: c.stiffness,
+                    damping: c.damping,
+                },
                 motor: None,
                 tension: 0.0,
                 length: 0.0,
             }),
-            (Err(m), _) | (_, Err(m)) => errors.push((e, format!("cable {m}; it is not simulated"))),
+            (Err(m), _) | (_, Err(m)) => {
+                errors.push((e, format!("cable {m}; it is not simulated")))
+            }
         }
     }
     let mut foils = Vec::new();
@@ -130,9 +189,13 @@ pub(crate) fn rebuild_layout(world: &mut World) {
             .map(|(k, c)| resolve(world, e, &format!("corner {}", k + 1), c))
             .collect();
         match corners {
-            Ok(c) if c[0] == c[1] || c[1] == c[2] || c[0] == c[2] => {
-                errors.push((e, format!("foil {} names the same corner twice; it is not simulated", label(world, e))))
-            }
+            Ok(c) if c[0] == c[1] || c[1] == c[2] || c[0] == c[2] => errors.push((
+                e,
+                format!(
+                    "foil {} names the same corner twice; it is not simulated",
+                    label(world, e)
+                ),
+            )),
             Ok(c) => foils.push(FoilRuntime {
                 entity: e,
                 corners: [c[0], c[1], c[2]],
@@ -146,7 +209,14 @@ pub(crate) fn rebuild_layout(world: &mut World) {
     for &e in &tether_list {
         let t = world.get::<Tether>(e).expect("registered tether");
         let Some(anchor) = world.get::<GroundAnchor>(t.anchor) else {
-            errors.push((e, format!("tether {} names {}, which is not a GroundAnchor; it is not simulated", label(world, e), label(world, t.anchor))));
+            errors.push((
+                e,
+                format!(
+                    "tether {} names {}, which is not a GroundAnchor; it is not simulated",
+                    label(world, e),
+                    label(world, t.anchor)
+                ),
+            ));
             continue;
         };
         match resolve(world, e, "end", &t.end) {
@@ -155,9 +225,17 @@ pub(crate) fn rebuild_layout(world: &mut World) {
                 anchor_entity: t.anchor,
                 anchor: to_na(anchor.position),
                 end,
-                params: SpringParams { rest_length: t.rest_length, stiffness: t.stiffness, damping: t.damping },
+                params: SpringParams {
+                    rest_length: t.rest_length,
+                    stiffness: t.stiffness,
+                    damping: t.damping,
+                },
                 reel_rate: 0.0,
-                limits: MotorLimits { max_speed: t.max_reel_speed, min_length: t.min_length, max_length: t.max_length },
+                limits: MotorLimits {
+                    max_speed: t.max_reel_speed,
+                    min_length: t.min_length,
+                    max_length: t.max_length,
+                },
                 tension: 0.0,
                 length: 0.0,
             }),
@@ -186,7 +264,10 @@ pub(crate) fn rebuild_layout(world: &mut World) {
             join(r.first, k);
         }
     }
-    let linked = cables.iter().map(|c| c.ends.to_vec()).chain(foils.iter().map(|f| f.corners.to_vec()));
+    let linked = cables
+        .iter()
+        .map(|c| c.ends.to_vec())
+        .chain(foils.iter().map(|f| f.corners.to_vec()));
     for points in linked.chain(tethers.iter().map(|t| vec![t.end])) {
         for p in &points {
             join(p.i, p.j);
@@ -209,7 +290,10 @@ pub(crate) fn rebuild_layout(world: &mut World) {
         .iter()
         .map(|&root| {
             let e = entities[root];
-            let owner = world.get::<ChildOf>(e).map(|c| c.parent()).filter(|&p| world.get::<Name>(p).is_some());
+            let owner = world
+                .get::<ChildOf>(e)
+                .map(|c| c.parent())
+                .filter(|&p| world.get::<Name>(p).is_some());
             match owner {
                 Some(p) => format!("structure {}", label(world, p)),
                 None => format!("structure of particle {}", label(world, e)),
@@ -225,7 +309,6 @@ pub(crate) fn rebuild_layout(world: &mut World) {
     b.force = vec![Vec3::zeros(); n];
     b.external = vec![Vec3::zeros(); n];
     b.tick_start_position = vec![Vec3::zeros(); n];
-    b.tick_start_velocity = vec![Vec3::zeros(); n];
     b.mass = vec![0.0; n];
     b.inv_mass = vec![0.0; n];
     b.radius = vec![0.0; n];
@@ -240,7 +323,11 @@ pub(crate) fn rebuild_layout(world: &mut World) {
     b.tethers = tethers;
     for (entity, message) in errors {
         error!("{message}");
-        world.write_message(SimulationError { entity, time, message });
+        world.write_message(SimulationError {
+            entity,
+            time,
+            message,
+        });
     }
 }
 
@@ -257,23 +344,38 @@ pub(crate) fn gather_state(
     foils: Query<&Foil>,
     tethers: Query<&Tether>,
     anchors: Query<&GroundAnchor>,
+    names: Query<&Name>,
+    mut errors: MessageWriter<SimulationError>,
 ) {
     contacts.contacts.clear();
     let b = &mut *buffers;
     b.gravity = to_na(settings.gravity);
     b.air_density = settings.air_density;
     for i in 0..b.entities.len() {
-        let Ok(p) = particles.get(b.entities[i]) else { continue };
+        let Ok(p) = particles.get(b.entities[i]) else {
+            continue;
+        };
         b.position[i] = to_na(p.position);
         b.velocity[i] = to_na(p.velocity);
         b.external[i] = to_na(p.external_force);
         b.mass[i] = p.mass;
         b.radius[i] = p.radius;
         b.pinned[i] = p.frozen || b.group_frozen[b.group[i]];
-        b.inv_mass[i] = if b.pinned[i] || !(p.mass > 0.0) { 0.0 } else { 1.0 / p.mass };
+        b.inv_mass[i] = if b.pinned[i] || !(p.mass > 0.0) {
+            0.0
+        } else {
+            1.0 / p.mass
+        };
     }
+    b.force.fill(Vec3::zeros());
+    freeze_non_finite(
+        b,
+        clock.time,
+        "was given a non-finite state",
+        &names,
+        &mut errors,
+    );
     b.tick_start_position.clone_from(&b.position);
-    b.tick_start_velocity.clone_from(&b.velocity);
     for r in &mut b.rods {
         if let Ok(rod) = rods.get(r.entity) {
             r.constants = rod.spec.constants();
@@ -281,9 +383,20 @@ pub(crate) fn gather_state(
     }
     for c in &mut b.cables {
         if let Ok((cable, actuator)) = cables.get(c.entity) {
-            c.params = SpringParams { rest_length: cable.rest_length, stiffness: cable.stiffness, damping: cable.damping };
+            c.params = SpringParams {
+                rest_length: cable.rest_length,
+                stiffness: cable.stiffness,
+                damping: cable.damping,
+            };
             c.motor = actuator.map(|a| {
-                (MotorLimits { max_speed: a.max_speed, min_length: a.min_length, max_length: a.max_length }, a.target_length)
+                (
+                    MotorLimits {
+                        max_speed: a.max_speed,
+                        min_length: a.min_length,
+                        max_length: a.max_length,
+                    },
+                    a.target_length,
+                )
             });
         }
     }
@@ -294,9 +407,17 @@ pub(crate) fn gather_state(
     }
     for t in &mut b.tethers {
         if let Ok(tether) = tethers.get(t.entity) {
-            t.params = SpringParams { rest_length: tether.rest_length, stiffness: tether.stiffness, damping: tether.damping };
+            t.params = SpringParams {
+                rest_length: tether.rest_length,
+                stiffness: tether.stiffness,
+                damping: tether.damping,
+            };
             t.reel_rate = tether.reel_rate;
-            t.limits = MotorLimits { max_speed: tether.max_reel_speed, min_length: tether.min_length, max_length: tether.max_length };
+            t.limits = MotorLimits {
+                max_speed: tether.max_reel_speed,
+                min_length: tether.min_length,
+                max_length: tether.max_length,
+            };
         }
         if let Ok(anchor) = anchors.get(t.anchor_entity) {
             t.anchor = to_na(anchor.position);
@@ -318,8 +439,20 @@ pub(crate) fn stability_limit(b: &SimulationBuffers) -> f64 {
     for r in &b.rods {
         let k = &r.constants;
         for n in r.first..r.first + r.count - 1 {
-            spring(&mut bound, &AttachPoint::on(n), k.segment_stiffness, k.segment_damping, 2.0);
-            spring(&mut bound, &AttachPoint::on(n + 1), k.segment_stiffness, k.segment_damping, 2.0);
+            spring(
+                &mut bound,
+                &AttachPoint::on(n),
+                k.segment_stiffness,
+                k.segment_damping,
+                2.0,
+            );
+            spring(
+                &mut bound,
+                &AttachPoint::on(n + 1),
+                k.segment_stiffness,
+                k.segment_damping,
+                2.0,
+            );
         }
         let inv_l2 = 1.0 / (k.segment_length * k.segment_length);
         for n in r.first + 1..r.first + r.count - 1 {
@@ -337,7 +470,13 @@ pub(crate) fn stability_limit(b: &SimulationBuffers) -> f64 {
         }
     }
     for t in &b.tethers {
-        spring(&mut bound, &t.end, t.params.stiffness, t.params.damping, 1.0);
+        spring(
+            &mut bound,
+            &t.end,
+            t.params.stiffness,
+            t.params.damping,
+            1.0,
+        );
     }
     bound.max_dt(&b.inv_mass)
 }

@@ -67,12 +67,14 @@ pub use airtens_physics;
 /// Everything a user of the plugin usually needs.
 pub mod prelude {
     pub use crate::{
-        AirtensPlugin, Attachment, Cable, CableActuator, Foil, FoilState, ForceSet, GroundAnchor, GroundContact,
-        GroundContacts, Particle, PhysicsSet, PhysicsSettings, PhysicsSubstep, Rod, SimulationBuffers,
-        SimulationClock, SimulationError, Structure, SubstepSet, Tether, Wind, spawn_blueprint,
+        AirtensPlugin, Attachment, Cable, CableActuator, Foil, FoilState, ForceSet, GroundAnchor,
+        GroundContact, GroundContacts, Particle, PhysicsSet, PhysicsSettings, PhysicsSubstep, Rod,
+        SimulationBuffers, SimulationClock, SimulationError, Structure, SubstepSet, Tether, Wind,
+        spawn_blueprint,
     };
     pub use airtens_physics::blueprint::{
-        Blueprint, BuildError, CableEntry, FoilEntry, PointRef, RestLength, StructureBuilder, TetherEntry,
+        Blueprint, BuildError, CableEntry, FoilEntry, PointRef, RestLength, StructureBuilder,
+        TetherEntry,
     };
     pub use airtens_physics::rod::{RodPlacement, RodSpec};
     pub use airtens_physics::wind::{WindModel, WindSpec};

@@ -5,8 +5,8 @@ use crate::clock::SimulationClock;
 use crate::contacts::{GroundContact, GroundContacts, ground_contacts};
 use crate::diagnostics::SimulationError;
 use crate::forces::{
-    aero_forces, apply_gravity, bending_forces, clear_forces, drive_actuators, integrate, sample_wind, spring_forces,
-    tether_forces,
+    aero_forces, apply_gravity, bending_forces, clear_forces, drive_actuators, integrate,
+    sample_wind, spring_forces, tether_forces,
 };
 use crate::gather::{gather_state, rebuild_layout};
 use crate::registry::Registry;
@@ -118,7 +118,9 @@ impl Plugin for AirtensPlugin {
         .add_systems(
             self.schedule,
             (
-                (rebuild_layout, gather_state).chain().in_set(PhysicsSet::Prepare),
+                (rebuild_layout, gather_state)
+                    .chain()
+                    .in_set(PhysicsSet::Prepare),
                 run_substeps.in_set(PhysicsSet::Step),
                 write_back.in_set(PhysicsSet::Writeback),
             ),

@@ -27,6 +27,8 @@ pub struct PhysicsSettings {
     pub ground_restitution: f64,
     /// Friction coefficient of the ground.
     pub ground_friction: f64,
+    /// Approach speed below which ground impacts do not bounce, m/s.
+    pub ground_rest_speed: f64,
 }
 
 impl Default for PhysicsSettings {
@@ -42,6 +44,7 @@ impl Default for PhysicsSettings {
             ground: true,
             ground_restitution: g.restitution,
             ground_friction: g.friction,
+            ground_rest_speed: g.rest_speed,
         }
     }
 }

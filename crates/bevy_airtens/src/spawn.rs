@@ -24,7 +24,12 @@ pub struct Structure {
 /// are named `rod[i]`; every element carries its blueprint name.
 pub fn spawn_blueprint(commands: &mut Commands, blueprint: &Blueprint) -> Entity {
     let root = commands
-        .spawn((Structure { name: blueprint.name.clone() }, Name::new(blueprint.name.clone())))
+        .spawn((
+            Structure {
+                name: blueprint.name.clone(),
+            },
+            Name::new(blueprint.name.clone()),
+        ))
         .id();
     let particles: Vec<Entity> = blueprint
         .particles
@@ -58,7 +63,10 @@ pub fn spawn_blueprint(commands: &mut Commands, blueprint: &Blueprint) -> Entity
         let rod = commands
             .spawn((
                 Name::new(entry.name.clone()),
-                Rod { nodes: node_entities, spec: entry.spec.clone() },
+                Rod {
+                    nodes: node_entities,
+                    spec: entry.spec.clone(),
+                },
                 ChildOf(root),
             ))
             .id();
@@ -66,12 +74,21 @@ pub fn spawn_blueprint(commands: &mut Commands, blueprint: &Blueprint) -> Entity
     }
     let point = |p: &BlueprintPoint| match *p {
         BlueprintPoint::Particle(i) => Attachment::Particle(particles[i]),
-        BlueprintPoint::OnRod { rod, fraction } => Attachment::OnRod { rod: rods[rod], fraction },
+        BlueprintPoint::OnRod { rod, fraction } => Attachment::OnRod {
+            rod: rods[rod],
+            fraction,
+        },
     };
     for (entry, ends, params) in &blueprint.cables {
         let mut cable = commands.spawn((
             Name::new(entry.name.clone()),
-            Cable::new(point(&ends[0]), point(&ends[1]), params.rest_length, params.stiffness, params.damping),
+            Cable::new(
+                point(&ends[0]),
+                point(&ends[1]),
+                params.rest_length,
+                params.stiffness,
+                params.damping,
+            ),
             ChildOf(root),
         ));
         if let Some(m) = entry.actuator {
@@ -86,7 +103,10 @@ pub fn spawn_blueprint(commands: &mut Commands, blueprint: &Blueprint) -> Entity
     for (entry, corners) in &blueprint.foils {
         commands.spawn((
             Name::new(entry.name.clone()),
-            Foil { split_masses: entry.split_masses, ..Foil::new(corners.map(|c| point(&c))) },
+            Foil {
+                split_masses: entry.split_masses,
+                ..Foil::new(corners.map(|c| point(&c)))
+            },
             ChildOf(root),
         ));
     }
@@ -94,7 +114,9 @@ pub fn spawn_blueprint(commands: &mut Commands, blueprint: &Blueprint) -> Entity
         let anchor = commands
             .spawn((
                 Name::new(format!("{} anchor", entry.name)),
-                GroundAnchor { position: to_dvec(&entry.anchor) },
+                GroundAnchor {
+                    position: to_dvec(&entry.anchor),
+                },
                 ChildOf(root),
             ))
             .id();

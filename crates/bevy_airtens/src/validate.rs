@@ -1,6 +1,7 @@
 //! `SubstepSet::Validate`: a structure whose state went NaN or infinite is
 //! put back to its state at the start of the tick and frozen, and an error
-//! names it. Nothing non-finite is ever written back.
+//! names it. Nothing non-finite is ever written back. The same check runs on
+//! the state the components hand in at the start of each tick.
 
 use crate::buffers::SimulationBuffers;
 use crate::clock::SimulationClock;
@@ -11,25 +12,36 @@ fn finite(v: &airtens_physics::Vec3) -> bool {
     v.x.is_finite() && v.y.is_finite() && v.z.is_finite()
 }
 
-/// Freezes every structure that has a non-finite particle.
-pub(crate) fn check_finite(
-    mut buffers: ResMut<SimulationBuffers>,
-    clock: Res<SimulationClock>,
-    names: Query<&Name>,
-    mut errors: MessageWriter<SimulationError>,
+/// Freezes every structure with a non-finite particle; `what` says how it
+/// got there (e.g. "became non-finite").
+pub(crate) fn freeze_non_finite(
+    b: &mut SimulationBuffers,
+    time: f64,
+    what: &str,
+    names: &Query<&Name>,
+    errors: &mut MessageWriter<SimulationError>,
 ) {
-    let b = &mut *buffers;
     for i in 0..b.entities.len() {
         let g = b.group[i];
-        if b.group_frozen[g] || (finite(&b.position[i]) && finite(&b.velocity[i]) && finite(&b.force[i])) {
+        let ok = finite(&b.position[i])
+            && finite(&b.velocity[i])
+            && finite(&b.force[i])
+            && b.mass[i].is_finite();
+        if b.group_frozen[g] || ok {
             continue;
         }
         b.group_frozen[g] = true;
         let mut frozen = 0;
         for k in 0..b.entities.len() {
             if b.group[k] == g {
-                b.position[k] = b.tick_start_position[k];
+                let start = b.tick_start_position[k];
+                b.position[k] = if finite(&start) {
+                    start
+                } else {
+                    airtens_physics::Vec3::zeros()
+                };
                 b.velocity[k] = airtens_physics::Vec3::zeros();
+                b.force[k] = airtens_physics::Vec3::zeros();
                 b.pinned[k] = true;
                 b.inv_mass[k] = 0.0;
                 frozen += 1;
@@ -41,11 +53,31 @@ pub(crate) fn check_finite(
             Err(_) => format!("{entity}"),
         };
         let message = format!(
-            "{}: particle {particle} became non-finite at t = {:.4} s; froze its {frozen} particles at their state \
-             at the start of the tick (check stiffness, time step and inputs)",
-            b.group_names[g], clock.time
+            "{}: particle {particle} {what} at t = {time:.4} s; froze its {frozen} particles \
+             (check stiffness, time step and inputs)",
+            b.group_names[g]
         );
         error!("{message}");
-        errors.write(SimulationError { entity, time: clock.time, message });
+        errors.write(SimulationError {
+            entity,
+            time,
+            message,
+        });
     }
+}
+
+/// Runs [`freeze_non_finite`] after each substep.
+pub(crate) fn check_finite(
+    mut buffers: ResMut<SimulationBuffers>,
+    clock: Res<SimulationClock>,
+    names: Query<&Name>,
+    mut errors: MessageWriter<SimulationError>,
+) {
+    freeze_non_finite(
+        &mut buffers,
+        clock.time,
+        "became non-finite",
+        &names,
+        &mut errors,
+    );
 }

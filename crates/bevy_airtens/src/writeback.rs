@@ -24,7 +24,9 @@ pub(crate) fn write_back(
 ) {
     let b = &*buffers;
     for i in 0..b.entities.len() {
-        let Ok((mut p, mut transform)) = particles.get_mut(b.entities[i]) else { continue };
+        let Ok((mut p, mut transform)) = particles.get_mut(b.entities[i]) else {
+            continue;
+        };
         p.position = to_dvec(&b.position[i]);
         p.velocity = to_dvec(&b.velocity[i]);
         p.force = to_dvec(&b.force[i]);
