@@ -27,7 +27,10 @@ fn app_with_kite(n: usize, variant: BenchVariant, dt: Option<f64>) -> (App, f64)
     app.add_plugins((MinimalPlugins, AirtensPlugin::default()))
         .insert_resource(TimeUpdateStrategy::FixedTimesteps(1))
         .insert_resource(Wind::new(
-            WindSpec { model: WindModel::UniformSpeed { min: 5.0, max: 7.0 }, ..Default::default() },
+            WindSpec {
+                model: WindModel::UniformSpeed { min: 5.0, max: 7.0 },
+                ..Default::default()
+            },
             12345,
         ));
     {
@@ -36,7 +39,10 @@ fn app_with_kite(n: usize, variant: BenchVariant, dt: Option<f64>) -> (App, f64)
         s.substeps = SUBSTEPS;
     }
     let mut queue = CommandQueue::default();
-    spawn_blueprint(&mut Commands::new(&mut queue, app.world()), &bench_kite(n, variant));
+    spawn_blueprint(
+        &mut Commands::new(&mut queue, app.world()),
+        &bench_kite(n, variant),
+    );
     queue.apply(app.world_mut());
     app.update();
     app.update();
@@ -57,7 +63,10 @@ fn time_plugin(app: &mut App, steps: usize) -> f64 {
 }
 
 fn time_kernels(app: &mut App, steps: usize) -> f64 {
-    let mut buffers = app.world_mut().remove_resource::<SimulationBuffers>().unwrap();
+    let mut buffers = app
+        .world_mut()
+        .remove_resource::<SimulationBuffers>()
+        .unwrap();
     let mut wind = app.world_mut().remove_resource::<Wind>().unwrap();
     let start = Instant::now();
     for _ in 0..steps {
@@ -70,7 +79,9 @@ fn time_kernels(app: &mut App, steps: usize) -> f64 {
 }
 
 fn main() {
-    println!("| constants | N | dt (ms) | stable dt estimate (ms) | plugin us/step | plugin RTF | kernels us/step | kernels RTF | plugin / kernels |");
+    println!(
+        "| constants | N | dt (ms) | stable dt estimate (ms) | plugin us/step | plugin RTF | kernels us/step | kernels RTF | plugin / kernels |"
+    );
     println!("|---|---|---|---|---|---|---|---|---|");
     for (variant, fixed_dt) in [(BenchVariant::Spec, None), (BenchVariant::Soft, Some(1e-3))] {
         for n in [10, 20, 40] {
@@ -78,7 +89,11 @@ fn main() {
             let dt = app.world().resource::<SimulationClock>().dt;
             let steps = ((20_000.0 / n as f64) as usize * 20).max(SUBSTEPS as usize * 100);
             let plugin = median((0..REPEATS).map(|_| time_plugin(&mut app, steps)).collect());
-            let kernels = median((0..REPEATS).map(|_| time_kernels(&mut app, steps)).collect());
+            let kernels = median(
+                (0..REPEATS)
+                    .map(|_| time_kernels(&mut app, steps))
+                    .collect(),
+            );
             let frozen = app.world().resource::<Messages<SimulationError>>().len();
             let name = format!("{variant:?}").to_lowercase();
             println!(

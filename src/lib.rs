@@ -14,6 +14,8 @@
 //! App::new().add_plugins((MinimalPlugins, AirtensPlugin::default())).update();
 //! ```
 
+#![warn(missing_docs)]
+
 pub use airtens_physics as physics;
 pub use bevy_airtens as plugin;
 
@@ -21,3 +23,8 @@ pub use bevy_airtens as plugin;
 pub mod prelude {
     pub use bevy_airtens::prelude::*;
 }
+
+/// The README's code blocks, compiled as doc tests so they stay true.
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+pub struct ReadmeDoctests;

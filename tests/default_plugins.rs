@@ -21,13 +21,22 @@ fn plugin_steps_a_kite_inside_default_plugins() {
         app.update();
     }
     let clock = app.world().resource::<SimulationClock>();
-    assert!((clock.time - 1.0).abs() < 1e-9, "one simulated second: {}", clock.time);
+    assert!(
+        (clock.time - 1.0).abs() < 1e-9,
+        "one simulated second: {}",
+        clock.time
+    );
     // Transforms follow the physics, and Bevy's propagation gives the same in GlobalTransform.
-    let mut q = app.world_mut().query::<(&Particle, &Transform, &GlobalTransform)>();
+    let mut q = app
+        .world_mut()
+        .query::<(&Particle, &Transform, &GlobalTransform)>();
     let mut count = 0;
     for (p, t, g) in q.iter(app.world()) {
         assert!((t.translation - p.position.as_vec3()).length() < 1e-4);
-        assert!((g.translation() - t.translation).length() < 1e-3, "root at the origin");
+        assert!(
+            (g.translation() - t.translation).length() < 1e-3,
+            "root at the origin"
+        );
         count += 1;
     }
     assert_eq!(count, 20);

@@ -440,7 +440,7 @@ impl StructureBuilder {
                 .norm()
                 .max((x[2] - x[0]).norm())
                 .max((x[2] - x[1]).norm());
-            if !(area > 1e-9 * scale * scale) {
+            if area.is_nan() || area <= 1e-9 * scale * scale {
                 return Err(BuildError::DegenerateFoil {
                     foil: f.name.clone(),
                     area,

@@ -21,6 +21,8 @@
 //! There is no world or scheduler here: the Bevy plugin (`bevy_airtens`) puts
 //! a simulation together and steps it.
 
+#![warn(missing_docs)]
+
 pub mod attachment;
 pub mod bending;
 pub mod blueprint;

@@ -274,18 +274,16 @@ pub(crate) fn rebuild_layout(world: &mut World) {
             join(points[0].i, p.i);
         }
     }
-    let mut group = vec![0; n];
     let mut roots: Vec<usize> = Vec::new();
-    for i in 0..n {
-        let root = find(&mut parent, i);
-        group[i] = match roots.iter().position(|&r| r == root) {
-            Some(g) => g,
-            None => {
+    let group: Vec<usize> = (0..n)
+        .map(|i| {
+            let root = find(&mut parent, i);
+            roots.iter().position(|&r| r == root).unwrap_or_else(|| {
                 roots.push(root);
                 roots.len() - 1
-            }
-        };
-    }
+            })
+        })
+        .collect();
     let group_names = roots
         .iter()
         .map(|&root| {
@@ -361,7 +359,7 @@ pub(crate) fn gather_state(
         b.mass[i] = p.mass;
         b.radius[i] = p.radius;
         b.pinned[i] = p.frozen || b.group_frozen[b.group[i]];
-        b.inv_mass[i] = if b.pinned[i] || !(p.mass > 0.0) {
+        b.inv_mass[i] = if b.pinned[i] || p.mass.is_nan() || p.mass <= 0.0 {
             0.0
         } else {
             1.0 / p.mass

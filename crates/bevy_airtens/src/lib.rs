@@ -23,6 +23,8 @@
 //! - A non-finite state freezes the structure it appeared in and sends a
 //!   [`SimulationError`] message; nothing non-finite reaches `Transform`.
 
+#![warn(missing_docs)]
+
 mod attachment;
 mod buffers;
 mod cable;
