@@ -5,7 +5,8 @@ use crate::registry::{Kind, track};
 use bevy::prelude::*;
 
 /// A tension-only cable between two points: `T = c (x - l) + d xdot` when
-/// taut, never negative.
+/// taut, never negative. Its parameters are read every tick; a change of its
+/// ends `a` or `b` takes effect when the component is inserted again.
 #[derive(Component, Reflect, Clone, Debug, PartialEq)]
 #[reflect(Component)]
 #[component(on_add = track(Kind::Cable, true), on_remove = track(Kind::Cable, false))]

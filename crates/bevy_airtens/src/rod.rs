@@ -7,7 +7,8 @@ use bevy::prelude::*;
 
 /// A rod over `nodes` (particles, in order from node 0). Its per-node
 /// constants follow from `spec` (the report's six parameters and the bending
-/// law); the node masses are the particles' own.
+/// law); the node masses are the particles' own. `spec` is read every tick; a
+/// change of `nodes` takes effect when the component is inserted again.
 #[derive(Component, Clone, Debug)]
 #[component(on_add = track(Kind::Rod, true), on_remove = track(Kind::Rod, false))]
 pub struct Rod {
