@@ -17,4 +17,6 @@ pub struct SimulationClock {
     pub stable_dt: f64,
     /// Fractional steps carried to the next tick when `time_scale` is not whole.
     pub(crate) pending_steps: f64,
+    /// The (step, estimate) pair last warned about.
+    pub(crate) warned_for: (f64, f64),
 }

@@ -62,13 +62,13 @@ pub struct PhysicsSubstep;
 /// proportionally more or fewer otherwise (the step stays the same).
 pub(crate) fn run_substeps(world: &mut World) {
     let tick = world.resource::<Time>().delta_secs_f64();
+    if tick <= 0.0 {
+        return;
+    }
     let mut settings = world.resource_mut::<PhysicsSettings>();
     let substeps = settings.substeps.max(1);
     let single = std::mem::take(&mut settings.single_step);
     let (paused, scale) = (settings.paused, settings.time_scale.max(0.0));
-    if tick <= 0.0 {
-        return;
-    }
     let dt = tick / substeps as f64;
     let mut clock = world.resource_mut::<SimulationClock>();
     let steps = if paused {
@@ -79,16 +79,21 @@ pub(crate) fn run_substeps(world: &mut World) {
         clock.pending_steps -= whole;
         whole as u64
     };
-    if clock.dt != dt {
-        clock.dt = dt;
-        if dt > clock.stable_dt {
-            warn!(
-                "physics step {:.3e} s exceeds the explicit stability estimate {:.3e} s: raise \
-                 PhysicsSettings::substeps or the fixed rate",
-                dt, clock.stable_dt
-            );
-        }
+    clock.dt = dt;
+    // Warn once per combination of step and structures that exceeds the bound.
+    let over = dt > clock.stable_dt;
+    if over && clock.warned_for != (dt, clock.stable_dt) {
+        warn!(
+            "physics step {:.3e} s exceeds the explicit stability estimate {:.3e} s: raise \
+             PhysicsSettings::substeps or the fixed rate",
+            dt, clock.stable_dt
+        );
     }
+    clock.warned_for = if over {
+        (dt, clock.stable_dt)
+    } else {
+        (0.0, 0.0)
+    };
     world.resource_mut::<SimulationBuffers>().dt = dt;
     for _ in 0..steps {
         world.run_schedule(PhysicsSubstep);
