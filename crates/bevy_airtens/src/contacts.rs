@@ -2,7 +2,7 @@
 
 use crate::buffers::SimulationBuffers;
 use crate::settings::PhysicsSettings;
-use airtens_physics::ground::{GroundMaterial, resolve_ground};
+use airtens_physics::ground::{GroundHit, GroundMaterial, resolve_ground};
 use bevy::prelude::*;
 
 /// A particle touched the ground during a fixed tick (one message per
@@ -38,25 +38,39 @@ pub(crate) fn ground_contacts(
         friction: settings.ground_friction,
         rest_speed: settings.ground_rest_speed,
     };
-    let b = &mut *buffers;
-    for i in 0..b.position.len() {
-        if b.pinned[i] {
-            continue;
+    buffers.resolve_ground_contacts(&ground, |entity, hit| {
+        match contacts.contacts.iter_mut().find(|c| c.entity == entity) {
+            Some(c) => {
+                c.depth = c.depth.max(hit.depth);
+                c.speed_change = c.speed_change.max(hit.normal_speed_change);
+            }
+            None => contacts.contacts.push(GroundContact {
+                entity,
+                depth: hit.depth,
+                speed_change: hit.normal_speed_change,
+            }),
         }
-        if let Some(hit) =
-            resolve_ground(&mut b.position[i], &mut b.velocity[i], b.radius[i], &ground)
-        {
-            let entity = b.entities[i];
-            match contacts.contacts.iter_mut().find(|c| c.entity == entity) {
-                Some(c) => {
-                    c.depth = c.depth.max(hit.depth);
-                    c.speed_change = c.speed_change.max(hit.normal_speed_change);
-                }
-                None => contacts.contacts.push(GroundContact {
-                    entity,
-                    depth: hit.depth,
-                    speed_change: hit.normal_speed_change,
-                }),
+    });
+}
+
+impl SimulationBuffers {
+    /// Keeps every free particle above the ground, calling `on_hit` for each contact.
+    pub(crate) fn resolve_ground_contacts(
+        &mut self,
+        ground: &GroundMaterial,
+        mut on_hit: impl FnMut(Entity, GroundHit),
+    ) {
+        for i in 0..self.position.len() {
+            if self.pinned[i] {
+                continue;
+            }
+            if let Some(hit) = resolve_ground(
+                &mut self.position[i],
+                &mut self.velocity[i],
+                self.radius[i],
+                ground,
+            ) {
+                on_hit(self.entities[i], hit);
             }
         }
     }

@@ -30,16 +30,7 @@ impl SimulationBuffers {
         self.tether_forces();
         self.integrate();
         if let Some(g) = ground {
-            for i in 0..self.position.len() {
-                if !self.pinned[i] {
-                    airtens_physics::ground::resolve_ground(
-                        &mut self.position[i],
-                        &mut self.velocity[i],
-                        self.radius[i],
-                        g,
-                    );
-                }
-            }
+            self.resolve_ground_contacts(g, |_, _| {});
         }
     }
 
