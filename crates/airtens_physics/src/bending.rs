@@ -20,7 +20,7 @@
 use crate::Vec3;
 
 /// How the bending stiffness of one triple is derived from the rod's `K`.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 pub enum TorsionScaling {
     /// `k = K (N - 1)`: the rod's bending stiffness `EI = k l = K L` is the same
     /// at every N (the default; NOTES.md shows why this matters).
@@ -42,7 +42,7 @@ impl TorsionScaling {
 }
 
 /// Which bending law a rod uses.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub enum BendingLaw {
     /// The report's undamped torsion spring ([`report_torsion`]).
     ReportTorsion,

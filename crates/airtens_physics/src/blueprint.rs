@@ -114,6 +114,9 @@ pub struct FoilEntry {
     /// Masses used to split its force onto the corners, kg; `None` uses the
     /// interpolated particle masses (which change with a rod's N).
     pub split_masses: Option<[f64; 3]>,
+    /// Mass of the sail itself, kg, added a third to each corner (shared
+    /// between the two nodes of a corner that sits between rod nodes).
+    pub mass: f64,
 }
 
 /// A tension-only tether from a fixed ground anchor to a point of the structure.
@@ -180,6 +183,7 @@ impl Blueprint {
     pub fn total_mass(&self) -> f64 {
         self.particles.iter().map(|p| p.mass).sum::<f64>()
             + self.rods.iter().map(|(r, _)| r.spec.mass).sum::<f64>()
+            + self.foils.iter().map(|(f, _)| f.mass).sum::<f64>()
     }
 }
 
@@ -456,6 +460,14 @@ impl StructureBuilder {
                     m.iter().cloned().fold(f64::INFINITY, f64::min),
                 ));
             }
+            if !(f.mass >= 0.0 && f.mass.is_finite()) {
+                return Err(BuildError::invalid(
+                    label,
+                    "mass",
+                    "zero or positive",
+                    f.mass,
+                ));
+            }
             bp.foils.push((f.clone(), corners));
         }
         for t in &self.tethers {
@@ -702,6 +714,7 @@ mod tests {
                     PointRef::particle("bridle"),
                 ],
                 split_masses: None,
+                mass: 0.0,
             })
             .build()
             .unwrap();
@@ -743,6 +756,7 @@ mod tests {
                         PointRef::particle("bridle"),
                     ],
                     split_masses: None,
+                    mass: 0.0,
                 }),
                 "foil 'f': names the point 'spine' at 0 twice",
             ),
@@ -755,6 +769,7 @@ mod tests {
                         PointRef::on_rod("spine", 1.0),
                     ],
                     split_masses: None,
+                    mass: 0.0,
                 }),
                 "foil 'flat': its corners are collinear",
             ),

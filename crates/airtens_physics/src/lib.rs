@@ -16,6 +16,9 @@
 //! - [`integrator`]: the symplectic Euler kernel and its stability limit;
 //! - [`motor`]: a length actuator with a speed limit and end stops;
 //! - [`blueprint`]: a named, validated description of a structure;
+//! - [`design`]: kite designs as data (RON files), checked, placed and scaled;
+//! - [`telemetry`]: the report's flight measures (elevation, steering angle,
+//!   oscillation) and a CSV writer;
 //! - [`presets`]: ready-made structures (the bench kite).
 //!
 //! There is no world or scheduler here: the Bevy plugin (`bevy_airtens`) puts
@@ -26,6 +29,7 @@
 pub mod attachment;
 pub mod bending;
 pub mod blueprint;
+pub mod design;
 pub mod foil;
 pub mod ground;
 pub mod integrator;
@@ -34,6 +38,7 @@ pub mod parabola;
 pub mod presets;
 pub mod rod;
 pub mod spring;
+pub mod telemetry;
 pub mod wind;
 
 /// A 3-D vector in metres, metres per second or newtons.

@@ -79,6 +79,7 @@ pub fn bench_kite(n: usize, variant: BenchVariant) -> Blueprint {
         name: name.into(),
         corners: [a.clone(), b.clone(), cross_point.clone()],
         split_masses: None,
+        mass: 0.0,
     };
     StructureBuilder::new("bench kite")
         .rod("spine", rod(ls), spine)

@@ -31,21 +31,23 @@ pub fn spawn_blueprint(commands: &mut Commands, blueprint: &Blueprint) -> Entity
             Name::new(blueprint.name.clone()),
         ))
         .id();
+    let (extra_particle, extra_node) = sail_masses(blueprint);
     let particles: Vec<Entity> = blueprint
         .particles
         .iter()
-        .map(|p| {
+        .zip(&extra_particle)
+        .map(|(p, extra)| {
             commands
                 .spawn((
                     Name::new(p.name.clone()),
-                    Particle::new(p.mass, to_dvec(&p.position)).with_radius(p.radius),
+                    Particle::new(p.mass + extra, to_dvec(&p.position)).with_radius(p.radius),
                     ChildOf(root),
                 ))
                 .id()
         })
         .collect();
     let mut rods = Vec::new();
-    for (entry, nodes) in &blueprint.rods {
+    for ((entry, nodes), extra) in blueprint.rods.iter().zip(&extra_node) {
         let m = entry.spec.mass / entry.spec.nodes as f64;
         let node_entities: Vec<Entity> = nodes
             .iter()
@@ -54,7 +56,7 @@ pub fn spawn_blueprint(commands: &mut Commands, blueprint: &Blueprint) -> Entity
                 commands
                     .spawn((
                         Name::new(format!("{}[{i}]", entry.name)),
-                        Particle::new(m, to_dvec(x)).with_radius(entry.spec.node_radius),
+                        Particle::new(m + extra[i], to_dvec(x)).with_radius(entry.spec.node_radius),
                         ChildOf(root),
                     ))
                     .id()
@@ -139,4 +141,30 @@ pub fn spawn_blueprint(commands: &mut Commands, blueprint: &Blueprint) -> Entity
         ));
     }
     root
+}
+
+/// The sail mass each free particle and each rod node carries: a third of
+/// each foil's mass at each corner, shared between the two nodes of a corner
+/// that sits between rod nodes by the same weights as its position.
+fn sail_masses(blueprint: &Blueprint) -> (Vec<f64>, Vec<Vec<f64>>) {
+    let mut particles = vec![0.0; blueprint.particles.len()];
+    let mut nodes: Vec<Vec<f64>> = blueprint
+        .rods
+        .iter()
+        .map(|(_, n)| vec![0.0; n.len()])
+        .collect();
+    for (foil, corners) in &blueprint.foils {
+        let share = foil.mass / 3.0;
+        for c in corners {
+            match *c {
+                BlueprintPoint::Particle(i) => particles[i] += share,
+                BlueprintPoint::OnRod { rod, fraction } => {
+                    let (i, j, w) = blueprint.rods[rod].0.spec.point_at(fraction);
+                    nodes[rod][i] += share * (1.0 - w);
+                    nodes[rod][j] += share * w;
+                }
+            }
+        }
+    }
+    (particles, nodes)
 }

@@ -1,0 +1,331 @@
+//! A design placed in the world: the [`Blueprint`] the plugin spawns, plus
+//! what makes it a kite (its steering and the roles of its parts).
+
+use super::{At, DesignError, KiteDesign, KitePose, Rest};
+use crate::Vec3;
+use crate::blueprint::{
+    Blueprint, BlueprintPoint, CableEntry, FoilEntry, PointRef, RestLength, StructureBuilder,
+    TetherEntry,
+};
+use crate::foil::triangle_area;
+use crate::motor::MotorLimits;
+use crate::rod::{RodPlacement, RodSpec};
+use crate::spring::SpringParams;
+
+/// How the steering input drives the cables.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SteeringPlan {
+    /// Driven cables: index into the blueprint's cables, gain, and rest length at zero input.
+    pub cables: Vec<(usize, f64, f64)>,
+    /// Change of rest length at full input and gain 1, m.
+    pub stroke: f64,
+}
+
+impl SteeringPlan {
+    /// Target rest length of driven cable `k` (an index into [`SteeringPlan::cables`])
+    /// for a steering input `u`, clamped to `[-1, 1]`.
+    pub fn target(&self, k: usize, u: f64) -> f64 {
+        let (_, gain, rest) = self.cables[k];
+        rest + gain * u.clamp(-1.0, 1.0) * self.stroke
+    }
+}
+
+/// A design built at a pose: the structure and the kite's parts by role.
+#[derive(Clone, Debug, PartialEq)]
+pub struct KiteBlueprint {
+    /// The structure to spawn.
+    pub blueprint: Blueprint,
+    /// The steering actuator.
+    pub steering: SteeringPlan,
+    /// Index of the spine among the blueprint's rods.
+    pub spine: usize,
+    /// Index of the spar among the blueprint's rods.
+    pub spar: usize,
+    /// The kite's size (spine length), m.
+    pub size: f64,
+    /// Seconds over which the wind should rise at launch.
+    pub wind_ramp: f64,
+}
+
+fn point_ref(at: &At) -> PointRef {
+    match at {
+        At::Point(name) => PointRef::particle(name),
+        At::Rod(rod, f) => PointRef::on_rod(rod, *f),
+    }
+}
+
+impl KiteDesign {
+    /// Where the tether end is in the kite frame (before any rod bends).
+    pub fn tether_end_in_kite_frame(&self) -> [f64; 3] {
+        match &self.tether.end {
+            At::Point(name) => self
+                .points
+                .iter()
+                .find(|p| &p.name == name)
+                .map_or([0.0; 3], |p| p.position),
+            At::Rod(rod, f) => {
+                let Some(r) = self.rods.iter().find(|r| &r.name == rod) else {
+                    return [0.0; 3];
+                };
+                // The chord point (the bow is small next to the tether length).
+                let axis = Vec3::from(r.axis).normalize();
+                let c = Vec3::from(r.centre) + axis * (f - 0.5) * r.length;
+                [c.x, c.y, c.z]
+            }
+        }
+    }
+
+    /// Nodes of rod `r` (its own count or the design's).
+    pub fn nodes_of(&self, r: &super::RodDesign) -> usize {
+        r.nodes.unwrap_or(self.nodes_per_rod)
+    }
+
+    /// The design with every rod at `nodes` nodes.
+    pub fn with_nodes(&self, nodes: usize) -> KiteDesign {
+        let mut d = self.clone();
+        d.nodes_per_rod = nodes;
+        for r in &mut d.rods {
+            r.nodes = None;
+        }
+        d
+    }
+
+    /// Builds the kite at `pose`, its tether anchored at `anchor`. Errors name
+    /// the element and field; they carry no file position (see
+    /// [`KiteDesign::from_ron`] for that).
+    pub fn build(&self, pose: &KitePose, anchor: Vec3) -> Result<KiteBlueprint, DesignError> {
+        self.check()?;
+        let mut b = StructureBuilder::new(&self.name);
+        for p in &self.points {
+            b = b.particle(&p.name, pose.to_world(p.position), p.mass, p.radius);
+        }
+        for r in &self.rods {
+            let mut spec = RodSpec::new(
+                self.nodes_of(r),
+                r.mass,
+                r.length,
+                r.stiffness,
+                r.damping,
+                r.bending,
+            );
+            spec.end_damping = r.end_damping;
+            spec.node_radius = r.node_radius;
+            spec.torsion_scaling = r.torsion_scaling;
+            spec.bending_law = r.bending_law;
+            let chord = (r.sagitta > 0.0).then(|| chord_for_sagitta(r.length, r.sagitta));
+            b = b.rod(
+                &r.name,
+                spec,
+                RodPlacement {
+                    centre: pose.to_world(r.centre),
+                    axis: pose.direction(r.axis),
+                    bow: pose.direction(r.bow),
+                    chord,
+                },
+            );
+        }
+        // Foil areas as built (rods placed, before any sail mass), for the sail mass split.
+        let areas = self.foil_areas(pose)?;
+        let total_area: f64 = areas.iter().sum();
+        let rod_mass = |at: &At| match at {
+            At::Rod(name, _) => self
+                .rods
+                .iter()
+                .find(|r| &r.name == name)
+                .map_or(0.0, |r| r.mass),
+            At::Point(name) => self
+                .points
+                .iter()
+                .find(|p| &p.name == name)
+                .map_or(0.0, |p| p.mass),
+        };
+        for (c, name) in self.cables.iter().zip(self.cables.iter().map(|c| &c.name)) {
+            let steer = self
+                .steering
+                .cables
+                .iter()
+                .find(|(n, _)| n == name)
+                .map(|(_, g)| *g);
+            let rest = match c.rest {
+                Rest::Metres(m) => RestLength::Metres(m),
+                Rest::OfBuilt(f) => RestLength::OfBuiltLength(f),
+            };
+            b = b.cable(CableEntry {
+                name: c.name.clone(),
+                a: point_ref(&c.a),
+                b: point_ref(&c.b),
+                rest,
+                stiffness: c.stiffness,
+                damping: c.damping,
+                // Limits are filled in once the rest length in metres is known.
+                actuator: steer.map(|_| MotorLimits {
+                    max_speed: self.steering.max_speed,
+                    min_length: f64::MIN_POSITIVE,
+                    max_length: f64::MAX,
+                }),
+            });
+        }
+        for (f, area) in self.foils.iter().zip(&areas) {
+            let mass = if total_area > 0.0 {
+                self.sail_mass * area / total_area
+            } else {
+                0.0
+            };
+            let split = f
+                .corners
+                .clone()
+                .map(|c| mass / 3.0 + self.split_rod_share * rod_mass(&c));
+            b = b.foil(FoilEntry {
+                name: f.name.clone(),
+                corners: f.corners.clone().map(|c| point_ref(&c)),
+                split_masses: Some(split),
+                mass,
+            });
+        }
+        let t = &self.tether;
+        b = b.tether(TetherEntry {
+            name: "tether".into(),
+            anchor,
+            end: point_ref(&t.end),
+            spring: SpringParams {
+                rest_length: t.length,
+                stiffness: t.stiffness,
+                damping: t.damping,
+            },
+            reel: MotorLimits {
+                max_speed: t.reel_speed,
+                min_length: t.min_length,
+                max_length: t.max_length,
+            },
+        });
+        let mut blueprint = b.build().map_err(|e| build_error(self, e))?;
+        let mut plan = SteeringPlan {
+            cables: vec![],
+            stroke: self.steering.stroke,
+        };
+        for (name, gain) in &self.steering.cables {
+            let index = blueprint
+                .cables
+                .iter()
+                .position(|(c, _, _)| &c.name == name)
+                .expect("checked");
+            let (entry, _, params) = &mut blueprint.cables[index];
+            let reach = gain.abs() * self.steering.stroke;
+            if reach >= params.rest_length {
+                return Err(DesignError::in_field(
+                    "steering",
+                    "stroke",
+                    format!(
+                        "a stroke of {reach} m would shorten cable '{name}' (rest {:.4} m) to nothing",
+                        params.rest_length
+                    ),
+                ));
+            }
+            entry.actuator = Some(MotorLimits {
+                max_speed: self.steering.max_speed,
+                min_length: params.rest_length - reach,
+                max_length: params.rest_length + reach,
+            });
+            plan.cables.push((index, *gain, params.rest_length));
+        }
+        let rod_index = |name: &str| {
+            blueprint
+                .rods
+                .iter()
+                .position(|(r, _)| r.name == name)
+                .expect("checked")
+        };
+        Ok(KiteBlueprint {
+            spine: rod_index(&self.spine),
+            spar: rod_index(&self.spar),
+            steering: plan,
+            size: self.size,
+            wind_ramp: self.launch.wind_ramp,
+            blueprint,
+        })
+    }
+
+    /// Areas of the foils with the rods as built at `pose`, m^2.
+    fn foil_areas(&self, pose: &KitePose) -> Result<Vec<f64>, DesignError> {
+        // Build the bare frame (rods and points only) to place the corners.
+        let mut b = StructureBuilder::new(&self.name);
+        for p in &self.points {
+            b = b.particle(&p.name, pose.to_world(p.position), p.mass, p.radius);
+        }
+        for r in &self.rods {
+            let mut spec = RodSpec::new(
+                self.nodes_of(r),
+                r.mass,
+                r.length,
+                r.stiffness,
+                r.damping,
+                r.bending,
+            );
+            spec.node_radius = r.node_radius;
+            let chord = (r.sagitta > 0.0).then(|| chord_for_sagitta(r.length, r.sagitta));
+            b = b.rod(
+                &r.name,
+                spec,
+                RodPlacement {
+                    centre: pose.to_world(r.centre),
+                    axis: pose.direction(r.axis),
+                    bow: pose.direction(r.bow),
+                    chord,
+                },
+            );
+        }
+        let frame = b.build().map_err(|e| build_error(self, e))?;
+        let place = |at: &At| -> Vec3 {
+            let p = match at {
+                At::Point(name) => BlueprintPoint::Particle(
+                    frame
+                        .particles
+                        .iter()
+                        .position(|q| &q.name == name)
+                        .expect("checked"),
+                ),
+                At::Rod(name, f) => BlueprintPoint::OnRod {
+                    rod: frame
+                        .rods
+                        .iter()
+                        .position(|(r, _)| &r.name == name)
+                        .expect("checked"),
+                    fraction: *f,
+                },
+            };
+            frame.position(&p)
+        };
+        Ok(self
+            .foils
+            .iter()
+            .map(|f| triangle_area(&f.corners.clone().map(|c| place(&c))))
+            .collect())
+    }
+}
+
+/// The chord that gives a rod of `length` the bow depth `sagitta`.
+pub(crate) fn chord_for_sagitta(length: f64, sagitta: f64) -> f64 {
+    use crate::parabola::Parabola;
+    // The depth falls monotonically as the chord grows to L: bisect.
+    let (mut lo, mut hi) = (1e-6 * length, length);
+    for _ in 0..200 {
+        let mid = 0.5 * (lo + hi);
+        if Parabola::bowed(length, mid).b > sagitta {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    0.5 * (lo + hi)
+}
+
+/// A structure-builder error, named for the design.
+fn build_error(design: &KiteDesign, e: crate::blueprint::BuildError) -> DesignError {
+    DesignError {
+        file: String::new(),
+        position: None,
+        element: Some(format!("design '{}'", design.name)),
+        field: None,
+        message: e.to_string(),
+    }
+}

@@ -1,0 +1,246 @@
+//! Reading a design from RON text or a file, and the checks that give each
+//! mistake a clear error.
+
+use super::locate::{locate, locate_in_section};
+use super::{At, DesignError, KiteDesign, KitePose};
+use crate::Vec3;
+use std::path::Path;
+
+impl KiteDesign {
+    /// Parses and checks a design; `file` names the text in errors.
+    pub fn from_ron(text: &str, file: &str) -> Result<KiteDesign, DesignError> {
+        let design: KiteDesign = ron::from_str(text).map_err(|e| DesignError {
+            file: file.to_owned(),
+            position: Some((e.span.start.line, e.span.start.col)),
+            element: None,
+            field: None,
+            message: e.code.to_string(),
+        })?;
+        // A trial build catches what only shows once placed (collinear sails).
+        let pose = KitePose::launch(&design, Vec3::zeros(), Vec3::x());
+        design
+            .build(&pose, Vec3::zeros())
+            .map(|_| design.clone())
+            .map_err(|mut e| {
+                e.file = file.to_owned();
+                let name = e
+                    .element
+                    .as_deref()
+                    .and_then(|el| el.split('\'').nth(1))
+                    .map(str::to_owned);
+                e.position = match (&name, e.element.as_deref()) {
+                    (Some(name), _) => locate(text, Some(name), e.field.as_deref()),
+                    (None, Some(section)) => locate_in_section(text, section, e.field.as_deref()),
+                    (None, None) => None,
+                }
+                .or_else(|| locate(text, None, e.field.as_deref()));
+                e
+            })
+    }
+
+    /// Reads and checks the design file at `path`.
+    pub fn load(path: impl AsRef<Path>) -> Result<KiteDesign, DesignError> {
+        let path = path.as_ref();
+        let label = path.display().to_string();
+        let text = std::fs::read_to_string(path).map_err(|e| DesignError {
+            file: label.clone(),
+            position: None,
+            element: None,
+            field: None,
+            message: format!("cannot read the file: {e}"),
+        })?;
+        KiteDesign::from_ron(&text, &label)
+    }
+
+    /// Writes the design as RON text.
+    pub fn to_ron(&self) -> String {
+        ron::ser::to_string_pretty(self, ron::ser::PrettyConfig::default())
+            .expect("a design always serialises")
+    }
+
+    /// Checks names, references and ranges; every error names the element and field.
+    pub(crate) fn check(&self) -> Result<(), DesignError> {
+        let design = format!("design '{}'", self.name);
+        positive(&design, "size", self.size)?;
+        let total = self.rods.iter().map(|r| r.mass).sum::<f64>()
+            + self.points.iter().map(|p| p.mass).sum::<f64>()
+            + self.sail_mass;
+        if !(total > 0.0) {
+            return Err(DesignError::in_field(
+                design.clone(),
+                "",
+                "the total mass is zero".into(),
+            ));
+        }
+        let rod = |name: &str| self.rods.iter().find(|r| r.name == name);
+        for (field, name) in [("spine", &self.spine), ("spar", &self.spar)] {
+            if rod(name).is_none() {
+                return Err(DesignError::in_field(
+                    design.clone(),
+                    field,
+                    format!("no rod named '{name}'"),
+                ));
+            }
+        }
+        if self.spine == self.spar {
+            return Err(DesignError::in_field(
+                design,
+                "spar",
+                "the spine and the spar must be different rods".into(),
+            ));
+        }
+        for r in &self.rods {
+            let el = format!("rod '{}'", r.name);
+            let n = self.nodes_of(r);
+            if n < 3 {
+                let field = if r.nodes.is_some() {
+                    "nodes"
+                } else {
+                    "nodes_per_rod"
+                };
+                return Err(DesignError::in_field(
+                    el,
+                    field,
+                    format!("a rod needs at least 3 nodes (it bends at its inner nodes), got {n}"),
+                ));
+            }
+            positive(&el, "mass", r.mass)?;
+            positive(&el, "length", r.length)?;
+            positive(&el, "stiffness", r.stiffness)?;
+            for (field, v) in [
+                ("damping", r.damping),
+                ("bending", r.bending),
+                ("end_damping", r.end_damping),
+                ("node_radius", r.node_radius),
+                ("sagitta", r.sagitta),
+            ] {
+                non_negative(&el, field, v)?;
+            }
+        }
+        for p in &self.points {
+            let el = format!("point '{}'", p.name);
+            positive(&el, "mass", p.mass)?;
+            non_negative(&el, "radius", p.radius)?;
+        }
+        let check_at = |el: &str, field: &str, at: &At| -> Result<(), DesignError> {
+            match at {
+                At::Point(name) if !self.points.iter().any(|p| &p.name == name) => Err(
+                    DesignError::in_field(el, field, format!("no point named '{name}'")),
+                ),
+                At::Rod(name, _) if rod(name).is_none() => Err(DesignError::in_field(
+                    el,
+                    field,
+                    format!("no rod named '{name}'"),
+                )),
+                At::Rod(_, f) if !(0.0..=1.0).contains(f) => Err(DesignError::in_field(
+                    el,
+                    field,
+                    format!("a fraction along a rod must lie in [0, 1], got {f}"),
+                )),
+                _ => Ok(()),
+            }
+        };
+        for c in &self.cables {
+            let el = format!("cable '{}'", c.name);
+            check_at(&el, "a", &c.a)?;
+            check_at(&el, "b", &c.b)?;
+            if c.a == c.b {
+                return Err(DesignError::in_field(
+                    el,
+                    "b",
+                    "both ends are the same point".into(),
+                ));
+            }
+            positive(&el, "stiffness", c.stiffness)?;
+            non_negative(&el, "damping", c.damping)?;
+            let rest = match c.rest {
+                super::Rest::Metres(m) | super::Rest::OfBuilt(m) => m,
+            };
+            positive(&el, "rest", rest)?;
+        }
+        for f in &self.foils {
+            let el = format!("foil '{}'", f.name);
+            for c in &f.corners {
+                check_at(&el, "corners", c)?;
+            }
+            for i in 0..3 {
+                for j in i + 1..3 {
+                    if f.corners[i] == f.corners[j] {
+                        return Err(DesignError::in_field(
+                            el,
+                            "corners",
+                            format!(
+                                "corners {} and {} are the same point ({:?})",
+                                i + 1,
+                                j + 1,
+                                f.corners[i]
+                            ),
+                        ));
+                    }
+                }
+            }
+        }
+        non_negative(&design, "sail_mass", self.sail_mass)?;
+        non_negative(&design, "split_rod_share", self.split_rod_share)?;
+        let t = &self.tether;
+        check_at("tether", "end", &t.end)?;
+        positive("tether", "length", t.length)?;
+        positive("tether", "stiffness", t.stiffness)?;
+        non_negative("tether", "damping", t.damping)?;
+        non_negative("tether", "reel_speed", t.reel_speed)?;
+        if !(t.min_length > 0.0 && t.min_length <= t.length && t.length <= t.max_length) {
+            return Err(DesignError::in_field(
+                "tether",
+                "min_length",
+                format!(
+                    "need 0 < min_length <= length <= max_length, got {} / {} / {}",
+                    t.min_length, t.length, t.max_length
+                ),
+            ));
+        }
+        let s = &self.steering;
+        non_negative("steering", "stroke", s.stroke)?;
+        non_negative("steering", "max_speed", s.max_speed)?;
+        for (name, gain) in &s.cables {
+            if !self.cables.iter().any(|c| &c.name == name) {
+                return Err(DesignError::in_field(
+                    "steering",
+                    "cables",
+                    format!("the actuator drives a cable '{name}' that the design does not have"),
+                ));
+            }
+            if !gain.is_finite() {
+                return Err(DesignError::in_field(
+                    "steering",
+                    "cables",
+                    format!("gain of '{name}' is not finite"),
+                ));
+            }
+        }
+        Ok(())
+    }
+}
+
+fn positive(el: &str, field: &str, v: f64) -> Result<(), DesignError> {
+    if v > 0.0 && v.is_finite() {
+        Ok(())
+    } else {
+        Err(DesignError::in_field(
+            el,
+            field,
+            format!("must be positive and finite, got {v}"),
+        ))
+    }
+}
+
+fn non_negative(el: &str, field: &str, v: f64) -> Result<(), DesignError> {
+    if v >= 0.0 && v.is_finite() {
+        Ok(())
+    } else {
+        Err(DesignError::in_field(
+            el,
+            field,
+            format!("must be zero or positive and finite, got {v}"),
+        ))
+    }
+}
