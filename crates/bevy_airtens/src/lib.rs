@@ -16,6 +16,10 @@
 //!   [`SubstepSet`]: `Actuate -> Wind -> Forces -> Integrate -> Contacts -> Validate`,
 //!   with the forces in the chained [`ForceSet`]s
 //!   `Clear -> Gravity -> Springs -> Bending -> Aero -> Tether`.
+//! - Kites: [`spawn_kite_design`] / [`spawn_kite`] (or a [`SpawnKite`] component
+//!   with [`KiteAssetPlugin`]) spawn a [`Kite`] from a design; its
+//!   [`KiteSteering`] input drives the actuator; [`KiteTelemetry`] and
+//!   [`KiteSample`] messages report each tick; [`KiteCrashed`] reports a crash.
 //! - A steering system goes before [`PhysicsSet::Prepare`] and sets
 //!   [`CableActuator::target_length`] or [`Tether::reel_rate`].
 //! - Elements are simulated in the order they were added (not by entity
@@ -25,6 +29,7 @@
 
 #![warn(missing_docs)]
 
+mod asset;
 mod attachment;
 mod buffers;
 mod cable;
@@ -32,9 +37,11 @@ mod clock;
 mod contacts;
 mod convert;
 mod diagnostics;
+mod flight;
 mod foil;
 mod forces;
 mod gather;
+mod kite;
 mod particle;
 mod plugin;
 mod registry;
@@ -42,24 +49,29 @@ mod rod;
 mod schedule;
 mod settings;
 mod spawn;
+mod telemetry;
 mod tether;
 mod validate;
 mod wind;
 mod writeback;
 
+pub use asset::{KiteAssetPlugin, KiteDesignAsset, KiteDesignLoader, SpawnKite};
 pub use attachment::Attachment;
 pub use buffers::SimulationBuffers;
 pub use cable::{Cable, CableActuator};
 pub use clock::SimulationClock;
 pub use contacts::{GroundContact, GroundContacts};
 pub use diagnostics::SimulationError;
+pub use flight::{CRASH_HOLD, FlightState, KiteCrashed};
 pub use foil::{Foil, FoilState};
+pub use kite::{Kite, KiteSteering, SteeredCable, spawn_kite, spawn_kite_design};
 pub use particle::Particle;
 pub use plugin::AirtensPlugin;
 pub use rod::Rod;
 pub use schedule::{ForceSet, PhysicsSet, PhysicsSubstep, SubstepSet};
 pub use settings::PhysicsSettings;
 pub use spawn::{Structure, spawn_blueprint};
+pub use telemetry::{KiteSample, KiteTelemetry};
 pub use tether::{GroundAnchor, Tether};
 pub use wind::Wind;
 
@@ -69,11 +81,14 @@ pub use airtens_physics;
 /// Everything a user of the plugin usually needs.
 pub mod prelude {
     pub use crate::{
-        AirtensPlugin, Attachment, Cable, CableActuator, Foil, FoilState, ForceSet, GroundAnchor,
-        GroundContact, GroundContacts, Particle, PhysicsSet, PhysicsSettings, PhysicsSubstep, Rod,
-        SimulationBuffers, SimulationClock, SimulationError, Structure, SubstepSet, Tether, Wind,
-        spawn_blueprint,
+        AirtensPlugin, Attachment, Cable, CableActuator, FlightState, Foil, FoilState, ForceSet,
+        GroundAnchor, GroundContact, GroundContacts, Kite, KiteAssetPlugin, KiteCrashed,
+        KiteDesignAsset, KiteSample, KiteSteering, KiteTelemetry, Particle, PhysicsSet,
+        PhysicsSettings, PhysicsSubstep, Rod, SimulationBuffers, SimulationClock, SimulationError,
+        SpawnKite, Structure, SubstepSet, Tether, Wind, spawn_blueprint, spawn_kite,
+        spawn_kite_design,
     };
+    pub use airtens_physics::design::{DesignError, KiteBlueprint, KiteDesign, KitePose};
     pub use airtens_physics::blueprint::{
         Blueprint, BuildError, CableEntry, FoilEntry, PointRef, RestLength, StructureBuilder,
         TetherEntry,

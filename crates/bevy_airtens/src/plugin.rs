@@ -60,6 +60,11 @@ impl Plugin for AirtensPlugin {
             .init_resource::<Wind>()
             .add_message::<SimulationError>()
             .add_message::<GroundContact>()
+            .add_message::<crate::KiteSample>()
+            .add_message::<crate::KiteCrashed>()
+            .init_resource::<crate::KiteTelemetry>()
+            .register_type::<crate::KiteSteering>()
+            .register_type::<crate::FlightState>()
             .register_type::<Particle>()
             .register_type::<Cable>()
             .register_type::<CableActuator>()
@@ -123,6 +128,8 @@ impl Plugin for AirtensPlugin {
                     .in_set(PhysicsSet::Prepare),
                 run_substeps.in_set(PhysicsSet::Step),
                 write_back.in_set(PhysicsSet::Writeback),
+                crate::kite::steer_kites.before(PhysicsSet::Prepare),
+                crate::telemetry::record_telemetry.after(PhysicsSet::Writeback),
             ),
         );
     }

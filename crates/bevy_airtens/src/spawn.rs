@@ -23,14 +23,31 @@ pub struct Structure {
 /// Spawns `blueprint` under a new root entity and returns the root. Rod nodes
 /// are named `rod[i]`; every element carries its blueprint name.
 pub fn spawn_blueprint(commands: &mut Commands, blueprint: &Blueprint) -> Entity {
-    let root = commands
-        .spawn((
-            Structure {
-                name: blueprint.name.clone(),
-            },
-            Name::new(blueprint.name.clone()),
-        ))
-        .id();
+    let root = commands.spawn_empty().id();
+    spawn_parts(commands, root, blueprint).root
+}
+
+/// The entities of a spawned blueprint, in blueprint order.
+#[derive(Clone, Debug)]
+pub(crate) struct SpawnedParts {
+    pub root: Entity,
+    pub particles: Vec<Entity>,
+    pub rods: Vec<Entity>,
+    pub rod_nodes: Vec<Vec<Entity>>,
+    pub cables: Vec<Entity>,
+    pub tethers: Vec<Entity>,
+    pub anchors: Vec<Entity>,
+}
+
+/// Spawns `blueprint`'s parts as children of `root` and makes `root` its
+/// [`Structure`].
+pub(crate) fn spawn_parts(commands: &mut Commands, root: Entity, blueprint: &Blueprint) -> SpawnedParts {
+    commands.entity(root).insert((
+        Structure {
+            name: blueprint.name.clone(),
+        },
+        Name::new(blueprint.name.clone()),
+    ));
     let (extra_particle, extra_node) = sail_masses(blueprint);
     let particles: Vec<Entity> = blueprint
         .particles
@@ -47,6 +64,7 @@ pub fn spawn_blueprint(commands: &mut Commands, blueprint: &Blueprint) -> Entity
         })
         .collect();
     let mut rods = Vec::new();
+    let mut rod_nodes = Vec::new();
     for ((entry, nodes), extra) in blueprint.rods.iter().zip(&extra_node) {
         let m = entry.spec.mass / entry.spec.nodes as f64;
         let node_entities: Vec<Entity> = nodes
@@ -62,6 +80,7 @@ pub fn spawn_blueprint(commands: &mut Commands, blueprint: &Blueprint) -> Entity
                     .id()
             })
             .collect();
+        rod_nodes.push(node_entities.clone());
         let rod = commands
             .spawn((
                 Name::new(entry.name.clone()),
@@ -81,6 +100,7 @@ pub fn spawn_blueprint(commands: &mut Commands, blueprint: &Blueprint) -> Entity
             fraction,
         },
     };
+    let mut cables = Vec::new();
     for (entry, ends, params) in &blueprint.cables {
         let mut cable = commands.spawn((
             Name::new(entry.name.clone()),
@@ -101,6 +121,7 @@ pub fn spawn_blueprint(commands: &mut Commands, blueprint: &Blueprint) -> Entity
                 max_length: m.max_length,
             });
         }
+        cables.push(cable.id());
     }
     for (entry, corners) in &blueprint.foils {
         commands.spawn((
@@ -112,6 +133,7 @@ pub fn spawn_blueprint(commands: &mut Commands, blueprint: &Blueprint) -> Entity
             ChildOf(root),
         ));
     }
+    let (mut tethers, mut anchors) = (Vec::new(), Vec::new());
     for (entry, end) in &blueprint.tethers {
         let anchor = commands
             .spawn((
@@ -122,7 +144,8 @@ pub fn spawn_blueprint(commands: &mut Commands, blueprint: &Blueprint) -> Entity
                 ChildOf(root),
             ))
             .id();
-        commands.spawn((
+        anchors.push(anchor);
+        let tether = commands.spawn((
             Name::new(entry.name.clone()),
             Tether {
                 anchor,
@@ -139,8 +162,17 @@ pub fn spawn_blueprint(commands: &mut Commands, blueprint: &Blueprint) -> Entity
             },
             ChildOf(root),
         ));
+        tethers.push(tether.id());
     }
-    root
+    SpawnedParts {
+        root,
+        particles,
+        rods,
+        rod_nodes,
+        cables,
+        tethers,
+        anchors,
+    }
 }
 
 /// The sail mass each free particle and each rod node carries: a third of

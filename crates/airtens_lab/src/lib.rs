@@ -1,0 +1,9 @@
+//! # airtens_lab
+//!
+//! The report's experiments as code: a [`flight::Flight`] runs one kite
+//! headless through the Bevy plugin and records its telemetry; the commands
+//! of the `airtens_lab` binary run sets of flights and write CSV and plots.
+
+#![warn(missing_docs)]
+
+pub mod flight;

@@ -1,0 +1,142 @@
+//! Kite designs through Bevy's asset system: a loader for `.kite.ron` files
+//! and a [`SpawnKite`] component that turns an entity into the kite once
+//! its design has loaded.
+//!
+//! ```no_run
+//! use bevy::prelude::*;
+//! use bevy_airtens::prelude::*;
+//!
+//! fn setup(mut commands: Commands, assets: Res<AssetServer>) {
+//!     commands.spawn(SpawnKite::new(assets.load("kites/reference.kite.ron")));
+//! }
+//! ```
+
+use crate::kite::spawn_kite_into;
+use airtens_physics::Vec3;
+use airtens_physics::design::{DesignError, KiteDesign, KitePose};
+use bevy::asset::io::Reader;
+use bevy::asset::{AssetLoader, LoadContext};
+use bevy::math::DVec3;
+use bevy::prelude::*;
+
+/// A kite design loaded from a `.kite.ron` file.
+#[derive(Asset, TypePath, Clone, Debug, PartialEq)]
+pub struct KiteDesignAsset(pub KiteDesign);
+
+/// Loads `.kite.ron` files into [`KiteDesignAsset`]s. A bad file fails to
+/// load with a [`DesignError`] naming the file, line and field (Bevy logs it;
+/// the app keeps running).
+#[derive(Default, TypePath)]
+pub struct KiteDesignLoader;
+
+impl AssetLoader for KiteDesignLoader {
+    type Asset = KiteDesignAsset;
+    type Settings = ();
+    type Error = DesignError;
+
+    async fn load(
+        &self,
+        reader: &mut dyn Reader,
+        _settings: &(),
+        load_context: &mut LoadContext<'_>,
+    ) -> Result<KiteDesignAsset, DesignError> {
+        let file = load_context.path().to_string();
+        let mut bytes = Vec::new();
+        reader
+            .read_to_end(&mut bytes)
+            .await
+            .map_err(|e| DesignError {
+                file: file.clone(),
+                position: None,
+                element: None,
+                field: None,
+                message: format!("cannot read the file: {e}"),
+            })?;
+        let text = String::from_utf8(bytes).map_err(|e| DesignError {
+            file: file.clone(),
+            position: None,
+            element: None,
+            field: None,
+            message: format!("not UTF-8 text: {e}"),
+        })?;
+        KiteDesign::from_ron(&text, &file).map(KiteDesignAsset)
+    }
+
+    fn extensions(&self) -> &[&str] {
+        &["kite.ron"]
+    }
+}
+
+/// Put this on an entity to make it a kite once the design has loaded: the
+/// entity becomes the kite's root (despawn it to remove the kite).
+#[derive(Component, Clone, Debug)]
+pub struct SpawnKite {
+    /// The design.
+    pub design: Handle<KiteDesignAsset>,
+    /// Size (spine length), m; `None` keeps the design's.
+    pub size: Option<f64>,
+    /// Nodes per rod; `None` keeps the design's.
+    pub nodes: Option<usize>,
+    /// Ground anchor of the tether, m.
+    pub anchor: DVec3,
+}
+
+impl SpawnKite {
+    /// The design as it is, anchored at the origin.
+    pub fn new(design: Handle<KiteDesignAsset>) -> Self {
+        SpawnKite {
+            design,
+            size: None,
+            nodes: None,
+            anchor: DVec3::ZERO,
+        }
+    }
+}
+
+/// Registers the asset and its loader and spawns [`SpawnKite`] requests.
+/// Needs Bevy's `AssetPlugin` (part of `DefaultPlugins`).
+pub struct KiteAssetPlugin;
+
+impl Plugin for KiteAssetPlugin {
+    fn build(&self, app: &mut App) {
+        app.init_asset::<KiteDesignAsset>()
+            .init_asset_loader::<KiteDesignLoader>()
+            .add_systems(PreUpdate, spawn_requested_kites);
+    }
+}
+
+/// Turns each [`SpawnKite`] whose design has loaded into the kite, in the
+/// wind's current direction. A design that failed to load is logged (once)
+/// and its request dropped.
+fn spawn_requested_kites(
+    mut commands: Commands,
+    requests: Query<(Entity, &SpawnKite)>,
+    designs: Res<Assets<KiteDesignAsset>>,
+    assets: Res<AssetServer>,
+    wind: Option<Res<crate::Wind>>,
+) {
+    let downwind = wind.map_or(Vec3::x(), |w| w.spec.direction);
+    for (entity, request) in &requests {
+        let Some(KiteDesignAsset(design)) = designs.get(&request.design) else {
+            if let Some(bevy::asset::LoadState::Failed(e)) = assets.get_load_state(&request.design) {
+                error!("kite not spawned: {e}");
+                commands.entity(entity).remove::<SpawnKite>();
+            }
+            continue;
+        };
+        let mut design = match request.size {
+            Some(size) => design.scaled_to(size),
+            None => design.clone(),
+        };
+        if let Some(n) = request.nodes {
+            design = design.with_nodes(n);
+        }
+        let anchor = Vec3::new(request.anchor.x, request.anchor.y, request.anchor.z);
+        let pose = KitePose::launch(&design, anchor, downwind);
+        commands.entity(entity).remove::<SpawnKite>();
+        match design.build(&pose, anchor) {
+            Ok(kite) => spawn_kite_into(&mut commands, entity, &kite),
+            Err(e) => error!("kite not spawned: {e}"),
+        }
+    }
+}

@@ -1,0 +1,143 @@
+//! Kites: a structure spawned from a [`KiteDesign`], its parts by role, and
+//! the steering input that drives its actuator.
+
+use crate::cable::CableActuator;
+use crate::flight::FlightState;
+use crate::spawn::spawn_parts;
+use airtens_physics::design::{KiteBlueprint, KiteDesign, KitePose};
+use airtens_physics::Vec3;
+use bevy::prelude::*;
+
+/// A kite spawned from a design: its parts by role. Despawning the entity
+/// removes the whole kite.
+#[derive(Component, Clone, Debug)]
+#[require(KiteSteering, FlightState)]
+pub struct Kite {
+    /// The design's name.
+    pub design: String,
+    /// Size (spine length), m.
+    pub size: f64,
+    /// The spine rod.
+    pub spine: Entity,
+    /// The spar rod.
+    pub spar: Entity,
+    /// Spine nodes, nose first.
+    pub spine_nodes: Vec<Entity>,
+    /// Spar nodes, right tip first.
+    pub spar_nodes: Vec<Entity>,
+    /// Every particle of the kite.
+    pub particles: Vec<Entity>,
+    /// Every cable, in design order.
+    pub cables: Vec<Entity>,
+    /// Their names.
+    pub cable_names: Vec<String>,
+    /// The tether.
+    pub tether: Entity,
+    /// Its ground anchor.
+    pub anchor: Entity,
+    /// The cables the steering actuator drives.
+    pub steering: Vec<SteeredCable>,
+    /// Change of rest length at full input and gain 1, m.
+    pub stroke: f64,
+}
+
+/// A cable the steering actuator drives.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SteeredCable {
+    /// The cable.
+    pub cable: Entity,
+    /// Its gain (rest-length change per unit input, in strokes).
+    pub gain: f64,
+    /// Its rest length at zero input, m.
+    pub rest_length: f64,
+}
+
+/// The steering input of a kite, in `[-1, 1]` (clamped). Positive moves the
+/// kite to the right as seen from the anchor facing downwind. Set it before
+/// the physics runs (in `Update` or `FixedPreUpdate`); the actuator's motor
+/// ramps the cables at its limited speed.
+#[derive(Component, Reflect, Clone, Copy, Debug, Default, PartialEq)]
+#[reflect(Component)]
+pub struct KiteSteering {
+    /// Steering input in `[-1, 1]`.
+    pub input: f64,
+}
+
+/// Spawns a built kite and returns its root entity (which carries [`Kite`]).
+pub fn spawn_kite(commands: &mut Commands, kite: &KiteBlueprint) -> Entity {
+    let root = commands.spawn_empty().id();
+    spawn_kite_into(commands, root, kite);
+    root
+}
+
+/// Spawns `design` at its launch attitude, tether anchored at `anchor`, in
+/// a wind blowing along `downwind`. Returns the root, or the design's error.
+pub fn spawn_kite_design(
+    commands: &mut Commands,
+    design: &KiteDesign,
+    anchor: Vec3,
+    downwind: Vec3,
+) -> Result<Entity, airtens_physics::design::DesignError> {
+    let pose = KitePose::launch(design, anchor, downwind);
+    let kite = design.build(&pose, anchor)?;
+    Ok(spawn_kite(commands, &kite))
+}
+
+/// Spawns a built kite's parts under `root` and makes `root` the [`Kite`].
+pub(crate) fn spawn_kite_into(commands: &mut Commands, root: Entity, kite: &KiteBlueprint) {
+    let bp = &kite.blueprint;
+    let parts = spawn_parts(commands, root, bp);
+    let particles = parts
+        .particles
+        .iter()
+        .chain(parts.rod_nodes.iter().flatten())
+        .copied()
+        .collect();
+    let steering = kite
+        .steering
+        .cables
+        .iter()
+        .map(|&(index, gain, rest_length)| SteeredCable {
+            cable: parts.cables[index],
+            gain,
+            rest_length,
+        })
+        .collect();
+    commands.entity(root).insert(Kite {
+        design: bp.name.clone(),
+        size: kite.size,
+        spine: parts.rods[kite.spine],
+        spar: parts.rods[kite.spar],
+        spine_nodes: parts.rod_nodes[kite.spine].clone(),
+        spar_nodes: parts.rod_nodes[kite.spar].clone(),
+        particles,
+        cables: parts.cables.clone(),
+        cable_names: bp.cables.iter().map(|(c, _, _)| c.name.clone()).collect(),
+        tether: parts.tethers[0],
+        anchor: parts.anchors[0],
+        steering,
+        stroke: kite.steering.stroke,
+    });
+}
+
+/// Sets each kite's driven cables' target lengths from its steering input.
+pub(crate) fn steer_kites(
+    kites: Query<(&Kite, &KiteSteering)>,
+    mut actuators: Query<&mut CableActuator>,
+) {
+    for (kite, steering) in &kites {
+        let u = if steering.input.is_finite() {
+            steering.input.clamp(-1.0, 1.0)
+        } else {
+            0.0
+        };
+        for c in &kite.steering {
+            if let Ok(mut a) = actuators.get_mut(c.cable) {
+                let target = c.rest_length + c.gain * u * kite.stroke;
+                if a.target_length != target {
+                    a.target_length = target;
+                }
+            }
+        }
+    }
+}
