@@ -104,7 +104,10 @@ impl Flight {
         let tick = self.dt * self.substeps as f64;
         let ticks = (self.duration / tick).round() as usize;
         let mut record = FlightRecord {
-            cable_names: app.world().get::<Kite>(kite).map_or(vec![], |k| k.cable_names.clone()),
+            cable_names: app
+                .world()
+                .get::<Kite>(kite)
+                .map_or(vec![], |k| k.cable_names.clone()),
             ..Default::default()
         };
         let mut errors = app

@@ -25,9 +25,16 @@ fn main() {
     for s in r.samples.iter().step_by(15) {
         println!(
             "t {:6.2} elev {:6.2} steer {:6.2} osc {:6.2} T {:7.2} com {:6.2} {:6.2} {:6.2} max cable {:6.1} {:?}",
-            s.time, s.elevation, s.steering_angle, s.oscillation, s.tether_tension,
-            s.centre_of_mass.x, s.centre_of_mass.y, s.centre_of_mass.z,
-            s.cable_tensions.iter().cloned().fold(0.0, f64::max), s.state
+            s.time,
+            s.elevation,
+            s.steering_angle,
+            s.oscillation,
+            s.tether_tension,
+            s.centre_of_mass.x,
+            s.centre_of_mass.y,
+            s.centre_of_mass.z,
+            s.cable_tensions.iter().cloned().fold(0.0, f64::max),
+            s.state
         );
     }
     println!("wall {:.2}s errors {:?}", r.wall_seconds, r.errors.first());

@@ -13,6 +13,7 @@
 //! - [`attachment`]: points that sit between two particles (positions along a rod);
 //! - [`wind`]: steady and stochastic wind from a seeded, portable generator;
 //! - [`ground`]: contact of a sphere with the ground plane, with friction;
+//! - [`collide`]: contact of a rod node with another rod's segment (capsule);
 //! - [`integrator`]: the symplectic Euler kernel and its stability limit;
 //! - [`motor`]: a length actuator with a speed limit and end stops;
 //! - [`blueprint`]: a named, validated description of a structure;
@@ -29,6 +30,7 @@
 pub mod attachment;
 pub mod bending;
 pub mod blueprint;
+pub mod collide;
 pub mod design;
 pub mod foil;
 pub mod ground;

@@ -118,7 +118,8 @@ fn spawn_requested_kites(
     let downwind = wind.map_or(Vec3::x(), |w| w.spec.direction);
     for (entity, request) in &requests {
         let Some(KiteDesignAsset(design)) = designs.get(&request.design) else {
-            if let Some(bevy::asset::LoadState::Failed(e)) = assets.get_load_state(&request.design) {
+            if let Some(bevy::asset::LoadState::Failed(e)) = assets.get_load_state(&request.design)
+            {
                 error!("kite not spawned: {e}");
                 commands.entity(entity).remove::<SpawnKite>();
             }

@@ -80,7 +80,9 @@ mod tests {
         assert_eq!(s.next(1.5, true, down), s);
         assert_eq!(
             s.next(1.0 + CRASH_HOLD, true, down),
-            FlightState::Crashed { at: 1.0 + CRASH_HOLD }
+            FlightState::Crashed {
+                at: 1.0 + CRASH_HOLD
+            }
         );
         assert_eq!(s.next(1.2, true, up), FlightState::Crashed { at: 1.2 });
         let crashed = FlightState::Flying.next(3.0, true, up);

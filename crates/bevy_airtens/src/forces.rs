@@ -11,7 +11,8 @@ use bevy::prelude::*;
 
 impl SimulationBuffers {
     /// The built-in substep without the scheduler: actuators, wind, forces,
-    /// integration and (if `ground` is given) ground contact, in the order of
+    /// integration, (if `ground` is given) ground contact and rod contacts
+    /// with the default settings, in the order of
     /// [`crate::SubstepSet`]. For benchmarks that measure what the ECS costs;
     /// apps step through the schedule.
     #[doc(hidden)]
@@ -32,6 +33,15 @@ impl SimulationBuffers {
         if let Some(g) = ground {
             self.resolve_ground_contacts(g, |_, _| {});
         }
+        let rods = crate::PhysicsSettings::default();
+        self.resolve_rod_contacts(
+            &airtens_physics::ground::GroundMaterial {
+                restitution: rods.rod_restitution,
+                friction: rods.rod_friction,
+                rest_speed: rods.ground_rest_speed,
+            },
+            |_, _, _| {},
+        );
     }
 
     fn drive_actuators(&mut self) {

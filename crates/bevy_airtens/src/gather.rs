@@ -335,6 +335,7 @@ pub(crate) fn gather_state(
     mut buffers: ResMut<SimulationBuffers>,
     mut clock: ResMut<SimulationClock>,
     mut contacts: ResMut<GroundContacts>,
+    mut rod_contacts: ResMut<crate::RodContacts>,
     settings: Res<PhysicsSettings>,
     particles: Query<&Particle>,
     rods: Query<&Rod>,
@@ -346,6 +347,7 @@ pub(crate) fn gather_state(
     mut errors: MessageWriter<SimulationError>,
 ) {
     contacts.contacts.clear();
+    rod_contacts.contacts.clear();
     let b = &mut *buffers;
     b.gravity = to_na(settings.gravity);
     b.air_density = settings.air_density;

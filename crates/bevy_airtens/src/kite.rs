@@ -4,8 +4,8 @@
 use crate::cable::CableActuator;
 use crate::flight::FlightState;
 use crate::spawn::spawn_parts;
-use airtens_physics::design::{KiteBlueprint, KiteDesign, KitePose};
 use airtens_physics::Vec3;
+use airtens_physics::design::{KiteBlueprint, KiteDesign, KitePose};
 use bevy::prelude::*;
 
 /// A kite spawned from a design: its parts by role. Despawning the entity

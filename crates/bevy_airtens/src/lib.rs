@@ -46,6 +46,7 @@ mod particle;
 mod plugin;
 mod registry;
 mod rod;
+mod rod_contacts;
 mod schedule;
 mod settings;
 mod spawn;
@@ -68,6 +69,7 @@ pub use kite::{Kite, KiteSteering, SteeredCable, spawn_kite, spawn_kite_design};
 pub use particle::Particle;
 pub use plugin::AirtensPlugin;
 pub use rod::Rod;
+pub use rod_contacts::{RodContact, RodContacts};
 pub use schedule::{ForceSet, PhysicsSet, PhysicsSubstep, SubstepSet};
 pub use settings::PhysicsSettings;
 pub use spawn::{Structure, spawn_blueprint};
@@ -84,15 +86,15 @@ pub mod prelude {
         AirtensPlugin, Attachment, Cable, CableActuator, FlightState, Foil, FoilState, ForceSet,
         GroundAnchor, GroundContact, GroundContacts, Kite, KiteAssetPlugin, KiteCrashed,
         KiteDesignAsset, KiteSample, KiteSteering, KiteTelemetry, Particle, PhysicsSet,
-        PhysicsSettings, PhysicsSubstep, Rod, SimulationBuffers, SimulationClock, SimulationError,
-        SpawnKite, Structure, SubstepSet, Tether, Wind, spawn_blueprint, spawn_kite,
-        spawn_kite_design,
+        PhysicsSettings, PhysicsSubstep, Rod, RodContact, RodContacts, SimulationBuffers,
+        SimulationClock, SimulationError, SpawnKite, Structure, SubstepSet, Tether, Wind,
+        spawn_blueprint, spawn_kite, spawn_kite_design,
     };
-    pub use airtens_physics::design::{DesignError, KiteBlueprint, KiteDesign, KitePose};
     pub use airtens_physics::blueprint::{
         Blueprint, BuildError, CableEntry, FoilEntry, PointRef, RestLength, StructureBuilder,
         TetherEntry,
     };
+    pub use airtens_physics::design::{DesignError, KiteBlueprint, KiteDesign, KitePose};
     pub use airtens_physics::rod::{RodPlacement, RodSpec};
     pub use airtens_physics::wind::{WindModel, WindSpec};
 }

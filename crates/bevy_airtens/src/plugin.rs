@@ -60,6 +60,8 @@ impl Plugin for AirtensPlugin {
             .init_resource::<Wind>()
             .add_message::<SimulationError>()
             .add_message::<GroundContact>()
+            .add_message::<crate::RodContact>()
+            .init_resource::<crate::RodContacts>()
             .add_message::<crate::KiteSample>()
             .add_message::<crate::KiteCrashed>()
             .init_resource::<crate::KiteTelemetry>()
@@ -111,7 +113,9 @@ impl Plugin for AirtensPlugin {
                 aero_forces.in_set(ForceSet::Aero),
                 tether_forces.in_set(ForceSet::Tether),
                 integrate.in_set(SubstepSet::Integrate),
-                ground_contacts.in_set(SubstepSet::Contacts),
+                (ground_contacts, crate::rod_contacts::rod_contacts)
+                    .chain()
+                    .in_set(SubstepSet::Contacts),
                 check_finite.in_set(SubstepSet::Validate),
             ));
         app.add_schedule(substep);

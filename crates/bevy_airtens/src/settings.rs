@@ -29,6 +29,12 @@ pub struct PhysicsSettings {
     pub ground_friction: f64,
     /// Approach speed below which ground impacts do not bounce, m/s.
     pub ground_rest_speed: f64,
+    /// Whether rods collide with each other (node spheres against segments).
+    pub rod_collisions: bool,
+    /// Restitution of rod-rod contacts, in `[0, 1]`.
+    pub rod_restitution: f64,
+    /// Friction coefficient of rod-rod contacts.
+    pub rod_friction: f64,
 }
 
 impl Default for PhysicsSettings {
@@ -45,6 +51,9 @@ impl Default for PhysicsSettings {
             ground_restitution: g.restitution,
             ground_friction: g.friction,
             ground_rest_speed: g.rest_speed,
+            rod_collisions: true,
+            rod_restitution: 0.2,
+            rod_friction: 0.3,
         }
     }
 }

@@ -41,7 +41,11 @@ pub(crate) struct SpawnedParts {
 
 /// Spawns `blueprint`'s parts as children of `root` and makes `root` its
 /// [`Structure`].
-pub(crate) fn spawn_parts(commands: &mut Commands, root: Entity, blueprint: &Blueprint) -> SpawnedParts {
+pub(crate) fn spawn_parts(
+    commands: &mut Commands,
+    root: Entity,
+    blueprint: &Blueprint,
+) -> SpawnedParts {
     commands.entity(root).insert((
         Structure {
             name: blueprint.name.clone(),

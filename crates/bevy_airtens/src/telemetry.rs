@@ -136,9 +136,7 @@ pub(crate) fn record_telemetry(
             continue;
         }
         let com = moment / mass;
-        let anchor = anchors
-            .get(kite.anchor)
-            .map_or(DVec3::ZERO, |a| a.position);
+        let anchor = anchors.get(kite.anchor).map_or(DVec3::ZERO, |a| a.position);
         let (tether_vec, tension) = match tethers.get(kite.tether) {
             Ok(t) => {
                 let end = match t.end {
@@ -186,10 +184,7 @@ pub(crate) fn record_telemetry(
             steering_angle: steering_angle(&t, &mean_wind),
             oscillation: oscillation(&na(com), &na(anchor), &mean_wind),
             steering_input: steering.input.clamp(-1.0, 1.0),
-            cable_tensions: cables
-                .iter_many(&kite.cables)
-                .map(|c| c.tension)
-                .collect(),
+            cable_tensions: cables.iter_many(&kite.cables).map(|c| c.tension).collect(),
             normal,
             state: after,
         };

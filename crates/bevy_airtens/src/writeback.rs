@@ -21,7 +21,9 @@ pub(crate) fn write_back(
     mut tethers: Query<&mut Tether>,
     mut anchors: Query<(&GroundAnchor, &mut Transform), Without<Particle>>,
     mut messages: MessageWriter<GroundContact>,
+    (rod_contacts, mut rod_messages): (Res<crate::RodContacts>, MessageWriter<crate::RodContact>),
 ) {
+    rod_messages.write_batch(rod_contacts.contacts.iter().copied());
     let b = &*buffers;
     for i in 0..b.entities.len() {
         let Ok((mut p, mut transform)) = particles.get_mut(b.entities[i]) else {
