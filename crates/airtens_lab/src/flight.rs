@@ -9,10 +9,15 @@ use bevy_airtens::prelude::*;
 use std::time::Duration;
 
 /// A steering input as a function of simulated time.
-pub type SteeringProgram = fn(f64) -> f64;
+pub type SteeringProgram = std::sync::Arc<dyn Fn(f64) -> f64 + Send + Sync>;
+
+/// Full input `input` from `start` to `end` seconds, neutral otherwise.
+pub fn turn(start: f64, end: f64, input: f64) -> SteeringProgram {
+    std::sync::Arc::new(move |t| if t >= start && t < end { input } else { 0.0 })
+}
 
 /// What to fly and how.
-#[derive(Clone, Debug)]
+#[derive(Clone)]
 pub struct Flight {
     /// The design (already scaled and at its N).
     pub design: KiteDesign,
@@ -49,10 +54,6 @@ pub struct FlightRecord {
     pub wall_seconds: f64,
 }
 
-fn no_steering(_: f64) -> f64 {
-    0.0
-}
-
 impl Flight {
     /// The design in steady wind for `duration` seconds, with defaults.
     pub fn new(design: KiteDesign, duration: f64) -> Self {
@@ -64,7 +65,7 @@ impl Flight {
             substeps: 16,
             duration,
             yaw_kick: 0.0,
-            steering: no_steering,
+            steering: std::sync::Arc::new(|_| 0.0),
             record_every: 1,
         }
     }

@@ -6,4 +6,8 @@
 
 #![warn(missing_docs)]
 
+pub mod experiments;
 pub mod flight;
+pub mod parallel;
+pub mod plot;
+pub mod summary;

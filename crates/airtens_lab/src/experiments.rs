@@ -1,0 +1,420 @@
+//! The report's three experiments: the size study (Figure 3), the turn
+//! (Figure 4) and the cable tensions during it (Figure 5), each written as
+//! CSV and a PNG plot, and a summary beside the report's figures.
+
+use crate::flight::{Flight, FlightRecord, turn};
+use crate::parallel::run_flights;
+use crate::plot::{Panel, Series, line_charts};
+use airtens_physics::design::KiteDesign;
+use airtens_physics::telemetry::CsvWriter;
+use airtens_physics::wind::{WindModel, WindSpec};
+use std::fs::File;
+use std::io::BufWriter;
+use std::path::{Path, PathBuf};
+
+/// Settings shared by the experiments.
+#[derive(Clone, Debug)]
+pub struct Lab {
+    /// The kite design (at its own size).
+    pub design: KiteDesign,
+    /// Nodes per rod.
+    pub nodes: usize,
+    /// Physics step, s.
+    pub dt: f64,
+    /// Seed of the wind noise.
+    pub seed: u64,
+    /// Mean wind speed, m/s.
+    pub wind_speed: f64,
+    /// The report's noise: speed uniform in this range, m/s.
+    pub noise: (f64, f64),
+    /// Gusts: speed standard deviation (m/s), direction standard deviation
+    /// (degrees), correlation time (s).
+    pub gusts: (f64, f64, f64),
+    /// Sideways launch offset, degrees.
+    pub yaw_kick: f64,
+    /// Worker threads (0: one per core).
+    pub threads: usize,
+    /// Output folder.
+    pub out: PathBuf,
+}
+
+impl Lab {
+    /// The same lab with another sideways launch offset, degrees.
+    pub fn with_yaw_kick(&self, degrees: f64) -> Lab {
+        Lab {
+            yaw_kick: degrees,
+            ..self.clone()
+        }
+    }
+
+    /// Steady wind at the mean speed.
+    pub fn steady(&self) -> WindSpec {
+        WindSpec {
+            speed: self.wind_speed,
+            ..Default::default()
+        }
+    }
+
+    /// The report's noise: speed uniform in `noise`, redrawn every step.
+    pub fn report_noise(&self) -> WindSpec {
+        WindSpec {
+            speed: self.wind_speed,
+            model: WindModel::UniformSpeed {
+                min: self.noise.0,
+                max: self.noise.1,
+            },
+            ..Default::default()
+        }
+    }
+
+    /// Correlated gusts in speed and direction.
+    pub fn gust_wind(&self) -> WindSpec {
+        WindSpec {
+            speed: self.wind_speed,
+            model: WindModel::Gusts {
+                speed_sigma: self.gusts.0,
+                direction_sigma: self.gusts.1.to_radians(),
+                time_scale: self.gusts.2,
+            },
+            ..Default::default()
+        }
+    }
+
+    fn flight(&self, size: f64, wind: WindSpec, duration: f64) -> Flight {
+        let mut f = Flight::new(self.design.scaled_to(size).with_nodes(self.nodes), duration);
+        f.wind = wind;
+        f.seed = self.seed;
+        f.dt = self.dt;
+        f.yaw_kick = self.yaw_kick;
+        // About 100 samples per simulated second.
+        f.record_every = ((0.01 / (self.dt * f.substeps as f64)).round() as usize).max(1);
+        f
+    }
+
+    fn path(&self, name: &str) -> PathBuf {
+        self.out.join(name)
+    }
+}
+
+/// One flight of the size study.
+#[derive(Clone, Debug)]
+pub struct SizeRun {
+    /// Wind model name.
+    pub wind: &'static str,
+    /// Kite size, m.
+    pub size: f64,
+    /// What it recorded.
+    pub record: FlightRecord,
+}
+
+impl SizeRun {
+    /// Peak-to-peak oscillation after the first `settle` seconds (until a crash), m.
+    pub fn oscillation_span(&self, settle: f64) -> f64 {
+        let end = self.record.crashed_at.unwrap_or(f64::INFINITY);
+        let xs = self
+            .record
+            .samples
+            .iter()
+            .filter(|s| s.time >= settle && s.time <= end)
+            .map(|s| s.oscillation);
+        let (lo, hi) = xs.fold((f64::MAX, f64::MIN), |(lo, hi), x| (lo.min(x), hi.max(x)));
+        if lo > hi { 0.0 } else { hi - lo }
+    }
+
+    /// Lowest tether elevation after `settle` seconds (until a crash), degrees.
+    pub fn lowest_elevation(&self, settle: f64) -> f64 {
+        let end = self.record.crashed_at.unwrap_or(f64::INFINITY);
+        self.record
+            .samples
+            .iter()
+            .filter(|s| s.time >= settle && s.time <= end)
+            .map(|s| s.elevation)
+            .fold(f64::MAX, f64::min)
+    }
+}
+
+/// The size study (section 3.2.1, Figure 3): every size in the report's
+/// noise and in gusts. Writes `stability.csv` and `stability.png`.
+pub fn stability(lab: &Lab, sizes: &[f64], duration: f64) -> Result<Vec<SizeRun>, String> {
+    let cases: Vec<(&'static str, WindSpec)> = vec![
+        ("report noise", lab.report_noise()),
+        ("gusts", lab.gust_wind()),
+    ];
+    let mut flights = Vec::new();
+    let mut labels = Vec::new();
+    for (name, wind) in &cases {
+        for &size in sizes {
+            flights.push(lab.flight(size, *wind, duration));
+            labels.push((*name, size));
+        }
+    }
+    let records = run_flights(&flights, lab.threads, "stability");
+    let runs: Vec<SizeRun> = labels
+        .into_iter()
+        .zip(records)
+        .map(|((wind, size), record)| SizeRun { wind, size, record })
+        .collect();
+    let mut csv = csv_file(
+        &lab.path("stability.csv"),
+        &[
+            "wind_model",
+            "size_m",
+            "time_s",
+            "oscillation_m",
+            "elevation_deg",
+            "crashed",
+        ],
+    )?;
+    for (k, run) in runs.iter().enumerate() {
+        let model = if run.wind == "gusts" { 1.0 } else { 0.0 };
+        for s in &run.record.samples {
+            csv.row(&[
+                model,
+                run.size,
+                s.time,
+                s.oscillation,
+                s.elevation,
+                if s.state.crashed() { 1.0 } else { 0.0 },
+            ])
+            .map_err(|e| format!("stability.csv row {k}: {e}"))?;
+        }
+    }
+    csv.finish().map_err(|e| e.to_string())?;
+    let panels: Vec<Panel> = cases
+        .iter()
+        .map(|(name, _)| Panel {
+            title: format!(
+                "Oscillation by kite size, {} m/s mean wind, {name}, {} deg launch offset (x: crash)",
+                lab.wind_speed, lab.yaw_kick
+            ),
+            x_label: "time (s)".into(),
+            y_label: "oscillation (m)".into(),
+            series: runs
+                .iter()
+                .filter(|r| r.wind == *name)
+                .map(|r| oscillation_series(r))
+                .collect(),
+        })
+        .collect();
+    line_charts(&lab.path("stability.png"), &panels)?;
+    Ok(runs)
+}
+
+/// A size run's oscillation, held flat after a crash (as the report draws it).
+fn oscillation_series(r: &SizeRun) -> Series {
+    let crash = r.record.crashed_at;
+    let mut held = None;
+    let points = r
+        .record
+        .samples
+        .iter()
+        .map(|s| {
+            if crash.is_some_and(|c| s.time >= c) {
+                let y = *held.get_or_insert(s.oscillation);
+                (s.time, y)
+            } else {
+                (s.time, s.oscillation)
+            }
+        })
+        .collect();
+    let marks = crash
+        .and_then(|c| r.record.samples.iter().find(|s| s.time >= c))
+        .map(|s| vec![(s.time, s.oscillation)])
+        .unwrap_or_default();
+    Series {
+        name: format!("{} m", r.size),
+        points,
+        marks,
+    }
+}
+
+/// The turn (section 3.2.2, Figures 4 and 5).
+#[derive(Clone, Debug)]
+pub struct TurnRuns {
+    /// When full input starts and ends, s.
+    pub turn: (f64, f64),
+    /// In steady wind.
+    pub steady: FlightRecord,
+    /// In the report's noise.
+    pub noisy: FlightRecord,
+    /// In gusts.
+    pub gusty: FlightRecord,
+}
+
+impl TurnRuns {
+    /// Mean steering angle over the last quarter of the turn, degrees.
+    pub fn held_angle(record: &FlightRecord, turn: (f64, f64)) -> f64 {
+        let from = turn.1 - 0.25 * (turn.1 - turn.0);
+        mean(
+            record
+                .samples
+                .iter()
+                .filter(|s| s.time >= from && s.time < turn.1)
+                .map(|s| s.steering_angle),
+        )
+    }
+
+    /// Range of the steering angle over the second half of the turn, degrees.
+    pub fn angle_range(record: &FlightRecord, turn: (f64, f64)) -> (f64, f64) {
+        let from = 0.5 * (turn.0 + turn.1);
+        record
+            .samples
+            .iter()
+            .filter(|s| s.time >= from && s.time < turn.1)
+            .map(|s| s.steering_angle)
+            .fold((f64::MAX, f64::MIN), |(lo, hi), a| (lo.min(a), hi.max(a)))
+    }
+
+    /// Highest cable tension after `settle` seconds, and which cable, N.
+    pub fn peak_tension(record: &FlightRecord, settle: f64) -> (f64, String) {
+        let mut best = (0.0, String::new());
+        for s in record.samples.iter().filter(|s| s.time >= settle) {
+            for (t, name) in s.cable_tensions.iter().zip(&record.cable_names) {
+                if *t > best.0 {
+                    best = (*t, name.clone());
+                }
+            }
+        }
+        best
+    }
+}
+
+fn mean(xs: impl Iterator<Item = f64>) -> f64 {
+    let (sum, n) = xs.fold((0.0, 0usize), |(s, n), x| (s + x, n + 1));
+    if n == 0 { f64::NAN } else { sum / n as f64 }
+}
+
+/// Flies the turn: neutral, full right input from `turn.0` to `turn.1`,
+/// neutral again, in steady wind, the report's noise and gusts.
+pub fn fly_turn(lab: &Lab, turn_at: (f64, f64), duration: f64) -> TurnRuns {
+    let size = lab.design.size;
+    let mut flights = vec![
+        lab.flight(size, lab.steady(), duration),
+        lab.flight(size, lab.report_noise(), duration),
+        lab.flight(size, lab.gust_wind(), duration),
+    ];
+    for f in &mut flights {
+        f.steering = turn(turn_at.0, turn_at.1, 1.0);
+    }
+    let mut records = run_flights(&flights, lab.threads, "turn").into_iter();
+    TurnRuns {
+        turn: turn_at,
+        steady: records.next().expect("three flights"),
+        noisy: records.next().expect("three flights"),
+        gusty: records.next().expect("three flights"),
+    }
+}
+
+/// Writes `steer.csv` and `steer.png` (Figure 4).
+pub fn write_steer(lab: &Lab, runs: &TurnRuns) -> Result<(), String> {
+    let mut csv = csv_file(
+        &lab.path("steer.csv"),
+        &[
+            "time_s",
+            "steering_input",
+            "angle_steady_deg",
+            "angle_report_noise_deg",
+            "angle_gusts_deg",
+        ],
+    )?;
+    for ((a, b), c) in runs
+        .steady
+        .samples
+        .iter()
+        .zip(&runs.noisy.samples)
+        .zip(&runs.gusty.samples)
+    {
+        csv.row(&[
+            a.time,
+            a.steering_input,
+            a.steering_angle,
+            b.steering_angle,
+            c.steering_angle,
+        ])
+        .map_err(|e| e.to_string())?;
+    }
+    csv.finish().map_err(|e| e.to_string())?;
+    let angle = |name: &str, r: &FlightRecord| Series {
+        name: name.into(),
+        points: r
+            .samples
+            .iter()
+            .map(|s| (s.time, s.steering_angle))
+            .collect(),
+        marks: vec![],
+    };
+    let input = Series {
+        name: "steering input x 10".into(),
+        points: runs
+            .steady
+            .samples
+            .iter()
+            .map(|s| (s.time, s.steering_input * 10.0))
+            .collect(),
+        marks: vec![],
+    };
+    line_charts(
+        &lab.path("steer.png"),
+        &[Panel {
+            title: format!(
+                "Steering angle, {} m kite, {} m/s wind, full right input {}-{} s",
+                lab.design.size, lab.wind_speed, runs.turn.0, runs.turn.1
+            ),
+            x_label: "time (s)".into(),
+            y_label: "steering angle (deg)".into(),
+            series: vec![
+                angle("steady wind", &runs.steady),
+                angle("report noise (uniform 5-7 m/s)", &runs.noisy),
+                angle("gusts", &runs.gusty),
+                input,
+            ],
+        }],
+    )
+}
+
+/// Writes `tensions.csv` and `tensions.png` (Figure 5) from the steady turn.
+pub fn write_tensions(lab: &Lab, runs: &TurnRuns) -> Result<(), String> {
+    let r = &runs.steady;
+    let mut header = vec!["time_s".to_string(), "tether_N".to_string()];
+    header.extend(r.cable_names.iter().map(|n| format!("{n}_N")));
+    let refs: Vec<&str> = header.iter().map(String::as_str).collect();
+    let mut csv = csv_file(&lab.path("tensions.csv"), &refs)?;
+    for s in &r.samples {
+        let mut row = vec![s.time, s.tether_tension];
+        row.extend(&s.cable_tensions);
+        csv.row(&row).map_err(|e| e.to_string())?;
+    }
+    csv.finish().map_err(|e| e.to_string())?;
+    let series = r
+        .cable_names
+        .iter()
+        .enumerate()
+        .map(|(k, name)| Series {
+            name: name.clone(),
+            points: r
+                .samples
+                .iter()
+                .map(|s| (s.time, s.cable_tensions[k]))
+                .collect(),
+            marks: vec![],
+        })
+        .collect();
+    line_charts(
+        &lab.path("tensions.png"),
+        &[Panel {
+            title: format!(
+                "Cable tensions during the turn ({}-{} s), steady {} m/s wind",
+                runs.turn.0, runs.turn.1, lab.wind_speed
+            ),
+            x_label: "time (s)".into(),
+            y_label: "tension (N)".into(),
+            series,
+        }],
+    )
+}
+
+fn csv_file(path: &Path, header: &[&str]) -> Result<CsvWriter<BufWriter<File>>, String> {
+    let file = File::create(path).map_err(|e| format!("{}: {e}", path.display()))?;
+    let header: Vec<String> = header.iter().map(|s| s.to_string()).collect();
+    CsvWriter::new(BufWriter::new(file), &header).map_err(|e| format!("{}: {e}", path.display()))
+}

@@ -1,0 +1,68 @@
+//! The summary table: our figures beside the report's.
+
+use crate::experiments::{SizeRun, TurnRuns};
+use std::fmt::Write;
+
+/// Markdown: the size study per wind model and size, then the comparison
+/// with the report (smallest stable size, steering angle with and without
+/// noise, peak cable tension).
+pub fn summary(runs: &[SizeRun], turn: &TurnRuns, settle: f64) -> String {
+    let mut md = String::new();
+    let _ = writeln!(
+        md,
+        "| wind | size (m) | crashed at (s) | oscillation peak-to-peak after {settle} s (m) | lowest elevation (deg) |"
+    );
+    let _ = writeln!(md, "|---|---|---|---|---|");
+    for r in runs {
+        let crash = r
+            .record
+            .crashed_at
+            .map_or("no crash".to_string(), |t| format!("{t:.1}"));
+        let _ = writeln!(
+            md,
+            "| {} | {} | {} | {:.2} | {:.1} |",
+            r.wind,
+            r.size,
+            crash,
+            r.oscillation_span(settle),
+            r.lowest_elevation(settle)
+        );
+    }
+    let smallest = |wind: &str| {
+        runs.iter()
+            .filter(|r| r.wind == wind && r.record.crashed_at.is_none())
+            .map(|r| r.size)
+            .fold(f64::NAN, f64::min)
+    };
+    let steady = TurnRuns::held_angle(&turn.steady, turn.turn);
+    let (lo, hi) = TurnRuns::angle_range(&turn.noisy, turn.turn);
+    let (glo, ghi) = TurnRuns::angle_range(&turn.gusty, turn.turn);
+    let (peak, cable) = TurnRuns::peak_tension(&turn.steady, settle);
+    let (spike, spike_cable) = TurnRuns::peak_tension(&turn.steady, 0.0);
+    let _ = writeln!(md);
+    let _ = writeln!(md, "| measure | report | airtens |");
+    let _ = writeln!(md, "|---|---|---|");
+    let _ = writeln!(
+        md,
+        "| smallest size that flies the whole run, report noise | 5.8 m (2.9 and 3.3 m crash, 3.9 m touches down twice) | {} m |",
+        smallest("report noise")
+    );
+    let _ = writeln!(
+        md,
+        "| smallest size that flies the whole run, gusts | (not studied) | {} m |",
+        smallest("gusts")
+    );
+    let _ = writeln!(
+        md,
+        "| steering angle, no noise | about 17.5 deg | {steady:.1} deg (mean of the last quarter of the turn) |"
+    );
+    let _ = writeln!(
+        md,
+        "| steering angle, with noise | 7.5 to 33 deg | {lo:.1} to {hi:.1} deg (report noise), {glo:.1} to {ghi:.1} deg (gusts), second half of the turn |"
+    );
+    let _ = writeln!(
+        md,
+        "| peak cable tension | under 300 N (spike at the start) | {peak:.0} N ({cable}) after {settle} s; {spike:.0} N ({spike_cable}) including the launch |"
+    );
+    md
+}
