@@ -120,3 +120,56 @@ fn negative_input_steers_left() {
         "{angle:.3} vs {mirrored:.3}"
     );
 }
+
+#[test]
+fn steering_converges_as_the_rods_get_finer() {
+    // The turn's first 10 s at N = 10, 20, 40, each at 0.8 of its stable step.
+    // (The lab's `converge` command runs the long version.)
+    let run = |n: usize| {
+        let mut f = Flight::new(reference().with_nodes(n), 10.0);
+        f.steering = turn(0.0, f64::INFINITY, 1.0);
+        f.dt = (0.8 * f.stable_dt()).min(2e-4);
+        let r = f.run();
+        let s = r.samples.last().unwrap().clone();
+        (s.steering_angle, s.tether_tension)
+    };
+    let (a10, t10) = run(10);
+    let (a20, t20) = run(20);
+    let (a40, t40) = run(40);
+    assert!(a40 > 1.0, "the kite is turning: {a40:.3}");
+    assert!((a20 - a40).abs() < 0.1, "N=20 {a20:.4} vs N=40 {a40:.4}");
+    assert!((a10 - a40).abs() < 0.5, "{a10:.4} {a20:.4} {a40:.4}");
+    assert!((t20 - t40).abs() < 0.005 * t40, "{t10:.2} {t20:.2} {t40:.2}");
+}
+
+#[test]
+fn a_kite_without_wind_falls_crashes_and_stays_above_the_ground() {
+    // Launched low in still air, the sail parachutes down (about 1.3 m/s) and lies there.
+    let mut f = flight(10.0);
+    f.wind.speed = 0.0;
+    f.design.launch.elevation_deg = 4.0;
+    let (mut app, kite) = f.app();
+    let mut crashes = 0;
+    let mut cursor = app
+        .world_mut()
+        .resource_mut::<bevy::prelude::Messages<KiteCrashed>>()
+        .get_cursor();
+    let ticks = (10.0 / (f.dt * f.substeps as f64)) as usize;
+    for _ in 0..ticks {
+        app.update();
+        let messages = app.world().resource::<bevy::prelude::Messages<KiteCrashed>>();
+        crashes += cursor.read(messages).filter(|c| c.kite == kite).count();
+        let parts = app.world().get::<Kite>(kite).unwrap().particles.clone();
+        for e in parts {
+            let p = app.world().get::<Particle>(e).unwrap();
+            assert!(p.position.y >= p.radius - 1e-9, "{:?} below ground", p.position);
+        }
+    }
+    let sample = app.world().resource::<KiteTelemetry>().get(kite).unwrap().clone();
+    assert_eq!(crashes, 1, "one crash message; last sample {sample:?}");
+    let state = *app.world().get::<FlightState>(kite).unwrap();
+    assert!(state.crashed(), "{state:?}");
+    let sample = app.world().resource::<KiteTelemetry>().get(kite).unwrap().clone();
+    assert!(sample.state.crashed());
+    assert!(sample.centre_of_mass.y < 1.0);
+}

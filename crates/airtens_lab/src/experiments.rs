@@ -418,3 +418,51 @@ fn csv_file(path: &Path, header: &[&str]) -> Result<CsvWriter<BufWriter<File>>, 
     let header: Vec<String> = header.iter().map(|s| s.to_string()).collect();
     CsvWriter::new(BufWriter::new(file), &header).map_err(|e| format!("{}: {e}", path.display()))
 }
+
+/// One resolution of the convergence study.
+#[derive(Clone, Debug)]
+pub struct ConvergenceRun {
+    /// Nodes per rod.
+    pub nodes: usize,
+    /// The step used, s.
+    pub dt: f64,
+    /// Steering angle held at the end of the turn, degrees.
+    pub angle: f64,
+    /// Tether tension then, N.
+    pub tension: f64,
+    /// Wall seconds.
+    pub wall: f64,
+}
+
+/// The same design at each N in `nodes`, full right input from launch for
+/// `duration` s in steady wind, each at 0.8 of its stable step (at most
+/// `lab.dt`): the held steering angle and tether tension should converge.
+pub fn convergence(lab: &Lab, nodes: &[usize], duration: f64) -> Vec<ConvergenceRun> {
+    let flights: Vec<Flight> = nodes
+        .iter()
+        .map(|&n| {
+            let mut f = Flight::new(lab.design.with_nodes(n), duration);
+            f.wind = lab.steady();
+            f.steering = turn(0.0, f64::INFINITY, 1.0);
+            f.dt = (0.8 * f.stable_dt()).min(lab.dt);
+            f.record_every = 50;
+            f
+        })
+        .collect();
+    let records = run_flights(&flights, lab.threads, "convergence");
+    flights
+        .iter()
+        .zip(records)
+        .map(|(f, r)| {
+            let end = r.samples.last().cloned();
+            let from = duration - 2.0;
+            ConvergenceRun {
+                nodes: f.design.nodes_per_rod,
+                dt: f.dt,
+                angle: mean(r.samples.iter().filter(|s| s.time >= from).map(|s| s.steering_angle)),
+                tension: end.map_or(f64::NAN, |s| s.tether_tension),
+                wall: r.wall_seconds,
+            }
+        })
+        .collect()
+}

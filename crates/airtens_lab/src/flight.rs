@@ -146,6 +146,14 @@ impl Flight {
         record
     }
 
+    /// The plugin's estimate of the largest stable step for this kite at
+    /// launch, s (its explicit stability bound).
+    pub fn stable_dt(&self) -> f64 {
+        let (mut app, _) = self.app();
+        app.update();
+        app.world().resource::<SimulationClock>().stable_dt
+    }
+
     /// Flies and records.
     pub fn run(&self) -> FlightRecord {
         self.run_with_progress(|_| {})

@@ -7,7 +7,9 @@
 //! airtens_lab reproduce   # all three and summary.md
 //! ```
 
-use airtens_lab::experiments::{Lab, fly_turn, stability, write_steer, write_tensions};
+use airtens_lab::experiments::{
+    Lab, convergence, fly_turn, stability, write_steer, write_tensions,
+};
 use airtens_lab::summary::summary;
 use airtens_physics::design::KiteDesign;
 use clap::{Args, Parser, Subcommand};
@@ -74,6 +76,15 @@ enum Command {
     Steer(TurnArgs),
     /// Cable tensions during the turn (Figure 5).
     Tensions(TurnArgs),
+    /// The held steering angle and tether tension at several N (convergence in N).
+    Converge {
+        /// Nodes per rod to compare.
+        #[arg(long, value_delimiter = ',', default_value = "10,20,40")]
+        resolutions: Vec<usize>,
+        /// Seconds of full input from launch.
+        #[arg(long, default_value_t = 60.0)]
+        duration: f64,
+    },
     /// All three, and summary.md beside the report's figures.
     Reproduce {
         #[command(flatten)]
@@ -177,6 +188,24 @@ fn run(cli: Cli) -> Result<(), String> {
             let runs = turn_of(t);
             write_tensions(&lab, &runs)?;
             wrote(&["tensions.csv", "tensions.png"]);
+        }
+        Command::Converge {
+            resolutions,
+            duration,
+        } => {
+            let runs = convergence(&lab, resolutions, *duration);
+            println!("| N | dt (ms) | steering angle (deg) | tether tension (N) | wall (s) |");
+            println!("|---|---|---|---|---|");
+            for r in &runs {
+                println!(
+                    "| {} | {:.4} | {:.3} | {:.2} | {:.1} |",
+                    r.nodes,
+                    r.dt * 1e3,
+                    r.angle,
+                    r.tension,
+                    r.wall
+                );
+            }
         }
         Command::Reproduce { stability: s, turn } => {
             let runs = stability(&lab.with_yaw_kick(s.yaw_kick), &s.sizes, s.duration)?;
