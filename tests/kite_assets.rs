@@ -71,12 +71,18 @@ fn a_bad_design_file_is_refused_and_the_game_keeps_running() {
     let given_up = update_until(&mut app, |app| app.world().get::<SpawnKite>(root).is_none());
     assert!(given_up, "the request was dropped");
     assert!(app.world().get::<Kite>(root).is_none());
-    let state = app.world().resource::<AssetServer>().get_load_state(&handle);
+    let state = app
+        .world()
+        .resource::<AssetServer>()
+        .get_load_state(&handle);
     match state {
         Some(bevy::asset::LoadState::Failed(e)) => {
             let text = e.to_string();
             assert!(text.contains("bad.kite.ron"), "{text}");
-            assert!(text.contains("rod 'spar'") && text.contains("`mass`"), "{text}");
+            assert!(
+                text.contains("rod 'spar'") && text.contains("`mass`"),
+                "{text}"
+            );
         }
         other => panic!("expected a failed load, got {other:?}"),
     }

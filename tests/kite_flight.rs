@@ -139,7 +139,10 @@ fn steering_converges_as_the_rods_get_finer() {
     assert!(a40 > 1.0, "the kite is turning: {a40:.3}");
     assert!((a20 - a40).abs() < 0.1, "N=20 {a20:.4} vs N=40 {a40:.4}");
     assert!((a10 - a40).abs() < 0.5, "{a10:.4} {a20:.4} {a40:.4}");
-    assert!((t20 - t40).abs() < 0.005 * t40, "{t10:.2} {t20:.2} {t40:.2}");
+    assert!(
+        (t20 - t40).abs() < 0.005 * t40,
+        "{t10:.2} {t20:.2} {t40:.2}"
+    );
 }
 
 #[test]
@@ -157,19 +160,59 @@ fn a_kite_without_wind_falls_crashes_and_stays_above_the_ground() {
     let ticks = (10.0 / (f.dt * f.substeps as f64)) as usize;
     for _ in 0..ticks {
         app.update();
-        let messages = app.world().resource::<bevy::prelude::Messages<KiteCrashed>>();
+        let messages = app
+            .world()
+            .resource::<bevy::prelude::Messages<KiteCrashed>>();
         crashes += cursor.read(messages).filter(|c| c.kite == kite).count();
         let parts = app.world().get::<Kite>(kite).unwrap().particles.clone();
         for e in parts {
             let p = app.world().get::<Particle>(e).unwrap();
-            assert!(p.position.y >= p.radius - 1e-9, "{:?} below ground", p.position);
+            assert!(
+                p.position.y >= p.radius - 1e-9,
+                "{:?} below ground",
+                p.position
+            );
         }
     }
-    let sample = app.world().resource::<KiteTelemetry>().get(kite).unwrap().clone();
+    let sample = app
+        .world()
+        .resource::<KiteTelemetry>()
+        .get(kite)
+        .unwrap()
+        .clone();
     assert_eq!(crashes, 1, "one crash message; last sample {sample:?}");
     let state = *app.world().get::<FlightState>(kite).unwrap();
     assert!(state.crashed(), "{state:?}");
-    let sample = app.world().resource::<KiteTelemetry>().get(kite).unwrap().clone();
+    let sample = app
+        .world()
+        .resource::<KiteTelemetry>()
+        .get(kite)
+        .unwrap()
+        .clone();
     assert!(sample.state.crashed());
     assert!(sample.centre_of_mass.y < 1.0);
+}
+
+#[test]
+fn the_same_seed_gives_the_same_flight_bit_for_bit() {
+    let noisy = |seed: u64| {
+        let mut f = flight(5.0);
+        f.wind = WindSpec {
+            model: WindModel::Gusts {
+                speed_sigma: 0.6,
+                direction_sigma: 0.1,
+                time_scale: 2.0,
+            },
+            ..Default::default()
+        };
+        f.seed = seed;
+        f.run()
+            .samples
+            .iter()
+            .map(|s| s.centre_of_mass.to_array().map(f64::to_bits))
+            .collect::<Vec<_>>()
+    };
+    let a = noisy(5);
+    assert_eq!(a, noisy(5));
+    assert_ne!(a, noisy(6));
 }

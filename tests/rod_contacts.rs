@@ -56,12 +56,16 @@ fn crossing_rods(collide: bool) -> (App, Vec<Entity>, Vec<Entity>) {
 fn a_falling_rod_rests_on_a_fixed_one_and_contacts_are_reported() {
     let (mut app, _, falling) = crossing_rods(true);
     let mut contacts = 0;
-    for _ in 0..500 {
+    let mut lowest = f64::MAX;
+    for _ in 0..1000 {
         app.update();
         contacts += messages::<RodContact>(&app).len();
+        lowest = lowest.min(particle(&app, falling[4]).position.y);
     }
+    // Never through the fixed rod (its axis at 1.0, two radii of clearance).
+    assert!(lowest > 1.05, "lowest {lowest}");
     let middle = particle(&app, falling[4]);
-    // Resting on top: centre 0.06 m (two radii) above the fixed rod's axis.
+    // After 2 s, resting on top: centre 0.06 m (two radii) above the fixed rod's axis.
     assert!(middle.position.y > 1.05, "{:?}", middle.position);
     assert!(middle.position.y < 1.07, "{:?}", middle.position);
     assert!(contacts > 0);

@@ -86,8 +86,8 @@ impl Lab {
         f.seed = self.seed;
         f.dt = self.dt;
         f.yaw_kick = self.yaw_kick;
-        // About 100 samples per simulated second.
-        f.record_every = ((0.01 / (self.dt * f.substeps as f64)).round() as usize).max(1);
+        // About 20 samples per simulated second.
+        f.record_every = ((0.05 / (self.dt * f.substeps as f64)).round() as usize).max(1);
         f
     }
 
@@ -192,7 +192,7 @@ pub fn stability(lab: &Lab, sizes: &[f64], duration: f64) -> Result<Vec<SizeRun>
             series: runs
                 .iter()
                 .filter(|r| r.wind == *name)
-                .map(|r| oscillation_series(r))
+                .map(oscillation_series)
                 .collect(),
         })
         .collect();
@@ -459,7 +459,12 @@ pub fn convergence(lab: &Lab, nodes: &[usize], duration: f64) -> Vec<Convergence
             ConvergenceRun {
                 nodes: f.design.nodes_per_rod,
                 dt: f.dt,
-                angle: mean(r.samples.iter().filter(|s| s.time >= from).map(|s| s.steering_angle)),
+                angle: mean(
+                    r.samples
+                        .iter()
+                        .filter(|s| s.time >= from)
+                        .map(|s| s.steering_angle),
+                ),
                 tension: end.map_or(f64::NAN, |s| s.tether_tension),
                 wall: r.wall_seconds,
             }

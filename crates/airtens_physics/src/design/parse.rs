@@ -65,7 +65,7 @@ impl KiteDesign {
         let total = self.rods.iter().map(|r| r.mass).sum::<f64>()
             + self.points.iter().map(|p| p.mass).sum::<f64>()
             + self.sail_mass;
-        if !(total > 0.0) {
+        if total.is_nan() || total <= 0.0 {
             return Err(DesignError::in_field(
                 design.clone(),
                 "",
