@@ -212,7 +212,7 @@ fn run(cli: Cli) -> Result<(), String> {
             let turn = turn_of(turn);
             write_steer(&lab, &turn)?;
             write_tensions(&lab, &turn)?;
-            let md = summary(&runs, &turn, SETTLE);
+            let md = summary(&runs, &turn, SETTLE, lab.dt);
             std::fs::write(lab.out.join("summary.md"), &md).map_err(|e| e.to_string())?;
             print!("{md}");
             wrote(&[

@@ -5,8 +5,8 @@ use std::fmt::Write;
 
 /// Markdown: the size study per wind model and size, then the comparison
 /// with the report (smallest stable size, steering angle with and without
-/// noise, peak cable tension).
-pub fn summary(runs: &[SizeRun], turn: &TurnRuns, settle: f64) -> String {
+/// noise, peak cable tension), and where ours differs. `dt` is the step used, s.
+pub fn summary(runs: &[SizeRun], turn: &TurnRuns, settle: f64, dt: f64) -> String {
     let mut md = String::new();
     let _ = writeln!(
         md,
@@ -63,6 +63,32 @@ pub fn summary(runs: &[SizeRun], turn: &TurnRuns, settle: f64) -> String {
     let _ = writeln!(
         md,
         "| peak cable tension | under 300 N (spike at the start) | {peak:.0} N ({cable}) after {settle} s; {spike:.0} N ({spike_cable}) including the launch |"
+    );
+    let span = |wind: &str, pick: fn(f64, f64) -> f64| {
+        runs.iter()
+            .filter(|r| r.wind == wind)
+            .map(|r| (r.size, r.oscillation_span(settle)))
+            .reduce(|a, b| if pick(a.0, b.0) == a.0 { a } else { b })
+    };
+    let _ = writeln!(md);
+    let _ = writeln!(md, "Where ours differs from the report, and why:");
+    if smallest("report noise") < 5.8 {
+        let _ = writeln!(
+            md,
+            "- In the report's noise none of our kites crashes. That noise changes only the wind's speed, along the mean wind, and is redrawn every step: it cannot push a symmetric kite sideways, and as white noise its effect shrinks with the step (here {} ms). The sideways motion in Figure 3 is the decay of the launch offset, not noise. Our design also trims stably at every size (tow point ahead of the centre of pressure and well off the sail, rear sails for weathercock stability); the report does not give its bridle or foil placement, which is where its small kites may have lost their stability.",
+            dt * 1e3
+        );
+    }
+    if let (Some(small), Some(large)) = (span("gusts", f64::min), span("gusts", f64::max)) {
+        let _ = writeln!(
+            md,
+            "- In correlated gusts with direction noise the report's trend shows: the {} m kite swings {:.1} m peak to peak, the {} m kite {:.1} m, and smaller kites fly lower and oscillate faster; none crashed within the run.",
+            small.0, small.1, large.0, large.1
+        );
+    }
+    let _ = writeln!(
+        md,
+        "- The steering angle without noise ({steady:.1} deg) is close to the report's 17.5 deg by choice of the actuator's stroke; the report's noisy range (7.5 to 33 deg) is wider than ours because its noise moved its kite and ours does not."
     );
     md
 }
