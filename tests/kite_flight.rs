@@ -216,3 +216,33 @@ fn the_same_seed_gives_the_same_flight_bit_for_bit() {
     assert_eq!(a, noisy(5));
     assert_ne!(a, noisy(6));
 }
+
+#[test]
+fn rods_shorten_by_less_than_one_percent_under_the_flying_loads() {
+    let f = flight(20.0);
+    let (mut app, kite) = f.app();
+    let ticks = (20.0 / (f.dt * f.substeps as f64)) as usize;
+    let mut shortest: [f64; 2] = [f64::MAX; 2];
+    for _ in 0..ticks {
+        app.update();
+        let k = app.world().get::<Kite>(kite).unwrap().clone();
+        for (r, nodes) in [&k.spine_nodes, &k.spar_nodes].into_iter().enumerate() {
+            let length: f64 = nodes
+                .windows(2)
+                .map(|w| {
+                    let a = app.world().get::<Particle>(w[0]).unwrap().position;
+                    let b = app.world().get::<Particle>(w[1]).unwrap().position;
+                    (a - b).length()
+                })
+                .sum();
+            shortest[r] = shortest[r].min(length);
+        }
+    }
+    eprintln!(
+        "shortest spine {:.4} m, spar {:.4} m",
+        shortest[0], shortest[1]
+    );
+    // Spine 5.8 m, spar 5.0 m at rest.
+    assert!(shortest[0] > 0.99 * 5.8, "spine {:.4} m", shortest[0]);
+    assert!(shortest[1] > 0.99 * 5.0, "spar {:.4} m", shortest[1]);
+}
