@@ -246,3 +246,27 @@ fn rods_shorten_by_less_than_one_percent_under_the_flying_loads() {
     assert!(shortest[0] > 0.99 * 5.8, "spine {:.4} m", shortest[0]);
     assert!(shortest[1] > 0.99 * 5.0, "spar {:.4} m", shortest[1]);
 }
+
+#[test]
+fn telemetry_follows_a_tether_tied_to_a_point_along_a_rod() {
+    let mut f = flight(0.1);
+    f.design.tether.end = airtens::physics::design::At::Rod("spine".into(), 0.5);
+    let (mut app, kite) = f.app();
+    app.update();
+    let sample = app
+        .world()
+        .resource::<KiteTelemetry>()
+        .get(kite)
+        .unwrap()
+        .clone();
+    let nodes = app.world().get::<Kite>(kite).unwrap().spine_nodes.clone();
+    // N = 10: fraction 0.5 is halfway between nodes 4 and 5.
+    let p = |i: usize| app.world().get::<Particle>(nodes[i]).unwrap().position;
+    let expected = (p(4) + p(5)) * 0.5;
+    assert!(
+        (sample.tether - expected).length() < 1e-12,
+        "{:?} vs {expected:?}",
+        sample.tether
+    );
+    assert!((sample.tether.length() - 30.0).abs() < 0.1);
+}

@@ -116,6 +116,7 @@ pub(crate) fn record_telemetry(
     cables: Query<&Cable>,
     tethers: Query<&Tether>,
     anchors: Query<&GroundAnchor>,
+    rods: Query<&crate::Rod>,
     wind: Res<Wind>,
     clock: Res<SimulationClock>,
     contacts: Res<GroundContacts>,
@@ -141,7 +142,14 @@ pub(crate) fn record_telemetry(
             Ok(t) => {
                 let end = match t.end {
                     crate::Attachment::Particle(e) => particles.get(e).map(|p| p.position).ok(),
-                    crate::Attachment::OnRod { .. } => None,
+                    crate::Attachment::OnRod { rod, fraction } => {
+                        rods.get(rod).ok().and_then(|r| {
+                            let (i, j, w) = r.spec.point_at(fraction);
+                            let a = particles.get(*r.nodes.get(i)?).ok()?.position;
+                            let b = particles.get(*r.nodes.get(j)?).ok()?.position;
+                            Some(a * (1.0 - w) + b * w)
+                        })
+                    }
                 };
                 (end.unwrap_or(com) - anchor, t.tension)
             }
