@@ -183,12 +183,6 @@ fn a_kite_without_wind_falls_crashes_and_stays_above_the_ground() {
     assert_eq!(crashes, 1, "one crash message; last sample {sample:?}");
     let state = *app.world().get::<FlightState>(kite).unwrap();
     assert!(state.crashed(), "{state:?}");
-    let sample = app
-        .world()
-        .resource::<KiteTelemetry>()
-        .get(kite)
-        .unwrap()
-        .clone();
     assert!(sample.state.crashed());
     assert!(sample.centre_of_mass.y < 1.0);
 }

@@ -4,7 +4,7 @@
 use super::{At, DesignError, KiteDesign, KitePose, Rest};
 use crate::Vec3;
 use crate::blueprint::{
-    Blueprint, BlueprintPoint, CableEntry, FoilEntry, PointRef, RestLength, StructureBuilder,
+    Blueprint, BuildError, CableEntry, FoilEntry, PointRef, RestLength, StructureBuilder,
     TetherEntry,
 };
 use crate::foil::triangle_area;
@@ -124,27 +124,12 @@ impl KiteDesign {
                 },
             );
         }
-        // Foil areas as built (rods placed, before any sail mass), for the sail mass split.
-        let areas = self.foil_areas(pose)?;
-        let total_area: f64 = areas.iter().sum();
-        let rod_mass = |at: &At| match at {
-            At::Rod(name, _) => self
-                .rods
-                .iter()
-                .find(|r| &r.name == name)
-                .map_or(0.0, |r| r.mass),
-            At::Point(name) => self
-                .points
-                .iter()
-                .find(|p| &p.name == name)
-                .map_or(0.0, |p| p.mass),
-        };
-        for (c, name) in self.cables.iter().zip(self.cables.iter().map(|c| &c.name)) {
+        for c in &self.cables {
             let steer = self
                 .steering
                 .cables
                 .iter()
-                .find(|(n, _)| n == name)
+                .find(|(n, _)| *n == c.name)
                 .map(|(_, g)| *g);
             let rest = match c.rest {
                 Rest::Metres(m) => RestLength::Metres(m),
@@ -165,21 +150,14 @@ impl KiteDesign {
                 }),
             });
         }
-        for (f, area) in self.foils.iter().zip(&areas) {
-            let mass = if total_area > 0.0 {
-                self.sail_mass * area / total_area
-            } else {
-                0.0
-            };
-            let split = f
-                .corners
-                .clone()
-                .map(|c| mass / 3.0 + self.split_rod_share * rod_mass(&c));
+        // Sail masses and split masses are set once the rods are placed (they
+        // follow the sails' areas as built).
+        for f in &self.foils {
             b = b.foil(FoilEntry {
                 name: f.name.clone(),
                 corners: f.corners.clone().map(|c| point_ref(&c)),
-                split_masses: Some(split),
-                mass,
+                split_masses: None,
+                mass: 0.0,
             });
         }
         let t = &self.tether;
@@ -199,6 +177,7 @@ impl KiteDesign {
             },
         });
         let mut blueprint = b.build().map_err(|e| build_error(self, e))?;
+        self.spread_sail_mass(&mut blueprint)?;
         let mut plan = SteeringPlan {
             cables: vec![],
             stroke: self.steering.stroke,
@@ -244,62 +223,61 @@ impl KiteDesign {
             blueprint,
         })
     }
+}
 
-    /// Areas of the foils with the rods as built at `pose`, m^2.
-    fn foil_areas(&self, pose: &KitePose) -> Result<Vec<f64>, DesignError> {
-        // Build the bare frame (rods and points only) to place the corners.
-        let mut b = StructureBuilder::new(&self.name);
-        for p in &self.points {
-            b = b.particle(&p.name, pose.to_world(p.position), p.mass, p.radius);
-        }
-        for r in &self.rods {
-            let mut spec = RodSpec::new(
-                self.nodes_of(r),
-                r.mass,
-                r.length,
-                r.stiffness,
-                r.damping,
-                r.bending,
-            );
-            spec.node_radius = r.node_radius;
-            let chord = (r.sagitta > 0.0).then(|| chord_for_sagitta(r.length, r.sagitta));
-            b = b.rod(
-                &r.name,
-                spec,
-                RodPlacement {
-                    centre: pose.to_world(r.centre),
-                    axis: pose.direction(r.axis),
-                    bow: pose.direction(r.bow),
-                    chord,
-                },
-            );
-        }
-        let frame = b.build().map_err(|e| build_error(self, e))?;
-        let place = |at: &At| -> Vec3 {
-            let p = match at {
-                At::Point(name) => BlueprintPoint::Particle(
-                    frame
-                        .particles
-                        .iter()
-                        .position(|q| &q.name == name)
-                        .expect("checked"),
-                ),
-                At::Rod(name, f) => BlueprintPoint::OnRod {
-                    rod: frame
-                        .rods
-                        .iter()
-                        .position(|(r, _)| &r.name == name)
-                        .expect("checked"),
-                    fraction: *f,
-                },
-            };
-            frame.position(&p)
-        };
-        Ok(self
+impl KiteDesign {
+    /// Spreads `sail_mass` over the blueprint's foils by their area as built
+    /// (a third at each corner) and sets each foil's split masses: the
+    /// corner's sail mass plus `split_rod_share` of the mass of the rod (or
+    /// point) it sits on.
+    fn spread_sail_mass(&self, blueprint: &mut Blueprint) -> Result<(), DesignError> {
+        let areas: Vec<f64> = blueprint
             .foils
             .iter()
-            .map(|f| triangle_area(&f.corners.clone().map(|c| place(&c))))
-            .collect())
+            .map(|(_, corners)| triangle_area(&corners.map(|c| blueprint.position(&c))))
+            .collect();
+        let total_area: f64 = areas.iter().sum();
+        let rod_mass = |at: &At| match at {
+            At::Rod(name, _) => self
+                .rods
+                .iter()
+                .find(|r| &r.name == name)
+                .map_or(0.0, |r| r.mass),
+            At::Point(name) => self
+                .points
+                .iter()
+                .find(|p| &p.name == name)
+                .map_or(0.0, |p| p.mass),
+        };
+        for ((entry, _), (f, area)) in blueprint
+            .foils
+            .iter_mut()
+            .zip(self.foils.iter().zip(&areas))
+        {
+            let mass = if total_area > 0.0 {
+                self.sail_mass * area / total_area
+            } else {
+                0.0
+            };
+            let split = f
+                .corners
+                .clone()
+                .map(|c| mass / 3.0 + self.split_rod_share * rod_mass(&c));
+            if let Some(&bad) = split.iter().find(|m| !(**m > 0.0 && m.is_finite())) {
+                return Err(build_error(
+                    self,
+                    BuildError::Invalid {
+                        element: format!("foil '{}'", f.name),
+                        field: "split masses",
+                        must_be: "positive",
+                        value: bad,
+                    },
+                ));
+            }
+            entry.mass = mass;
+            entry.split_masses = Some(split);
+        }
+        Ok(())
     }
 }
 
@@ -320,7 +298,7 @@ pub(crate) fn chord_for_sagitta(length: f64, sagitta: f64) -> f64 {
 }
 
 /// A structure-builder error, named for the design.
-fn build_error(design: &KiteDesign, e: crate::blueprint::BuildError) -> DesignError {
+fn build_error(design: &KiteDesign, e: BuildError) -> DesignError {
     DesignError {
         file: String::new(),
         position: None,
