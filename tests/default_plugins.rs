@@ -1,20 +1,58 @@
-//! The plugin runs beside Bevy's `DefaultPlugins` (here without a window or
-//! renderer: the headless feature set plus `default_app`), not only
-//! `MinimalPlugins`.
+//! The plugins run inside Bevy's `DefaultPlugins` (the examples' feature
+//! set, with the window, winit and the GPU switched off so it runs in a
+//! test), not only `MinimalPlugins`: the physics steps, and the render
+//! plugin builds its visuals for whatever is spawned and removes them with it.
 
 use airtens::physics::presets::{BenchVariant, bench_kite};
 use airtens::prelude::*;
 use bevy::prelude::*;
+use bevy::render::RenderPlugin;
+use bevy::render::settings::WgpuSettings;
 use bevy::time::TimeUpdateStrategy;
+use bevy::window::ExitCondition;
+use bevy::winit::WinitPlugin;
+use bevy_airtens_render::{
+    AirtensRenderPlugin, FoilVisual, InterpolatedPosition, RodNodeVisual, RodSegmentVisual,
+    VisualOf, segment_transform,
+};
+
+fn default_app() -> App {
+    let mut app = App::new();
+    app.add_plugins((
+        DefaultPlugins
+            .set(WindowPlugin {
+                primary_window: None,
+                exit_condition: ExitCondition::DontExit,
+                ..default()
+            })
+            .set(RenderPlugin {
+                render_creation: WgpuSettings {
+                    backends: None,
+                    ..default()
+                }
+                .into(),
+                ..default()
+            })
+            .disable::<WinitPlugin>()
+            .disable::<bevy::log::LogPlugin>(),
+        AirtensPlugin::default(),
+        AirtensRenderPlugin::default(),
+    ))
+    .insert_resource(TimeUpdateStrategy::FixedTimesteps(1));
+    while app.plugins_state() == bevy::app::PluginsState::Adding {
+        bevy::tasks::tick_global_task_pools_on_main_thread();
+    }
+    app.finish();
+    app.cleanup();
+    app
+}
 
 #[test]
-fn plugin_steps_a_kite_inside_default_plugins() {
-    let mut app = App::new();
-    app.add_plugins((DefaultPlugins, AirtensPlugin::default()))
-        .insert_resource(TimeUpdateStrategy::FixedTimesteps(1))
-        .add_systems(Startup, |mut commands: Commands| {
-            spawn_blueprint(&mut commands, &bench_kite(10, BenchVariant::Soft));
-        });
+fn plugins_step_and_draw_a_kite_inside_default_plugins() {
+    let mut app = default_app();
+    app.add_systems(Startup, |mut commands: Commands| {
+        spawn_blueprint(&mut commands, &bench_kite(10, BenchVariant::Soft));
+    });
     app.world_mut().resource_mut::<PhysicsSettings>().ground = false;
     // The first update only starts the clock.
     for _ in 0..65 {
@@ -26,13 +64,21 @@ fn plugin_steps_a_kite_inside_default_plugins() {
         "one simulated second: {}",
         clock.time
     );
-    // Transforms follow the physics, and Bevy's propagation gives the same in GlobalTransform.
-    let mut q = app
-        .world_mut()
-        .query::<(&Particle, &Transform, &GlobalTransform)>();
+
+    // Transforms follow the (interpolated) physics, and Bevy's propagation
+    // gives the same in GlobalTransform.
+    let world = app.world_mut();
+    let mut q = world.query::<(
+        &Particle,
+        &InterpolatedPosition,
+        &Transform,
+        &GlobalTransform,
+    )>();
     let mut count = 0;
-    for (p, t, g) in q.iter(app.world()) {
-        assert!((t.translation - p.position.as_vec3()).length() < 1e-4);
+    for (p, i, t, g) in q.iter(world) {
+        assert!(i.ready);
+        assert!((i.current - p.position).length() < 1e-9);
+        assert!((t.translation - i.drawn).length() < 1e-6);
         assert!(
             (g.translation() - t.translation).length() < 1e-3,
             "root at the origin"
@@ -40,4 +86,54 @@ fn plugin_steps_a_kite_inside_default_plugins() {
         count += 1;
     }
     assert_eq!(count, 20);
+
+    // One tube per rod segment and one ball per node, on the nodes; one
+    // triangle per foil.
+    let rods: Vec<(Entity, Rod)> = world
+        .query::<(Entity, &Rod)>()
+        .iter(world)
+        .map(|(e, r)| (e, r.clone()))
+        .collect();
+    let segments: Vec<(RodSegmentVisual, Transform)> = world
+        .query::<(&RodSegmentVisual, &Transform)>()
+        .iter(world)
+        .map(|(s, t)| (*s, *t))
+        .collect();
+    let expected: usize = rods.iter().map(|(_, r)| r.nodes.len() - 1).sum();
+    assert_eq!(segments.len(), expected);
+    let balls = world.query::<&RodNodeVisual>().iter(world).count();
+    assert_eq!(
+        balls,
+        rods.iter().map(|(_, r)| r.nodes.len()).sum::<usize>()
+    );
+    let radius = app
+        .world()
+        .resource::<bevy_airtens_render::RenderSettings>()
+        .rod_radius;
+    for (segment, transform) in &segments {
+        let rod = &rods.iter().find(|(e, _)| *e == segment.rod).unwrap().1;
+        let drawn = |k: usize| {
+            app.world()
+                .get::<InterpolatedPosition>(rod.nodes[k])
+                .unwrap()
+                .drawn
+        };
+        let want = segment_transform(drawn(segment.index), drawn(segment.index + 1), radius);
+        assert!((transform.translation - want.translation).length() < 1e-5);
+        assert!((transform.scale - want.scale).length() < 1e-5);
+    }
+    let world = app.world_mut();
+    let foils = world.query::<&Foil>().iter(world).count();
+    assert!(foils > 0);
+    assert_eq!(world.query::<&FoilVisual>().iter(world).count(), foils);
+
+    // Despawning the structure removes every visual.
+    let root = world
+        .query_filtered::<Entity, With<Structure>>()
+        .single(world)
+        .unwrap();
+    world.entity_mut(root).despawn();
+    app.update();
+    let world = app.world_mut();
+    assert_eq!(world.query::<&VisualOf>().iter(world).count(), 0);
 }

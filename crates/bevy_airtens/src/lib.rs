@@ -22,6 +22,8 @@
 //!   [`KiteSample`] messages report each tick; [`KiteCrashed`] reports a crash.
 //! - A steering system goes before [`PhysicsSet::Prepare`] and sets
 //!   [`CableActuator::target_length`] or [`Tether::reel_rate`].
+//! - [`KiteKeyboardPlugin`]: keyboard steering, reeling, pause, step and speed,
+//!   read before the fixed loop; app-level requests come as [`ControlAction`]s.
 //! - Elements are simulated in the order they were added (not by entity
 //!   index), so two identical apps give bit-identical results.
 //! - A non-finite state freezes the structure it appeared in and sends a
@@ -35,6 +37,7 @@ mod buffers;
 mod cable;
 mod clock;
 mod contacts;
+mod controls;
 mod convert;
 mod diagnostics;
 mod flight;
@@ -62,6 +65,10 @@ pub use buffers::SimulationBuffers;
 pub use cable::{Cable, CableActuator};
 pub use clock::SimulationClock;
 pub use contacts::{GroundContact, GroundContacts};
+pub use controls::{
+    ControlAction, KeyBindings, KeyboardSteered, KiteKeyboardPlugin, SPEED_RANGE, held_steering,
+    next_speed,
+};
 pub use diagnostics::SimulationError;
 pub use flight::{CRASH_HOLD, FlightState, KiteCrashed};
 pub use foil::{Foil, FoilState};
@@ -83,12 +90,12 @@ pub use airtens_physics;
 /// Everything a user of the plugin usually needs.
 pub mod prelude {
     pub use crate::{
-        AirtensPlugin, Attachment, Cable, CableActuator, FlightState, Foil, FoilState, ForceSet,
-        GroundAnchor, GroundContact, GroundContacts, Kite, KiteAssetPlugin, KiteCrashed,
-        KiteDesignAsset, KiteSample, KiteSteering, KiteTelemetry, Particle, PhysicsSet,
-        PhysicsSettings, PhysicsSubstep, Rod, RodContact, RodContacts, SimulationBuffers,
-        SimulationClock, SimulationError, SpawnKite, Structure, SubstepSet, Tether, Wind,
-        spawn_blueprint, spawn_kite, spawn_kite_design,
+        AirtensPlugin, Attachment, Cable, CableActuator, ControlAction, FlightState, Foil,
+        FoilState, ForceSet, GroundAnchor, GroundContact, GroundContacts, KeyboardSteered, Kite,
+        KiteAssetPlugin, KiteCrashed, KiteDesignAsset, KiteKeyboardPlugin, KiteSample,
+        KiteSteering, KiteTelemetry, Particle, PhysicsSet, PhysicsSettings, PhysicsSubstep, Rod,
+        RodContact, RodContacts, SimulationBuffers, SimulationClock, SimulationError, SpawnKite,
+        Structure, SubstepSet, Tether, Wind, spawn_blueprint, spawn_kite, spawn_kite_design,
     };
     pub use airtens_physics::blueprint::{
         Blueprint, BuildError, CableEntry, FoilEntry, PointRef, RestLength, StructureBuilder,

@@ -1,6 +1,6 @@
 //! The wind resource.
 
-use airtens_physics::wind::{WindSampler, WindSpec};
+use airtens_physics::wind::{WindModel, WindSampler, WindSpec};
 use bevy::math::DVec3;
 use bevy::prelude::*;
 
@@ -51,6 +51,45 @@ impl Wind {
         self.seed
     }
 
+    /// The half-width of the report's uniform speed noise about the mean, if
+    /// that is the model.
+    pub fn uniform_noise(&self) -> Option<f64> {
+        match self.spec.model {
+            WindModel::UniformSpeed { min, max } => Some((max - min) / 2.0),
+            _ => None,
+        }
+    }
+
+    /// Switches to the report's uniform noise, `speed ± half_range` (kept
+    /// non-negative), or to steady wind with `None`.
+    pub fn set_uniform_noise(&mut self, half_range: Option<f64>) {
+        self.spec.model = match half_range {
+            Some(h) => WindModel::UniformSpeed {
+                min: (self.spec.speed - h.abs()).max(0.0),
+                max: self.spec.speed + h.abs(),
+            },
+            None => WindModel::Steady,
+        };
+    }
+
+    /// Steady wind if noisy, else the report's uniform noise of `half_range`.
+    pub fn toggle_uniform_noise(&mut self, half_range: f64) {
+        let next = match self.uniform_noise() {
+            Some(_) => None,
+            None => Some(half_range),
+        };
+        self.set_uniform_noise(next);
+    }
+
+    /// Sets the mean speed, moving a uniform noise band with it.
+    pub fn set_mean_speed(&mut self, speed: f64) {
+        let noise = self.uniform_noise();
+        self.spec.speed = speed.max(0.0);
+        if noise.is_some() {
+            self.set_uniform_noise(noise);
+        }
+    }
+
     /// Draws the next sample for a step of `dt`.
     pub(crate) fn sample(&mut self, dt: f64) -> airtens_physics::Vec3 {
         self.elapsed += dt;
@@ -68,5 +107,35 @@ impl Wind {
 impl Default for Wind {
     fn default() -> Self {
         Wind::new(WindSpec::default(), 0)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn noise_band_follows_the_mean() {
+        let mut wind = Wind::default();
+        wind.set_mean_speed(6.0);
+        assert_eq!(wind.uniform_noise(), None);
+        wind.set_uniform_noise(Some(1.0));
+        assert_eq!(
+            wind.spec.model,
+            WindModel::UniformSpeed { min: 5.0, max: 7.0 }
+        );
+        wind.set_mean_speed(8.0);
+        assert_eq!(
+            wind.spec.model,
+            WindModel::UniformSpeed { min: 7.0, max: 9.0 }
+        );
+        assert_eq!(wind.uniform_noise(), Some(1.0));
+        wind.toggle_uniform_noise(0.5);
+        assert_eq!(wind.spec.model, WindModel::Steady);
+        wind.toggle_uniform_noise(0.5);
+        assert_eq!(wind.uniform_noise(), Some(0.5));
+        wind.set_uniform_noise(None);
+        assert_eq!(wind.spec.model, WindModel::Steady);
+        assert_eq!(wind.spec.speed, 8.0);
     }
 }

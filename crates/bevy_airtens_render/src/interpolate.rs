@@ -1,0 +1,94 @@
+//! Smooth motion at any frame rate: each particle's drawn position is
+//! interpolated between the last two fixed steps, by how far the frame is
+//! into the next step (the pattern of Bevy's `physics_in_fixed_timestep`).
+
+use bevy::math::DVec3;
+use bevy::prelude::*;
+use bevy_airtens::Particle;
+
+/// A particle's positions at the last two fixed ticks and the position drawn
+/// this frame. Required by every [`Particle`] once the render plugin is
+/// added; it starts from the particle's position at its first tick or frame.
+#[derive(Component, Clone, Copy, Debug, Default, PartialEq)]
+pub struct InterpolatedPosition {
+    /// Position after the tick before last, m.
+    pub previous: DVec3,
+    /// Position after the last tick, m.
+    pub current: DVec3,
+    /// Position drawn this frame, m.
+    pub drawn: Vec3,
+    /// Set once the positions have been taken from the particle.
+    pub ready: bool,
+}
+
+impl InterpolatedPosition {
+    /// Starts at rest at `position` (no interpolation across a spawn).
+    pub fn at(position: DVec3) -> Self {
+        InterpolatedPosition {
+            previous: position,
+            current: position,
+            drawn: position.as_vec3(),
+            ready: true,
+        }
+    }
+
+    /// The position a fraction `alpha` in `[0, 1]` of the way from the
+    /// previous tick to the last one.
+    pub fn blend(&self, alpha: f64) -> DVec3 {
+        self.previous.lerp(self.current, alpha.clamp(0.0, 1.0))
+    }
+}
+
+/// After each fixed tick: the last position becomes the previous one.
+pub(crate) fn record_tick(mut particles: Query<(&Particle, &mut InterpolatedPosition)>) {
+    for (particle, mut interpolated) in &mut particles {
+        let position = particle.position;
+        if !position.is_finite() {
+            continue;
+        }
+        if interpolated.ready {
+            interpolated.previous = interpolated.current;
+            interpolated.current = position;
+        } else {
+            *interpolated = InterpolatedPosition::at(position);
+        }
+    }
+}
+
+/// Every frame, after the fixed loop: the drawn position, also written to
+/// the particle's `Transform` so anything a user attaches to it moves
+/// smoothly too.
+pub(crate) fn interpolate(
+    fixed: Res<Time<Fixed>>,
+    mut particles: Query<(&Particle, &mut InterpolatedPosition, &mut Transform)>,
+) {
+    let alpha = fixed.overstep_fraction_f64();
+    for (particle, mut interpolated, mut transform) in &mut particles {
+        if !interpolated.ready && particle.position.is_finite() {
+            *interpolated = InterpolatedPosition::at(particle.position);
+        }
+        let drawn = interpolated.blend(alpha).as_vec3();
+        if drawn.is_finite() {
+            interpolated.drawn = drawn;
+            transform.translation = drawn;
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn blend_goes_from_previous_to_current() {
+        let mut p = InterpolatedPosition::at(DVec3::new(1.0, 2.0, 3.0));
+        assert_eq!(p.blend(0.7), DVec3::new(1.0, 2.0, 3.0));
+        p.previous = DVec3::ZERO;
+        p.current = DVec3::new(2.0, -4.0, 8.0);
+        assert_eq!(p.blend(0.0), DVec3::ZERO);
+        assert_eq!(p.blend(0.25), DVec3::new(0.5, -1.0, 2.0));
+        assert_eq!(p.blend(1.0), p.current);
+        // Out-of-range fractions clamp rather than extrapolate.
+        assert_eq!(p.blend(3.0), p.current);
+    }
+}

@@ -1,0 +1,49 @@
+//! # bevy_airtens_render
+//!
+//! Draws what [`bevy_airtens`] simulates, in any Bevy app with a 3-D
+//! renderer: add [`AirtensRenderPlugin`] beside [`bevy_airtens::AirtensPlugin`]
+//! and your own camera and lights.
+//!
+//! - Rods: a tube per segment and a ball per node, following the nodes.
+//! - Cables and tethers: lines coloured by tension ([`tension_colour`]).
+//! - Foils: translucent double-sided triangles.
+//! - Scenery: anchor markers, a ground grid, a wind arrow.
+//! - Motion is interpolated between fixed steps ([`InterpolatedPosition`]).
+//! - A debug gizmo layer ([`PhysicsDebugGizmos`]): aero force at each centre
+//!   of pressure, foil normals, particle nodes.
+//! - [`KiteCameraPlugin`]: an orbit camera that follows a kite, or the
+//!   flyer's view from the anchor, on cameras you mark [`KiteCamera`].
+//! - Feature `panel`: `KitePanelPlugin`, an egui panel with the wind, speed,
+//!   size and steering controls, live plots, crash indicator and rates.
+
+#![warn(missing_docs)]
+
+mod attach;
+mod camera;
+mod debug;
+mod foils;
+mod interpolate;
+mod lines;
+#[cfg(feature = "panel")]
+mod panel;
+mod plugin;
+mod rods;
+mod scene;
+mod tension;
+mod visual;
+
+pub use attach::drawn_point;
+pub use camera::{CameraMode, KiteCamera, KiteCameraPlugin};
+pub use debug::toggle_debug_layer;
+pub use foils::{FoilVisual, triangle_mesh, triangle_normal};
+pub use interpolate::InterpolatedPosition;
+#[cfg(feature = "panel")]
+pub use panel::{KitePanel, KitePanelPlugin, PlotSample};
+pub use plugin::{
+    AirtensGizmos, AirtensRenderPlugin, AirtensRenderSet, PhysicsDebugGizmos, RenderAssets,
+    RenderSettings,
+};
+pub use rods::{RodNodeVisual, RodSegmentVisual, segment_transform};
+pub use scene::AnchorVisual;
+pub use tension::{TENSION_STOPS, tension_colour};
+pub use visual::{VisualOf, Visuals};

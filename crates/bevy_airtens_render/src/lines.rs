@@ -1,0 +1,52 @@
+//! Cables and tethers drawn as lines coloured by their tension.
+
+use crate::attach::drawn_point;
+use crate::interpolate::InterpolatedPosition;
+use crate::plugin::{AirtensGizmos, RenderSettings};
+use crate::tension::tension_colour;
+use bevy::prelude::*;
+use bevy_airtens::{Cable, GroundAnchor, Rod, Tether};
+
+/// Draws every cable, coloured by tension on [`RenderSettings::cable_scale`].
+pub(crate) fn draw_cables(
+    settings: Res<RenderSettings>,
+    mut gizmos: Gizmos<AirtensGizmos>,
+    cables: Query<&Cable>,
+    rods: Query<&Rod>,
+    positions: Query<&InterpolatedPosition>,
+) {
+    if !settings.cables {
+        return;
+    }
+    for cable in &cables {
+        let a = drawn_point(&cable.a, &positions, &rods);
+        let b = drawn_point(&cable.b, &positions, &rods);
+        if let (Some(a), Some(b)) = (a, b) {
+            gizmos.line(a, b, tension_colour(cable.tension, settings.cable_scale));
+        }
+    }
+}
+
+/// Draws every tether from its anchor, coloured by tension on
+/// [`RenderSettings::tether_scale`]; a slack tether is drawn too.
+pub(crate) fn draw_tethers(
+    settings: Res<RenderSettings>,
+    mut gizmos: Gizmos<AirtensGizmos>,
+    tethers: Query<&Tether>,
+    anchors: Query<&GroundAnchor>,
+    rods: Query<&Rod>,
+    positions: Query<&InterpolatedPosition>,
+) {
+    if !settings.tethers {
+        return;
+    }
+    for tether in &tethers {
+        let Ok(anchor) = anchors.get(tether.anchor) else {
+            continue;
+        };
+        if let Some(end) = drawn_point(&tether.end, &positions, &rods) {
+            let colour = tension_colour(tether.tension, settings.tether_scale);
+            gizmos.line(anchor.position.as_vec3(), end, colour);
+        }
+    }
+}

@@ -1,0 +1,458 @@
+//! An egui panel for kite apps (feature `panel`): wind, simulation speed,
+//! kite size, steering, live plots of the last 30 s, crash indicator and
+//! restart, frame rate and the physics' real-time factor.
+
+use crate::camera::KiteCamera;
+use crate::plugin::RenderSettings;
+use crate::tension::tension_colour;
+use bevy::prelude::*;
+use bevy_airtens::{
+    ControlAction, FlightState, KeyboardSteered, Kite, KiteSample, KiteSteering, PhysicsSettings,
+    SPEED_RANGE, SimulationClock, Wind,
+};
+use bevy_egui::input::EguiWantsInput;
+use bevy_egui::{EguiContexts, EguiPrimaryContextPass, egui};
+use egui_plot::{Line, Plot, PlotPoints};
+use std::collections::VecDeque;
+
+/// Adds the panel (and bevy_egui's plugin if it is missing).
+pub struct KitePanelPlugin;
+
+impl Plugin for KitePanelPlugin {
+    fn build(&self, app: &mut App) {
+        if !app.is_plugin_added::<bevy_egui::EguiPlugin>() {
+            app.add_plugins(bevy_egui::EguiPlugin::default());
+        }
+        app.init_resource::<KitePanel>()
+            .add_message::<ControlAction>()
+            .add_systems(Update, (collect_samples, measure_rates, toggle_noise))
+            .add_systems(EguiPrimaryContextPass, draw_panel)
+            .add_systems(PostUpdate, block_camera_under_panel);
+    }
+}
+
+/// One plotted point of the shown kite.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PlotSample {
+    /// Simulated time, s.
+    pub time: f64,
+    /// Steering angle, degrees.
+    pub steering_angle: f64,
+    /// Elevation, degrees.
+    pub elevation: f64,
+    /// Oscillation (sideways offset), m.
+    pub oscillation: f64,
+    /// Each cable's tension, N.
+    pub tensions: Vec<f64>,
+}
+
+/// The panel's state. Set `sizes` to the kite sizes the app offers (its
+/// buttons send [`ControlAction::Size`]).
+#[derive(Resource, Clone, Debug)]
+pub struct KitePanel {
+    /// Kite sizes offered, m (spine length).
+    pub sizes: Vec<f64>,
+    /// Seconds of history plotted.
+    pub history: f64,
+    /// Half-width of the uniform wind noise the noise switch turns on, m/s.
+    pub noise_half_range: f64,
+    /// Plotted samples, oldest first.
+    pub samples: VecDeque<PlotSample>,
+    /// Names of the shown kite's cables.
+    pub cable_names: Vec<String>,
+    /// Frames per second, smoothed.
+    pub fps: f64,
+    /// Simulated seconds per wall second, smoothed.
+    pub real_time_factor: f64,
+    last_sim_time: f64,
+    window_wall: f64,
+    window_sim: f64,
+    window_frames: u32,
+}
+
+impl Default for KitePanel {
+    fn default() -> Self {
+        KitePanel {
+            sizes: Vec::new(),
+            history: 30.0,
+            noise_half_range: 1.0,
+            samples: VecDeque::new(),
+            cable_names: Vec::new(),
+            fps: 0.0,
+            real_time_factor: 0.0,
+            last_sim_time: 0.0,
+            window_wall: 0.0,
+            window_sim: 0.0,
+            window_frames: 0,
+        }
+    }
+}
+
+/// Samples kept per plotted second.
+const PLOT_RATE: f64 = 20.0;
+
+impl KitePanel {
+    /// A panel offering `sizes` (m) whose noise switch turns on
+    /// `noise_half_range` (m/s) of uniform noise.
+    pub fn new(sizes: Vec<f64>, noise_half_range: f64) -> Self {
+        KitePanel {
+            sizes,
+            noise_half_range,
+            ..default()
+        }
+    }
+
+    /// Adds a sample unless it is closer than 1/20 s to the last one, drops
+    /// samples older than `history`, and starts over if time went back (a
+    /// reset).
+    pub fn push(&mut self, sample: PlotSample) {
+        if let Some(last) = self.samples.back() {
+            if sample.time < last.time {
+                self.samples.clear();
+            } else if sample.time - last.time < 1.0 / PLOT_RATE - 1e-9 {
+                return;
+            }
+        }
+        let oldest = sample.time - self.history;
+        self.samples.push_back(sample);
+        while self.samples.front().is_some_and(|s| s.time < oldest) {
+            self.samples.pop_front();
+        }
+    }
+
+    /// One series of the plot, as (time, value) points.
+    pub fn series(&self, value: impl Fn(&PlotSample) -> f64) -> Vec<[f64; 2]> {
+        self.samples.iter().map(|s| [s.time, value(s)]).collect()
+    }
+}
+
+/// The kite the panel shows: the first keyboard-steered kite, else the first.
+fn shown_kite<'a>(
+    kites: impl Iterator<Item = (Entity, &'a Kite, bool)>,
+) -> Option<(Entity, &'a Kite)> {
+    let mut first = None;
+    for (entity, kite, keyboard) in kites {
+        if keyboard {
+            return Some((entity, kite));
+        }
+        first.get_or_insert((entity, kite));
+    }
+    first
+}
+
+fn collect_samples(
+    mut panel: ResMut<KitePanel>,
+    mut samples: MessageReader<KiteSample>,
+    kites: Query<(Entity, &Kite, Has<KeyboardSteered>)>,
+) {
+    let Some((shown, kite)) = shown_kite(kites.iter()) else {
+        samples.clear();
+        return;
+    };
+    if panel.cable_names != kite.cable_names {
+        panel.cable_names = kite.cable_names.clone();
+        panel.samples.clear();
+    }
+    for s in samples.read().filter(|s| s.kite == shown) {
+        panel.push(PlotSample {
+            time: s.time,
+            steering_angle: s.steering_angle,
+            elevation: s.elevation,
+            oscillation: s.oscillation,
+            tensions: s.cable_tensions.clone(),
+        });
+    }
+}
+
+fn measure_rates(mut panel: ResMut<KitePanel>, real: Res<Time<Real>>, clock: Res<SimulationClock>) {
+    let dt = real.delta_secs_f64();
+    let sim = clock.time - panel.last_sim_time;
+    panel.last_sim_time = clock.time;
+    panel.window_wall += dt;
+    panel.window_sim += sim.max(0.0);
+    panel.window_frames += 1;
+    if panel.window_wall >= 1.0 {
+        panel.fps = f64::from(panel.window_frames) / panel.window_wall;
+        panel.real_time_factor = panel.window_sim / panel.window_wall;
+        panel.window_wall = 0.0;
+        panel.window_sim = 0.0;
+        panel.window_frames = 0;
+    }
+}
+
+fn toggle_noise(
+    mut actions: MessageReader<ControlAction>,
+    panel: Res<KitePanel>,
+    mut wind: ResMut<Wind>,
+) {
+    for action in actions.read() {
+        if *action == ControlAction::ToggleNoise {
+            wind.toggle_uniform_noise(panel.noise_half_range);
+        }
+    }
+}
+
+fn block_camera_under_panel(wants: Res<EguiWantsInput>, mut cameras: Query<&mut KiteCamera>) {
+    let blocked = wants.wants_pointer_input() || wants.is_using_pointer();
+    for mut camera in &mut cameras {
+        if camera.input_blocked != blocked {
+            camera.input_blocked = blocked;
+        }
+    }
+}
+
+fn egui_colour(c: Color) -> egui::Color32 {
+    let s = c.to_srgba();
+    egui::Color32::from_rgb(
+        (s.red * 255.0) as u8,
+        (s.green * 255.0) as u8,
+        (s.blue * 255.0) as u8,
+    )
+}
+
+#[allow(clippy::too_many_arguments)]
+fn draw_panel(
+    mut contexts: EguiContexts,
+    mut panel: ResMut<KitePanel>,
+    mut wind: ResMut<Wind>,
+    mut settings: ResMut<PhysicsSettings>,
+    render: Res<RenderSettings>,
+    clock: Res<SimulationClock>,
+    mut kites: Query<(
+        Entity,
+        &Kite,
+        &mut KiteSteering,
+        &FlightState,
+        Has<KeyboardSteered>,
+    )>,
+    mut actions: MessageWriter<ControlAction>,
+) -> Result {
+    let Ok(ctx) = contexts.ctx_mut() else {
+        return Ok(());
+    };
+    let shown = shown_kite(kites.iter().map(|(e, k, _, _, kb)| (e, k, kb))).map(|(e, _)| e);
+    egui::Window::new("airtens")
+        .anchor(egui::Align2::LEFT_TOP, [8.0, 8.0])
+        .default_width(320.0)
+        .resizable(false)
+        .show(ctx, |ui| {
+            ui.label(format!(
+                "{:.0} fps   physics {:.1}x real time   t = {:.1} s",
+                panel.fps, panel.real_time_factor, clock.time
+            ));
+            ui.separator();
+
+            let mut speed = wind.spec.speed;
+            if ui
+                .add(egui::Slider::new(&mut speed, 0.0..=15.0).text("wind, m/s"))
+                .changed()
+            {
+                wind.set_mean_speed(speed);
+            }
+            let mut noisy = wind.uniform_noise().is_some();
+            let mut half = wind.uniform_noise().unwrap_or(panel.noise_half_range);
+            ui.horizontal(|ui| {
+                let toggled = ui.checkbox(&mut noisy, "noise (N)  ±").changed();
+                let moved = ui
+                    .add(egui::Slider::new(&mut half, 0.0..=3.0).suffix(" m/s"))
+                    .changed();
+                if moved {
+                    panel.noise_half_range = half;
+                }
+                if toggled || (moved && noisy) {
+                    wind.set_uniform_noise(noisy.then_some(half));
+                }
+            });
+            ui.separator();
+
+            ui.horizontal(|ui| {
+                ui.label(format!("speed {:.2}x", settings.time_scale));
+                let mut scale = settings.time_scale;
+                if ui
+                    .add(
+                        egui::Slider::new(&mut scale, SPEED_RANGE.0..=SPEED_RANGE.1)
+                            .logarithmic(true)
+                            .show_value(false),
+                    )
+                    .changed()
+                {
+                    settings.time_scale = scale;
+                }
+                let label = if settings.paused { "run" } else { "pause" };
+                if ui.button(label).clicked() {
+                    settings.paused = !settings.paused;
+                }
+            });
+            if !panel.sizes.is_empty() {
+                ui.horizontal(|ui| {
+                    ui.label("size");
+                    for (i, size) in panel.sizes.iter().enumerate() {
+                        if ui.button(format!("{} {:.1} m", i + 1, size)).clicked() {
+                            actions.write(ControlAction::Size(i));
+                        }
+                    }
+                });
+            }
+            if let Some(entity) = shown
+                && let Ok((_, kite, mut steering, state, _)) = kites.get_mut(entity)
+            {
+                ui.label(format!("kite {} ({:.1} m)", kite.design, kite.size));
+                let mut input = steering.input;
+                if ui
+                    .add(egui::Slider::new(&mut input, -1.0..=1.0).text("steering (Left/Right)"))
+                    .changed()
+                {
+                    steering.input = input;
+                }
+                ui.horizontal(|ui| {
+                    match state {
+                        FlightState::Flying => {
+                            ui.colored_label(egui::Color32::LIGHT_GREEN, "flying");
+                        }
+                        FlightState::Touching { .. } => {
+                            ui.colored_label(egui::Color32::YELLOW, "touching the ground");
+                        }
+                        FlightState::Crashed { at } => {
+                            ui.colored_label(egui::Color32::RED, format!("CRASHED at {at:.1} s"));
+                        }
+                    }
+                    if ui.button("restart (R)").clicked() {
+                        actions.write(ControlAction::Reset);
+                    }
+                });
+            }
+            ui.separator();
+            plots(ui, &panel);
+            ui.separator();
+            legend(ui, &render);
+        });
+    Ok(())
+}
+
+/// Colours of the plotted series, in order.
+const SERIES_COLOURS: [egui::Color32; 8] = [
+    egui::Color32::from_rgb(100, 170, 255),
+    egui::Color32::from_rgb(255, 120, 100),
+    egui::Color32::from_rgb(120, 220, 120),
+    egui::Color32::from_rgb(240, 200, 80),
+    egui::Color32::from_rgb(200, 130, 255),
+    egui::Color32::from_rgb(90, 220, 220),
+    egui::Color32::from_rgb(255, 160, 210),
+    egui::Color32::from_rgb(200, 200, 200),
+];
+
+/// A plot of `lines` (name, points) over the history, then each series'
+/// latest value in its colour.
+fn plot(ui: &mut egui::Ui, id: &str, lines: Vec<(String, Vec<[f64; 2]>)>, y_span: [f64; 2]) {
+    Plot::new(id)
+        .height(80.0)
+        .allow_drag(false)
+        .allow_zoom(false)
+        .allow_scroll(false)
+        .include_y(y_span[0])
+        .include_y(y_span[1])
+        .show(ui, |plot_ui| {
+            for (i, (name, points)) in lines.iter().enumerate() {
+                let colour = SERIES_COLOURS[i % SERIES_COLOURS.len()];
+                plot_ui
+                    .line(Line::new(name.clone(), PlotPoints::from(points.clone())).color(colour));
+            }
+        });
+    ui.horizontal_wrapped(|ui| {
+        for (i, (name, points)) in lines.iter().enumerate() {
+            let colour = SERIES_COLOURS[i % SERIES_COLOURS.len()];
+            let value = points
+                .last()
+                .map_or("-".to_owned(), |p| format!("{:.1}", p[1]));
+            ui.colored_label(colour, format!("{name} {value}"));
+        }
+    });
+}
+
+fn plots(ui: &mut egui::Ui, panel: &KitePanel) {
+    ui.label(format!("last {:.0} s", panel.history));
+    plot(
+        ui,
+        "angles",
+        vec![
+            ("elevation, deg".into(), panel.series(|s| s.elevation)),
+            (
+                "steering angle, deg".into(),
+                panel.series(|s| s.steering_angle),
+            ),
+        ],
+        [0.0, 10.0],
+    );
+    plot(
+        ui,
+        "oscillation",
+        vec![("oscillation, m".into(), panel.series(|s| s.oscillation))],
+        [-0.5, 0.5],
+    );
+    let tensions = panel
+        .cable_names
+        .iter()
+        .enumerate()
+        .map(|(i, name)| {
+            (
+                format!("{name}, N"),
+                panel.series(|s| s.tensions.get(i).copied().unwrap_or(0.0)),
+            )
+        })
+        .collect();
+    plot(ui, "tensions", tensions, [0.0, 10.0]);
+}
+
+fn legend(ui: &mut egui::Ui, render: &RenderSettings) {
+    ui.label("cable tension");
+    ui.horizontal(|ui| {
+        let steps = 8;
+        for i in 0..=steps {
+            let t = render.cable_scale * f64::from(i) / f64::from(steps);
+            let (rect, _) = ui.allocate_exact_size(egui::vec2(22.0, 12.0), egui::Sense::hover());
+            ui.painter().rect_filled(
+                rect,
+                0.0,
+                egui_colour(tension_colour(t, render.cable_scale)),
+            );
+        }
+    });
+    ui.label(format!(
+        "0 N (slack) … {:.0} N and above; tether scale {:.0} N",
+        render.cable_scale, render.tether_scale
+    ));
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn sample(time: f64) -> PlotSample {
+        PlotSample {
+            time,
+            steering_angle: 0.0,
+            elevation: 0.0,
+            oscillation: 0.0,
+            tensions: vec![],
+        }
+    }
+
+    #[test]
+    fn keeps_the_last_history_seconds_at_the_plot_rate() {
+        let mut panel = KitePanel::default();
+        for i in 0..=40_000 {
+            panel.push(sample(f64::from(i) * 0.002));
+        }
+        let first = panel.samples.front().unwrap().time;
+        let last = panel.samples.back().unwrap().time;
+        assert!((last - 80.0).abs() < 0.06);
+        assert!(
+            last - first <= 30.0 && last - first > 29.9,
+            "{first} .. {last}"
+        );
+        assert!((panel.samples.len() as f64 - 30.0 * PLOT_RATE).abs() <= 2.0);
+        // Time going back (a reset) starts the plot over.
+        panel.push(sample(0.0));
+        assert_eq!(panel.samples.len(), 1);
+    }
+}

@@ -1,0 +1,233 @@
+//! The render plugin: settings, shared meshes and materials, gizmo groups,
+//! and the order of its systems.
+
+use crate::interpolate::{InterpolatedPosition, interpolate, record_tick};
+use crate::{debug, foils, lines, rods, scene};
+use bevy::app::{RunFixedMainLoop, RunFixedMainLoopSystems};
+use bevy::ecs::intern::Interned;
+use bevy::ecs::schedule::ScheduleLabel;
+use bevy::prelude::*;
+use bevy::transform::TransformSystems;
+use bevy_airtens::{Particle, PhysicsSet};
+
+/// Draws what [`bevy_airtens::AirtensPlugin`] simulates: rods as tube chains
+/// that bend with their nodes, cables and tethers as lines coloured by
+/// tension, foils as translucent double-sided triangles, a marker on each
+/// anchor, a ground grid and a wind arrow, all interpolated between fixed
+/// steps; plus a debug gizmo layer ([`PhysicsDebugGizmos`], off by default).
+///
+/// It spawns no camera and no light: add it to any app with a 3-D renderer
+/// (`DefaultPlugins`) and your own scene.
+pub struct AirtensRenderPlugin {
+    schedule: Interned<dyn ScheduleLabel>,
+}
+
+impl Default for AirtensRenderPlugin {
+    fn default() -> Self {
+        AirtensRenderPlugin::in_schedule(FixedUpdate)
+    }
+}
+
+impl AirtensRenderPlugin {
+    /// For a simulation that runs in `schedule` (the one given to
+    /// [`bevy_airtens::AirtensPlugin::in_schedule`]; `FixedUpdate` by default).
+    pub fn in_schedule(schedule: impl ScheduleLabel) -> Self {
+        AirtensRenderPlugin {
+            schedule: schedule.intern(),
+        }
+    }
+}
+
+/// The render plugin's system sets, in `PostUpdate` before transform
+/// propagation, chained: spawn visuals for new elements, move them, draw
+/// the gizmo lines.
+#[derive(SystemSet, Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum AirtensRenderSet {
+    /// Visual entities for newly added rods, foils and anchors.
+    Spawn,
+    /// Visuals moved to the drawn positions.
+    Sync,
+    /// Cables, tethers, grid, wind and the debug layer.
+    Draw,
+}
+
+/// What is drawn and how. Change it at any time.
+#[derive(Resource, Clone, Debug, PartialEq)]
+pub struct RenderSettings {
+    /// Draw rods.
+    pub rods: bool,
+    /// Draw cables.
+    pub cables: bool,
+    /// Draw tethers.
+    pub tethers: bool,
+    /// Draw foils.
+    pub foils: bool,
+    /// Draw anchor markers.
+    pub anchors: bool,
+    /// Draw the ground grid.
+    pub grid: bool,
+    /// Draw the wind arrow.
+    pub wind_indicator: bool,
+    /// Drawn radius of rods, m.
+    pub rod_radius: f32,
+    /// Cable tension drawn at the top of the colour scale, N.
+    pub cable_scale: f64,
+    /// Tether tension drawn at the top of the colour scale, N.
+    pub tether_scale: f64,
+    /// Side of the ground grid, m.
+    pub grid_size: f32,
+    /// Spacing of the grid lines, m.
+    pub grid_spacing: f32,
+    /// Grid colour.
+    pub grid_colour: Color,
+    /// Wind arrow colour.
+    pub wind_colour: Color,
+    /// Wind arrow length per m/s of wind, m.
+    pub wind_arrow_scale: f32,
+    /// Debug layer: force arrow length per newton, m.
+    pub force_arrow_scale: f32,
+}
+
+impl Default for RenderSettings {
+    fn default() -> Self {
+        RenderSettings {
+            rods: true,
+            cables: true,
+            tethers: true,
+            foils: true,
+            anchors: true,
+            grid: true,
+            wind_indicator: true,
+            rod_radius: 0.04,
+            cable_scale: 200.0,
+            tether_scale: 400.0,
+            grid_size: 200.0,
+            grid_spacing: 5.0,
+            grid_colour: Color::srgba(1.0, 1.0, 1.0, 0.25),
+            wind_colour: Color::srgb(0.3, 0.9, 1.0),
+            wind_arrow_scale: 1.0,
+            force_arrow_scale: 0.02,
+        }
+    }
+}
+
+/// Gizmo group of the always-on lines: cables, tethers, grid, wind.
+#[derive(Default, Reflect, GizmoConfigGroup)]
+pub struct AirtensGizmos;
+
+/// Gizmo group of the debug layer (off by default): aero forces at the
+/// centres of pressure, foil normals, particle nodes.
+#[derive(Default, Reflect, GizmoConfigGroup)]
+pub struct PhysicsDebugGizmos;
+
+/// Meshes and materials shared by all visuals.
+#[derive(Resource, Clone, Debug)]
+pub struct RenderAssets {
+    /// Unit cylinder (radius 1, height 1, along Y) for rod segments.
+    pub tube: Handle<Mesh>,
+    /// Unit ball for rod nodes.
+    pub ball: Handle<Mesh>,
+    /// Anchor marker mesh.
+    pub anchor: Handle<Mesh>,
+    /// Rod material.
+    pub rod: Handle<StandardMaterial>,
+    /// Foil material: translucent, double-sided.
+    pub foil: Handle<StandardMaterial>,
+    /// Anchor marker material.
+    pub anchor_material: Handle<StandardMaterial>,
+}
+
+impl FromWorld for RenderAssets {
+    fn from_world(world: &mut World) -> Self {
+        let mut meshes = world.resource_mut::<Assets<Mesh>>();
+        let tube = meshes.add(Cylinder::new(1.0, 1.0).mesh().resolution(10));
+        let ball = meshes.add(Sphere::new(1.0).mesh().uv(10, 6));
+        let anchor = meshes.add(Cuboid::new(0.4, 0.2, 0.4));
+        let mut materials = world.resource_mut::<Assets<StandardMaterial>>();
+        let rod = materials.add(StandardMaterial {
+            base_color: Color::srgb(0.12, 0.12, 0.14),
+            perceptual_roughness: 0.4,
+            metallic: 0.2,
+            ..default()
+        });
+        let foil = materials.add(StandardMaterial {
+            base_color: Color::srgba(1.0, 0.42, 0.1, 0.7),
+            alpha_mode: AlphaMode::Blend,
+            double_sided: true,
+            cull_mode: None,
+            perceptual_roughness: 0.9,
+            ..default()
+        });
+        let anchor_material = materials.add(StandardMaterial {
+            base_color: Color::srgb(0.85, 0.75, 0.2),
+            ..default()
+        });
+        RenderAssets {
+            tube,
+            ball,
+            anchor,
+            rod,
+            foil,
+            anchor_material,
+        }
+    }
+}
+
+impl Plugin for AirtensRenderPlugin {
+    fn build(&self, app: &mut App) {
+        app.init_resource::<RenderSettings>()
+            .register_required_components::<Particle, InterpolatedPosition>()
+            .init_gizmo_group::<AirtensGizmos>()
+            .init_gizmo_group::<PhysicsDebugGizmos>()
+            .add_systems(self.schedule, record_tick.after(PhysicsSet::Writeback))
+            .add_systems(
+                RunFixedMainLoop,
+                interpolate.in_set(RunFixedMainLoopSystems::AfterFixedMainLoop),
+            )
+            .configure_sets(
+                PostUpdate,
+                (
+                    AirtensRenderSet::Spawn,
+                    AirtensRenderSet::Sync,
+                    AirtensRenderSet::Draw,
+                )
+                    .chain()
+                    .before(TransformSystems::Propagate),
+            )
+            .add_systems(
+                PostUpdate,
+                (
+                    (
+                        rods::spawn_rod_visuals,
+                        foils::spawn_foil_visuals,
+                        scene::spawn_anchor_visuals,
+                    )
+                        .in_set(AirtensRenderSet::Spawn),
+                    (
+                        rods::sync_rod_visuals,
+                        foils::sync_foil_visuals,
+                        scene::sync_anchor_visuals,
+                    )
+                        .in_set(AirtensRenderSet::Sync),
+                    (
+                        lines::draw_cables,
+                        lines::draw_tethers,
+                        scene::draw_ground_grid,
+                        scene::draw_wind_indicator,
+                        debug::draw_debug_layer,
+                    )
+                        .in_set(AirtensRenderSet::Draw),
+                ),
+            );
+    }
+
+    fn finish(&self, app: &mut App) {
+        app.init_resource::<RenderAssets>();
+        let mut store = app.world_mut().resource_mut::<GizmoConfigStore>();
+        let (lines, _) = store.config_mut::<AirtensGizmos>();
+        lines.line.width = 2.5;
+        let (debug, _) = store.config_mut::<PhysicsDebugGizmos>();
+        debug.enabled = false;
+        debug.line.width = 1.5;
+    }
+}

@@ -1,0 +1,103 @@
+//! The reference kite in 6 m/s wind, flown from the keyboard.
+//!
+//! Left/Right or A/D steer, Up/Down reel, Space pause, `.` step, `[` `]`
+//! speed, R reset, 1-4 sizes, N noise, C camera, G debug layer; the panel
+//! has the same controls and live plots. `--screenshot PATH --frames N`
+//! saves a picture and exits.
+//!
+//! ```text
+//! cargo run --example kite
+//! ```
+
+mod support;
+
+use airtens::physics::design::KiteDesign;
+use airtens::prelude::*;
+use bevy::prelude::*;
+use bevy_airtens_render::{
+    AirtensRenderPlugin, KiteCameraPlugin, KitePanel, KitePanelPlugin, toggle_debug_layer,
+};
+
+/// The flight the example is flying.
+#[derive(Resource)]
+struct Flight {
+    design: KiteDesign,
+    size: f64,
+    kite: Option<Entity>,
+}
+
+fn main() {
+    let options = support::Options::from_args();
+    let design = support::reference_design();
+    let mut app = App::new();
+    app.add_plugins(support::window_plugins("airtens: kite"))
+        .add_plugins((
+            AirtensPlugin::default(),
+            KiteKeyboardPlugin,
+            AirtensRenderPlugin::default(),
+            KiteCameraPlugin,
+            KitePanelPlugin,
+        ))
+        .insert_resource(support::wind(&design, false))
+        .insert_resource(KitePanel::new(
+            support::SIZES.to_vec(),
+            support::NOISE_HALF_RANGE,
+        ))
+        .insert_resource(Flight {
+            size: design.size,
+            design,
+            kite: None,
+        })
+        .add_systems(Startup, setup)
+        .add_systems(Update, carry_out_actions);
+    support::physics_timing(&mut app);
+    support::apply_options(&mut app, &options);
+    app.run();
+}
+
+fn setup(
+    mut commands: Commands,
+    mut meshes: ResMut<Assets<Mesh>>,
+    mut materials: ResMut<Assets<StandardMaterial>>,
+    mut flight: ResMut<Flight>,
+) {
+    support::spawn_scenery(&mut commands, &mut meshes, &mut materials);
+    support::spawn_follow_camera(&mut commands, None);
+    let kite = support::spawn_kite_at(&mut commands, &flight.design, flight.size, Vec3::ZERO);
+    commands.entity(kite).insert(KeyboardSteered);
+    flight.kite = Some(kite);
+}
+
+/// Reset, size and debug keys (and the panel's buttons).
+fn carry_out_actions(
+    mut commands: Commands,
+    mut actions: MessageReader<ControlAction>,
+    mut flight: ResMut<Flight>,
+    mut wind: ResMut<Wind>,
+    mut panel: ResMut<KitePanel>,
+    mut gizmos: ResMut<GizmoConfigStore>,
+) {
+    for action in actions.read() {
+        match *action {
+            ControlAction::Reset => {}
+            ControlAction::Size(i) => match support::SIZES.get(i) {
+                Some(&size) => flight.size = size,
+                None => continue,
+            },
+            ControlAction::ToggleDebug => {
+                toggle_debug_layer(&mut gizmos);
+                continue;
+            }
+            ControlAction::ToggleNoise | ControlAction::ToggleCamera => continue,
+        }
+        if let Some(old) = flight.kite.take() {
+            commands.entity(old).despawn();
+        }
+        let seed = wind.seed();
+        wind.reseed(seed);
+        panel.samples.clear();
+        let kite = support::spawn_kite_at(&mut commands, &flight.design, flight.size, Vec3::ZERO);
+        commands.entity(kite).insert(KeyboardSteered);
+        flight.kite = Some(kite);
+    }
+}

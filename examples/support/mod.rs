@@ -1,0 +1,304 @@
+//! Shared by the examples: the reference kite and its flight settings, the
+//! sky-and-ground scene, and the screenshot mode (`--screenshot PATH
+//! --frames N`). Each example uses part of it.
+#![allow(dead_code)]
+
+use airtens::physics::Vec3 as PVec3;
+use airtens::physics::design::KiteDesign;
+use airtens::prelude::*;
+use bevy::prelude::*;
+use bevy::render::view::screenshot::{Screenshot, ScreenshotCaptured, save_to_disk};
+use bevy::window::WindowResolution;
+use bevy_airtens_render::{InterpolatedPosition, KiteCamera};
+use std::path::PathBuf;
+use std::time::Duration;
+
+/// The reference design, from the repository's assets.
+pub const REFERENCE_DESIGN: &str = concat!(
+    env!("CARGO_MANIFEST_DIR"),
+    "/assets/kites/reference.kite.ron"
+);
+/// The report's four kite sizes (spine length), m.
+pub const SIZES: [f64; 4] = [2.9, 3.3, 3.9, 5.8];
+/// Mean wind speed, m/s.
+pub const WIND_SPEED: f64 = 6.0;
+/// Half-width of the report's uniform wind noise, m/s (5 to 7 m/s).
+pub const NOISE_HALF_RANGE: f64 = 1.0;
+/// Physics step, s (stable for the reference kite at 10 nodes per rod).
+pub const DT: f64 = 2e-4;
+/// Physics steps per fixed tick.
+pub const SUBSTEPS: u32 = 16;
+/// Seed of the wind noise.
+pub const SEED: u64 = 1;
+
+/// The reference design, or exit with its error.
+pub fn reference_design() -> KiteDesign {
+    KiteDesign::load(REFERENCE_DESIGN).unwrap_or_else(|e| {
+        eprintln!("{e}");
+        std::process::exit(1)
+    })
+}
+
+/// The wind of the examples: `WIND_SPEED` along +X, with the report's noise
+/// if `noisy`, rising over the design's launch ramp.
+pub fn wind(design: &KiteDesign, noisy: bool) -> Wind {
+    let mut wind = Wind::new(
+        WindSpec {
+            speed: WIND_SPEED,
+            direction: PVec3::x(),
+            model: WindModel::Steady,
+        },
+        SEED,
+    )
+    .with_ramp_up(design.launch.wind_ramp);
+    wind.set_uniform_noise(noisy.then_some(NOISE_HALF_RANGE));
+    wind
+}
+
+/// Sets the fixed tick and substeps the examples fly with.
+pub fn physics_timing(app: &mut App) {
+    app.insert_resource(Time::<Fixed>::from_duration(Duration::from_secs_f64(
+        DT * f64::from(SUBSTEPS),
+    )));
+    app.world_mut().resource_mut::<PhysicsSettings>().substeps = SUBSTEPS;
+}
+
+/// Spawns `design` at `size` with its tether anchored at `anchor`, in the
+/// wind along +X; returns the kite's root.
+pub fn spawn_kite_at(
+    commands: &mut Commands,
+    design: &KiteDesign,
+    size: f64,
+    anchor: Vec3,
+) -> Entity {
+    let design = design.scaled_to(size);
+    let anchor = PVec3::new(anchor.x.into(), anchor.y.into(), anchor.z.into());
+    spawn_kite_design(commands, &design, anchor, PVec3::x()).unwrap_or_else(|e| {
+        eprintln!("{e}");
+        std::process::exit(1)
+    })
+}
+
+/// `DefaultPlugins` with a 1280x720 window titled `title`.
+pub fn window_plugins(title: &str) -> impl PluginGroup {
+    DefaultPlugins.set(WindowPlugin {
+        primary_window: Some(Window {
+            title: title.into(),
+            resolution: WindowResolution::new(1280, 720),
+            ..default()
+        }),
+        ..default()
+    })
+}
+
+/// Sky, sun, and a green field.
+pub fn spawn_scenery(
+    commands: &mut Commands,
+    meshes: &mut Assets<Mesh>,
+    materials: &mut Assets<StandardMaterial>,
+) {
+    commands.insert_resource(ClearColor(Color::srgb(0.55, 0.75, 0.95)));
+    commands.insert_resource(GlobalAmbientLight {
+        color: Color::WHITE,
+        brightness: 400.0,
+        ..default()
+    });
+    commands.spawn((
+        Name::new("sun"),
+        DirectionalLight {
+            illuminance: 9_000.0,
+            ..default()
+        },
+        Transform::from_xyz(-30.0, 60.0, 20.0).looking_at(Vec3::ZERO, Vec3::Y),
+    ));
+    commands.spawn((
+        Name::new("field"),
+        Mesh3d(meshes.add(Plane3d::default().mesh().size(600.0, 600.0))),
+        MeshMaterial3d(materials.add(StandardMaterial {
+            base_color: Color::srgb(0.32, 0.55, 0.25),
+            perceptual_roughness: 1.0,
+            ..default()
+        })),
+        Transform::from_xyz(0.0, -0.01, 0.0),
+    ));
+}
+
+/// A camera that follows `target` (or the first kite).
+pub fn spawn_follow_camera(commands: &mut Commands, target: Option<Entity>) -> Entity {
+    commands
+        .spawn((
+            Name::new("camera"),
+            Camera3d::default(),
+            Transform::from_xyz(-20.0, 5.0, 10.0).looking_at(Vec3::new(20.0, 20.0, 0.0), Vec3::Y),
+            KiteCamera {
+                target,
+                yaw: -1.1,
+                pitch: 0.05,
+                distance: 17.0,
+                ..default()
+            },
+        ))
+        .id()
+}
+
+/// Command-line options common to the windowed examples.
+#[derive(Clone, Debug, Default)]
+pub struct Options {
+    /// Save a screenshot here and exit.
+    pub screenshot: Option<PathBuf>,
+    /// Frames to render before the screenshot.
+    pub frames: u32,
+    /// Simulation speed at start.
+    pub speed: f64,
+    /// Steering input held from the start.
+    pub steer: f64,
+}
+
+impl Options {
+    /// Reads `--screenshot PATH`, `--frames N`, `--speed X`, `--steer U`.
+    pub fn from_args() -> Options {
+        let mut options = Options {
+            frames: 60,
+            speed: 1.0,
+            ..default()
+        };
+        let mut args = std::env::args().skip(1);
+        while let Some(arg) = args.next() {
+            let mut value = || {
+                args.next().unwrap_or_else(|| {
+                    eprintln!("{arg} needs a value");
+                    std::process::exit(2)
+                })
+            };
+            match arg.as_str() {
+                "--screenshot" => options.screenshot = Some(value().into()),
+                "--frames" => options.frames = parse(&arg, &value()),
+                "--speed" => options.speed = parse(&arg, &value()),
+                "--steer" => options.steer = parse(&arg, &value()),
+                other => {
+                    eprintln!(
+                        "unknown option {other}; options: --screenshot PATH --frames N --speed X --steer U"
+                    );
+                    std::process::exit(2)
+                }
+            }
+        }
+        options
+    }
+}
+
+fn parse<T: std::str::FromStr>(name: &str, text: &str) -> T {
+    text.parse().unwrap_or_else(|_| {
+        eprintln!("{name}: cannot read {text:?}");
+        std::process::exit(2)
+    })
+}
+
+/// Applies the start speed and steering, and the screenshot mode if asked.
+pub fn apply_options(app: &mut App, options: &Options) {
+    app.world_mut().resource_mut::<PhysicsSettings>().time_scale = options.speed;
+    app.insert_resource(HeldSteering(options.steer));
+    app.add_systems(Update, hold_steering);
+    if let Some(path) = &options.screenshot {
+        app.insert_resource(ScreenshotMode {
+            path: path.clone(),
+            frames: options.frames.max(3),
+            frame: 0,
+        })
+        .add_systems(Update, screenshot_mode);
+    }
+}
+
+#[derive(Resource)]
+struct HeldSteering(f64);
+
+fn hold_steering(
+    held: Res<HeldSteering>,
+    mut kites: Query<&mut KiteSteering, Added<KiteSteering>>,
+) {
+    for mut steering in &mut kites {
+        steering.input = held.0;
+    }
+}
+
+#[derive(Resource)]
+struct ScreenshotMode {
+    path: PathBuf,
+    frames: u32,
+    frame: u32,
+}
+
+/// Renders `frames` frames (pausing the physics for the last few so the
+/// picture holds still), then saves the window, writes beside it where the
+/// kite's sails and tether are on screen (`PATH.points`), and exits.
+#[allow(clippy::too_many_arguments)]
+fn screenshot_mode(
+    mut commands: Commands,
+    mut mode: ResMut<ScreenshotMode>,
+    mut settings: ResMut<PhysicsSettings>,
+    cameras: Query<(&Camera, &GlobalTransform), With<KiteCamera>>,
+    windows: Query<&Window>,
+    foils: Query<&Foil>,
+    tethers: Query<&Tether>,
+    anchors: Query<&GroundAnchor>,
+    positions: Query<&InterpolatedPosition>,
+    rods: Query<&Rod>,
+) {
+    mode.frame += 1;
+    if mode.frame == mode.frames - 2 {
+        settings.paused = true;
+    }
+    if mode.frame != mode.frames {
+        return;
+    }
+    let (Ok((camera, eye)), Ok(window)) = (cameras.single(), windows.single()) else {
+        eprintln!("screenshot: no kite camera or window");
+        std::process::exit(1)
+    };
+    let scale = window.scale_factor();
+    let project = |p: Vec3| camera.world_to_viewport(eye, p).ok().map(|v| v * scale);
+    let mut lines = vec![format!(
+        "size {} {}",
+        window.physical_width(),
+        window.physical_height()
+    )];
+    for foil in &foils {
+        let corners = foil
+            .corners
+            .map(|c| bevy_airtens_render::drawn_point(&c, &positions, &rods));
+        if let [Some(a), Some(b), Some(c)] = corners
+            && let Some(p) = project((a + b + c) / 3.0)
+        {
+            lines.push(format!("foil {} {}", p.x, p.y));
+        }
+    }
+    for tether in &tethers {
+        let (Ok(anchor), Some(end)) = (
+            anchors.get(tether.anchor),
+            bevy_airtens_render::drawn_point(&tether.end, &positions, &rods),
+        ) else {
+            continue;
+        };
+        let start = anchor.position.as_vec3();
+        if let (Some(p), Some(q)) = (
+            project(start.lerp(end, 0.93)),
+            project(start.lerp(end, 0.99)),
+        ) {
+            lines.push(format!("tether {} {} {} {}", p.x, p.y, q.x, q.y));
+        }
+    }
+    let points = mode.path.with_extension("points");
+    if let Err(e) = std::fs::write(&points, lines.join("\n") + "\n") {
+        eprintln!("screenshot: cannot write {}: {e}", points.display());
+        std::process::exit(1)
+    }
+    let path = mode.path.clone();
+    commands
+        .spawn(Screenshot::primary_window())
+        .observe(save_to_disk(path))
+        .observe(
+            |_: On<ScreenshotCaptured>, mut exit: MessageWriter<AppExit>| {
+                exit.write(AppExit::Success);
+            },
+        );
+}

@@ -1,0 +1,108 @@
+//! Checks a screenshot of the `kite` example as a person would: the kite's
+//! sails, its tether and the panel are visible against the sky, and the
+//! picture is not blank. `.ci/run` renders it under xvfb with software
+//! Vulkan (`kite --screenshot out/ci/kite.png --frames N`, which also writes
+//! where the sails and tether project to, `kite.points`), then runs this
+//! test with `AIRTENS_SCREENSHOT` set to the PNG.
+
+use image::{Rgb, RgbImage};
+use std::collections::HashSet;
+
+fn distance(a: Rgb<u8>, b: Rgb<u8>) -> i32 {
+    (0..3)
+        .map(|i| (i32::from(a[i]) - i32::from(b[i])).abs())
+        .sum()
+}
+
+/// The pixel at (x, y) among those within `r` of it that is farthest from `from`.
+fn farthest_near(img: &RgbImage, x: f32, y: f32, r: i32, from: &[Rgb<u8>]) -> i32 {
+    let mut best = 0;
+    for dy in -r..=r {
+        for dx in -r..=r {
+            let (px, py) = (x as i32 + dx, y as i32 + dy);
+            if px < 0 || py < 0 || px >= img.width() as i32 || py >= img.height() as i32 {
+                continue;
+            }
+            let p = *img.get_pixel(px as u32, py as u32);
+            best = best.max(from.iter().map(|&b| distance(p, b)).min().unwrap_or(0));
+        }
+    }
+    best
+}
+
+#[test]
+#[ignore = "needs the kite example's screenshot; .ci/run renders it under xvfb and runs this"]
+fn kite_example_screenshot_shows_the_kite_tether_and_panel() {
+    let path = std::env::var("AIRTENS_SCREENSHOT").expect("AIRTENS_SCREENSHOT names the PNG");
+    let img = image::open(&path)
+        .unwrap_or_else(|e| panic!("{path}: {e}"))
+        .to_rgb8();
+    let points_path = std::path::Path::new(&path).with_extension("points");
+    let points = std::fs::read_to_string(&points_path)
+        .unwrap_or_else(|e| panic!("{}: {e}", points_path.display()));
+    let rows: Vec<Vec<&str>> = points.lines().map(|l| l.split(' ').collect()).collect();
+    let num = |s: &str| -> f32 { s.parse().expect("a number in the points file") };
+    assert_eq!(
+        rows[0],
+        ["size", &img.width().to_string(), &img.height().to_string()]
+    );
+
+    // Sky: the top-right corner (the panel is on the left, the ground below).
+    let sky = *img.get_pixel(img.width() - 10, 10);
+    assert!(sky[2] > sky[0], "top-right corner is not sky blue: {sky:?}");
+
+    let foils: Vec<_> = rows.iter().filter(|r| r[0] == "foil").collect();
+    assert!(foils.len() >= 4, "sails on screen: {}", foils.len());
+    for f in &foils {
+        let (x, y) = (num(f[1]), num(f[2]));
+        assert!(x >= 0.0 && y >= 0.0 && x < img.width() as f32 && y < img.height() as f32);
+        let d = farthest_near(&img, x, y, 1, &[sky]);
+        assert!(
+            d > 40,
+            "sail at ({x:.0}, {y:.0}) looks like sky (difference {d})"
+        );
+    }
+
+    // The tether: a thin line, so it must differ from the background a few
+    // pixels to either side of it (sky or ground).
+    let tethers: Vec<_> = rows.iter().filter(|r| r[0] == "tether").collect();
+    assert_eq!(tethers.len(), 1);
+    let t = tethers[0];
+    let (x0, y0, x1, y1) = (num(t[1]), num(t[2]), num(t[3]), num(t[4]));
+    let len = ((x1 - x0).powi(2) + (y1 - y0).powi(2)).sqrt();
+    let (nx, ny) = (-(y1 - y0) / len, (x1 - x0) / len);
+    let mut seen = 0;
+    for k in 0..=4 {
+        let s = k as f32 / 4.0;
+        let (x, y) = (x0 + s * (x1 - x0), y0 + s * (y1 - y0));
+        if x < 2.0 || y < 2.0 || x >= img.width() as f32 - 14.0 || y >= img.height() as f32 - 14.0 {
+            continue;
+        }
+        let side = |k: f32| *img.get_pixel((x + k * nx) as u32, (y + k * ny) as u32);
+        let background = [side(10.0), side(-10.0)];
+        if farthest_near(&img, x, y, 2, &background) > 40 {
+            seen += 1;
+        }
+    }
+    assert!(seen >= 3, "tether visible at {seen} of 5 points");
+
+    // The panel: a dark egui window in the top-left corner.
+    let mut dark = 0;
+    let mut total = 0;
+    for y in 60..400 {
+        for x in 20..300 {
+            let p = img.get_pixel(x, y);
+            total += 1;
+            if u32::from(p[0]) + u32::from(p[1]) + u32::from(p[2]) < 180 {
+                dark += 1;
+            }
+        }
+    }
+    assert!(
+        dark * 2 > total,
+        "panel region dark in {dark} of {total} pixels"
+    );
+
+    let colours: HashSet<[u8; 3]> = img.pixels().map(|p| p.0).collect();
+    assert!(colours.len() > 500, "only {} colours", colours.len());
+}
