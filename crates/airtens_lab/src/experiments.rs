@@ -34,6 +34,8 @@ pub struct Lab {
     pub yaw_kick: f64,
     /// Worker threads (0: one per core).
     pub threads: usize,
+    /// How the flights are integrated.
+    pub integrator: bevy_airtens::Integrator,
     /// Output folder.
     pub out: PathBuf,
 }
@@ -85,6 +87,7 @@ impl Lab {
         f.wind = wind;
         f.seed = self.seed;
         f.dt = self.dt;
+        f.integrator = self.integrator;
         f.yaw_kick = self.yaw_kick;
         // About 20 samples per simulated second.
         f.record_every = ((0.05 / (self.dt * f.substeps as f64)).round() as usize).max(1);
@@ -442,6 +445,7 @@ pub fn convergence(lab: &Lab, nodes: &[usize], duration: f64) -> Vec<Convergence
         .iter()
         .map(|&n| {
             let mut f = Flight::new(lab.design.with_nodes(n), duration);
+            f.integrator = lab.integrator;
             f.wind = lab.steady();
             f.steering = turn(0.0, f64::INFINITY, 1.0);
             f.dt = (0.8 * f.stable_dt()).min(lab.dt);

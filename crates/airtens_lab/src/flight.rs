@@ -37,6 +37,8 @@ pub struct Flight {
     pub steering: SteeringProgram,
     /// Record one sample every this many ticks.
     pub record_every: usize,
+    /// How the step advances particles.
+    pub integrator: Integrator,
 }
 
 /// What a flight recorded.
@@ -67,6 +69,7 @@ impl Flight {
             yaw_kick: 0.0,
             steering: std::sync::Arc::new(|_| 0.0),
             record_every: 1,
+            integrator: Integrator::default(),
         }
     }
 
@@ -80,7 +83,11 @@ impl Flight {
             .insert_resource(
                 Wind::new(self.wind, self.seed).with_ramp_up(self.design.launch.wind_ramp),
             );
-        app.world_mut().resource_mut::<PhysicsSettings>().substeps = self.substeps;
+        {
+            let mut settings = app.world_mut().resource_mut::<PhysicsSettings>();
+            settings.substeps = self.substeps;
+            settings.integrator = self.integrator;
+        }
         app.update();
         let mut design = self.design.clone();
         design.launch.yaw_deg += self.yaw_kick;

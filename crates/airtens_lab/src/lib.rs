@@ -6,6 +6,7 @@
 
 #![warn(missing_docs)]
 
+pub mod bench;
 pub mod experiments;
 pub mod flight;
 pub mod parallel;

@@ -66,6 +66,16 @@ struct Common {
     /// Worker threads (0: one per core).
     #[arg(long, global = true, default_value_t = 0)]
     threads: usize,
+    /// Integrator of the experiments: `implicit` (rods implicit) or
+    /// `explicit` (the report's symplectic Euler).
+    #[arg(long, global = true, default_value = "implicit")]
+    integrator: IntegratorArg,
+}
+
+#[derive(clap::ValueEnum, Clone, Copy, Debug)]
+enum IntegratorArg {
+    Implicit,
+    Explicit,
 }
 
 #[derive(Subcommand)]
@@ -85,6 +95,9 @@ enum Command {
         #[arg(long, default_value_t = 60.0)]
         duration: f64,
     },
+    /// Speed: time per step, stable step and accuracy at several N with both
+    /// integrators; cost per kite as kites are added; memory per kite.
+    Bench(BenchArgs),
     /// All three, and summary.md beside the report's figures.
     Reproduce {
         #[command(flatten)]
@@ -92,6 +105,37 @@ enum Command {
         #[command(flatten)]
         turn: TurnArgs,
     },
+}
+
+#[derive(Args, Clone)]
+struct BenchArgs {
+    /// Nodes per rod to time.
+    #[arg(long, value_delimiter = ',', default_value = "5,10,20,40")]
+    resolutions: Vec<usize>,
+    /// The implicit integrator's step, s (the same at every N).
+    #[arg(long, default_value_t = 8e-3)]
+    implicit_dt: f64,
+    /// Explicit rows run at this fraction of the plugin's stability estimate.
+    #[arg(long, default_value_t = 0.9)]
+    explicit_fraction: f64,
+    /// Steps per timing run.
+    #[arg(long, default_value_t = 20_000)]
+    steps: usize,
+    /// Timing runs per configuration (the median is reported).
+    #[arg(long, default_value_t = 9)]
+    repeats: usize,
+    /// Seconds of full right input for the steady turn of each row (0 skips).
+    #[arg(long, default_value_t = 60.0)]
+    accuracy_seconds: f64,
+    /// Skip the search for the largest stable step.
+    #[arg(long)]
+    no_stability_search: bool,
+    /// Kites per world for the scaling table.
+    #[arg(long, value_delimiter = ',', default_value = "1,8,64,256")]
+    kites: Vec<usize>,
+    /// Nodes per rod in the scaling table.
+    #[arg(long, default_value_t = 20)]
+    scaling_nodes: usize,
 }
 
 #[derive(Args, Clone)]
@@ -155,6 +199,10 @@ fn run(cli: Cli) -> Result<(), String> {
         gusts: (c.gust_speed, c.gust_direction, c.gust_time),
         yaw_kick: 0.0,
         threads: c.threads,
+        integrator: match c.integrator {
+            IntegratorArg::Implicit => bevy_airtens::Integrator::ImplicitRods,
+            IntegratorArg::Explicit => bevy_airtens::Integrator::SymplecticEuler,
+        },
         out: c.out.clone(),
     };
     let turn_of = |t: &TurnArgs| fly_turn(&lab, (t.turn_start, t.turn_end), t.turn_duration);
@@ -207,6 +255,7 @@ fn run(cli: Cli) -> Result<(), String> {
                 );
             }
         }
+        Command::Bench(b) => bench(&lab, b)?,
         Command::Reproduce { stability: s, turn } => {
             let runs = stability(&lab.with_yaw_kick(s.yaw_kick), &s.sizes, s.duration)?;
             let turn = turn_of(turn);
@@ -226,5 +275,96 @@ fn run(cli: Cli) -> Result<(), String> {
             ]);
         }
     }
+    Ok(())
+}
+
+/// Counts live heap bytes, for the memory per kite.
+struct CountingAllocator;
+
+static LIVE_BYTES: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
+
+// SAFETY: forwards to the system allocator and only counts sizes.
+unsafe impl std::alloc::GlobalAlloc for CountingAllocator {
+    unsafe fn alloc(&self, layout: std::alloc::Layout) -> *mut u8 {
+        LIVE_BYTES.fetch_add(layout.size(), std::sync::atomic::Ordering::Relaxed);
+        // SAFETY: the caller's layout is passed on unchanged.
+        unsafe { std::alloc::System.alloc(layout) }
+    }
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: std::alloc::Layout) {
+        LIVE_BYTES.fetch_sub(layout.size(), std::sync::atomic::Ordering::Relaxed);
+        // SAFETY: `ptr` came from `alloc` with this layout.
+        unsafe { std::alloc::System.dealloc(ptr, layout) }
+    }
+}
+
+#[global_allocator]
+static ALLOCATOR: CountingAllocator = CountingAllocator;
+
+fn live_bytes() -> usize {
+    LIVE_BYTES.load(std::sync::atomic::Ordering::Relaxed)
+}
+
+fn bench(lab: &Lab, b: &BenchArgs) -> Result<(), String> {
+    use airtens_lab::bench::*;
+    if !(b.implicit_dt > 0.0 && b.implicit_dt <= 0.05) {
+        return Err(format!(
+            "--implicit-dt must be in (0, 0.05] s, got {}",
+            b.implicit_dt
+        ));
+    }
+    if let Some(&n) = b.resolutions.iter().find(|&&n| n < 3) {
+        return Err(format!(
+            "--resolutions: a rod needs at least 3 nodes, got {n}"
+        ));
+    }
+    let plan = BenchPlan {
+        design: lab.design.clone(),
+        resolutions: b.resolutions.clone(),
+        implicit_dt: b.implicit_dt,
+        explicit_fraction: b.explicit_fraction,
+        steps: b.steps,
+        repeats: b.repeats.max(1),
+        search_stability: !b.no_stability_search,
+        accuracy_seconds: b.accuracy_seconds,
+    };
+    let reference = (b.accuracy_seconds > 0.0).then(|| {
+        eprintln!("reference turn: N = 40, explicit, half the stability estimate");
+        let w = Workload::Design(Box::new(lab.design.clone()));
+        let dt = 0.5 * stability_estimate(&w, 40, bevy_airtens::Integrator::SymplecticEuler);
+        steady_turn(
+            &lab.design,
+            40,
+            bevy_airtens::Integrator::SymplecticEuler,
+            dt,
+            b.accuracy_seconds,
+        )
+        .map(|s| (40, dt, s))
+    });
+    let reference = reference.flatten();
+    let rows = step_table(&plan, |what| eprintln!("timing {what}"));
+    let mut md = format!(
+        "Step table (medians of {} runs of {} steps, {} substeps per fixed tick, one core):\n\n",
+        plan.repeats, plan.steps, SUBSTEPS
+    );
+    md += &step_table_markdown(&rows, reference);
+    eprintln!("timing many kites");
+    let scaling = scaling_table(
+        &lab.design,
+        b.scaling_nodes,
+        &b.kites,
+        b.implicit_dt,
+        plan.steps,
+        plan.repeats,
+        Some(&live_bytes),
+    );
+    md += &format!(
+        "\nMany kites (reference kite, N = {}, implicit rods, dt = {} ms):\n\n",
+        b.scaling_nodes,
+        b.implicit_dt * 1e3
+    );
+    md += &scaling_markdown(&scaling);
+    std::fs::write(lab.out.join("bench.md"), &md).map_err(|e| e.to_string())?;
+    print!("{md}");
+    println!("wrote {}", lab.out.join("bench.md").display());
     Ok(())
 }

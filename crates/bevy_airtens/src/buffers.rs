@@ -6,6 +6,7 @@
 use airtens_physics::Vec3;
 use airtens_physics::attachment::AttachPoint;
 use airtens_physics::foil::FoilAero;
+use airtens_physics::implicit::RodSolver;
 use airtens_physics::motor::MotorLimits;
 use airtens_physics::rod::RodConstants;
 use airtens_physics::spring::SpringParams;
@@ -19,6 +20,7 @@ pub(crate) struct RodRuntime {
     pub first: usize,
     pub count: usize,
     pub constants: RodConstants,
+    pub solver: RodSolver,
 }
 
 /// A cable compiled to attachment points.
@@ -86,6 +88,20 @@ pub struct SimulationBuffers {
     pub(crate) wind: Vec3,
     pub(crate) gravity: Vec3,
     pub(crate) air_density: f64,
+    pub(crate) integrator: crate::settings::Integrator,
+    /// Particles that are no rod's node (advanced explicitly by the implicit integrator).
+    pub(crate) free: Vec<usize>,
+    /// Per particle: the tether's and the foils' linearisation taken into
+    /// the implicit step, refreshed when the rods' matrices are.
+    pub(crate) coupling: Vec<airtens_physics::implicit::NodeCoupling>,
+    /// Steps since the couplings were refreshed, and the step they were for.
+    pub(crate) coupling_age: u32,
+    pub(crate) coupling_dt: f64,
+    /// Scratch: each rod's bounding box and largest node radius.
+    pub(crate) rod_boxes: Vec<((Vec3, Vec3), f64)>,
+    /// Scratch: rods sorted along the sweep axis, and the candidate pairs.
+    pub(crate) rod_order: Vec<usize>,
+    pub(crate) rod_pairs: Vec<(usize, usize)>,
 }
 
 impl SimulationBuffers {

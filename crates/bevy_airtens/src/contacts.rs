@@ -30,6 +30,15 @@ pub(crate) fn ground_contacts(
     settings: Res<PhysicsSettings>,
     mut contacts: ResMut<GroundContacts>,
 ) {
+    ground_contacts_step(&mut buffers, &settings, &mut contacts);
+}
+
+/// One substep's ground contacts, recorded into `contacts`.
+pub(crate) fn ground_contacts_step(
+    buffers: &mut SimulationBuffers,
+    settings: &PhysicsSettings,
+    contacts: &mut GroundContacts,
+) {
     if !settings.ground {
         return;
     }

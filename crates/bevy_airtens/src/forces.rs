@@ -1,12 +1,15 @@
 //! `SubstepSet::Actuate` and the force systems of `SubstepSet::Forces`, each
 //! a thin loop over the core's force laws on the simulation arrays.
 
+use crate::buffers::RodRuntime;
 use crate::buffers::SimulationBuffers;
 use crate::wind::Wind;
 use airtens_physics::Vec3;
-use airtens_physics::bending::{BendingLaw, curvature_bending, report_torsion};
+use airtens_physics::attachment::AttachPoint;
 use airtens_physics::foil::{foil_aero, split_onto_anchors};
-use airtens_physics::spring::{SpringParams, cable_force, damper_force, spring_force};
+use airtens_physics::implicit::NodeCoupling;
+use airtens_physics::rod_forces::{add_bending_forces, add_segment_forces};
+use airtens_physics::spring::cable_force;
 use bevy::prelude::*;
 
 impl SimulationBuffers {
@@ -44,6 +47,124 @@ impl SimulationBuffers {
         );
     }
 
+    /// Whether every particle's state is finite (one sum per coordinate: a
+    /// NaN or an infinity anywhere makes the sum non-finite).
+    pub(crate) fn all_finite(&self) -> bool {
+        let mut sum = 0.0;
+        for (x, v) in self.position.iter().zip(&self.velocity) {
+            sum += x.x + x.y + x.z + v.x + v.y + v.z;
+        }
+        sum.is_finite()
+    }
+
+    /// The built-in substep on the arrays, as the [`crate::PhysicsSubstep`]
+    /// schedule runs it when nothing else is in it (no scheduler per
+    /// substep). Validation runs the real system only if a state went
+    /// non-finite.
+    pub(crate) fn fused_substep(world: &mut World) {
+        world.resource_scope(|world, mut buffers: Mut<SimulationBuffers>| {
+            world.resource_scope(|world, mut wind: Mut<Wind>| {
+                let b = &mut *buffers;
+                b.drive_actuators();
+                b.wind = wind.sample(b.dt);
+                b.clear_forces();
+                b.apply_gravity();
+                b.spring_forces();
+                b.bending_forces();
+                b.aero_forces();
+                b.tether_forces();
+                b.integrate();
+                world.resource_scope(|world, settings: Mut<crate::PhysicsSettings>| {
+                    let mut ground = world.resource_mut::<crate::GroundContacts>();
+                    crate::contacts::ground_contacts_step(b, &settings, &mut ground);
+                    let mut rods = world.resource_mut::<crate::RodContacts>();
+                    crate::rod_contacts::rod_contacts_step(b, &settings, &mut rods);
+                });
+            });
+        });
+        if !world.resource::<SimulationBuffers>().all_finite() {
+            let _ = world.run_system_cached(crate::validate::check_finite);
+        }
+    }
+
+    /// Runs `work` on every rod with its own nodes' slices of the arrays.
+    fn each_rod(&mut self, work: impl Fn(&mut RodRuntime, RodParts<'_>)) {
+        let SimulationBuffers {
+            rods,
+            position,
+            velocity,
+            force,
+            inv_mass,
+            coupling,
+            ..
+        } = self;
+        for r in rods.iter_mut() {
+            let range = r.first..r.first + r.count;
+            let parts = RodParts {
+                x: &mut position[range.clone()],
+                v: &mut velocity[range.clone()],
+                f: &mut force[range.clone()],
+                inv_mass: &inv_mass[range.clone()],
+                coupling: &coupling[range],
+            };
+            work(r, parts);
+        }
+    }
+
+    /// The linearisation of the tethers (stiffness and damping along a taut
+    /// tether, on its end) and of the foils' aerodynamic damping (along each
+    /// foil's normal, by a central difference of the aero model in the
+    /// normal velocity, a third on each corner), lumped onto the particles
+    /// the attachments weigh.
+    fn refresh_couplings(&mut self) {
+        use airtens_physics::implicit::{Mat3, NodeCoupling};
+        let b = self;
+        b.coupling.fill(NodeCoupling::default());
+        let add = |coupling: &mut [NodeCoupling], p: &AttachPoint, k: &Mat3, d: &Mat3| {
+            for (i, w) in [(p.i, 1.0 - p.w), (p.j, p.w)] {
+                if w > 0.0 {
+                    coupling[i].stiffness += k * w;
+                    coupling[i].damping += d * w;
+                }
+            }
+        };
+        for t in &b.tethers {
+            let x = t.end.sample(&b.position);
+            let d = x - t.anchor;
+            let len = d.norm();
+            if !len.is_finite() || len <= t.params.rest_length {
+                continue;
+            }
+            let u = d / len;
+            let uu = u * u.transpose();
+            let geometric = 1.0 - t.params.rest_length / len;
+            let k = (uu * (1.0 - geometric) + Mat3::from_diagonal_element(geometric))
+                * t.params.stiffness;
+            add(&mut b.coupling, &t.end, &k, &(uu * t.params.damping));
+        }
+        const EPS: f64 = 1e-2;
+        let (wind, rho) = (b.wind, b.air_density);
+        for f in &b.foils {
+            let Some(aero) = &f.aero else { continue };
+            let n = aero.frame.normal;
+            let x = f.corners.map(|c| c.sample(&b.position));
+            let v = f.corners.map(|c| c.sample(&b.velocity));
+            let force_at =
+                |dv: f64| foil_aero(&x, &v.map(|v| v + n * dv), &wind, rho).map(|a| a.force);
+            let (Some(plus), Some(minus)) = (force_at(EPS), force_at(-EPS)) else {
+                continue;
+            };
+            let gamma = -n.dot(&(plus - minus)) / (2.0 * EPS);
+            if !gamma.is_finite() || gamma <= 0.0 {
+                continue;
+            }
+            let d = n * n.transpose() * (gamma / 3.0);
+            for c in &f.corners {
+                add(&mut b.coupling, c, &Mat3::zeros(), &d);
+            }
+        }
+    }
+
     fn drive_actuators(&mut self) {
         let dt = self.dt;
         for c in &mut self.cables {
@@ -71,38 +192,8 @@ impl SimulationBuffers {
     }
 
     fn spring_forces(&mut self) {
+        self.each_rod(|r, p| add_segment_forces(&r.constants, p.x, p.v, p.f));
         let b = self;
-        for r in &b.rods {
-            let k = &r.constants;
-            let params = SpringParams {
-                rest_length: k.segment_length,
-                stiffness: k.segment_stiffness,
-                damping: k.segment_damping,
-            };
-            for i in r.first..r.first + r.count - 1 {
-                let s = spring_force(
-                    &b.position[i],
-                    &b.position[i + 1],
-                    &b.velocity[i],
-                    &b.velocity[i + 1],
-                    &params,
-                );
-                b.force[i] += s.on_a;
-                b.force[i + 1] -= s.on_a;
-            }
-            if k.end_damping > 0.0 {
-                let (i, j) = (r.first, r.first + r.count - 1);
-                let s = damper_force(
-                    &b.position[i],
-                    &b.position[j],
-                    &b.velocity[i],
-                    &b.velocity[j],
-                    k.end_damping,
-                );
-                b.force[i] += s.on_a;
-                b.force[j] -= s.on_a;
-            }
-        }
         for c in &mut b.cables {
             let [pa, pb] = c.ends;
             let (xa, xb) = (pa.sample(&b.position), pb.sample(&b.position));
@@ -116,30 +207,7 @@ impl SimulationBuffers {
     }
 
     fn bending_forces(&mut self) {
-        let b = self;
-        for r in &b.rods {
-            let k = &r.constants;
-            for p in r.first + 1..r.first + r.count - 1 {
-                let f = match k.law {
-                    BendingLaw::ReportTorsion => report_torsion(
-                        &b.position[p - 1],
-                        &b.position[p],
-                        &b.position[p + 1],
-                        k.torsion_stiffness,
-                    ),
-                    BendingLaw::Curvature { .. } => curvature_bending(
-                        [&b.position[p - 1], &b.position[p], &b.position[p + 1]],
-                        [&b.velocity[p - 1], &b.velocity[p], &b.velocity[p + 1]],
-                        k.torsion_stiffness,
-                        k.torsion_damping,
-                        k.segment_length,
-                    ),
-                };
-                b.force[p - 1] += f[0];
-                b.force[p] += f[1];
-                b.force[p + 1] += f[2];
-            }
-        }
+        self.each_rod(|r, p| add_bending_forces(&r.constants, p.x, p.v, p.f));
     }
 
     fn aero_forces(&mut self) {
@@ -178,14 +246,57 @@ impl SimulationBuffers {
     fn integrate(&mut self) {
         let b = self;
         let dt = b.dt;
-        airtens_physics::integrator::symplectic_euler(
-            &mut b.position,
-            &mut b.velocity,
-            &b.force,
-            &b.inv_mass,
-            dt,
-        );
+        match b.integrator {
+            crate::Integrator::SymplecticEuler => airtens_physics::integrator::symplectic_euler(
+                &mut b.position,
+                &mut b.velocity,
+                &b.force,
+                &b.inv_mass,
+                dt,
+            ),
+            crate::Integrator::ImplicitRods => {
+                use airtens_physics::implicit::{REFACTOR_EVERY, free_particle_step};
+                if b.coupling_age >= REFACTOR_EVERY || b.coupling_dt != dt {
+                    b.refresh_couplings();
+                    b.coupling_age = 0;
+                    b.coupling_dt = dt;
+                    for r in &mut b.rods {
+                        r.solver.invalidate();
+                    }
+                }
+                b.coupling_age += 1;
+                for &i in &b.free {
+                    free_particle_step(
+                        &mut b.position[i],
+                        &mut b.velocity[i],
+                        &b.force[i],
+                        b.inv_mass[i],
+                        &b.coupling[i],
+                        dt,
+                    );
+                }
+                b.each_rod(|r, p| {
+                    let stepped =
+                        r.solver
+                            .step(&r.constants, p.x, p.v, p.f, p.inv_mass, p.coupling, dt);
+                    if stepped.is_err() {
+                        // A non-finite or degenerate state: make it visible to
+                        // the validation, which freezes the structure.
+                        p.v.fill(Vec3::repeat(f64::NAN));
+                    }
+                });
+            }
+        }
     }
+}
+
+/// One rod's slices of the particle arrays.
+struct RodParts<'a> {
+    x: &'a mut [Vec3],
+    v: &'a mut [Vec3],
+    f: &'a mut [Vec3],
+    inv_mass: &'a [f64],
+    coupling: &'a [NodeCoupling],
 }
 
 /// Motors move cable rest lengths toward their targets; tethers reel.

@@ -102,6 +102,7 @@ pub(crate) fn rebuild_layout(world: &mut World) {
             first,
             count: rod.nodes.len(),
             constants: rod.spec.constants(),
+            solver: airtens_physics::implicit::RodSolver::new(rod.nodes.len()),
         });
     }
     for &p in &particle_list {
@@ -315,6 +316,13 @@ pub(crate) fn rebuild_layout(world: &mut World) {
     b.group = group;
     b.group_names = group_names;
     b.group_frozen = vec![false; groups];
+    let mut in_rod = vec![false; n];
+    for r in &rods {
+        in_rod[r.first..r.first + r.count].fill(true);
+    }
+    b.free = (0..n).filter(|&i| !in_rod[i]).collect();
+    b.coupling = vec![Default::default(); n];
+    b.coupling_age = u32::MAX;
     b.rods = rods;
     b.cables = cables;
     b.foils = foils;
@@ -423,11 +431,15 @@ pub(crate) fn gather_state(
             t.anchor = to_na(anchor.position);
         }
     }
+    b.integrator = settings.integrator;
     clock.stable_dt = stability_limit(b);
 }
 
 /// The explicit step's stability limit for the current structures (see
-/// [`airtens_physics::integrator`]).
+/// [`airtens_physics::integrator`]). With [`crate::Integrator::ImplicitRods`]
+/// the rods' own forces are implicit and left out: the bound is then that of
+/// the explicit elements (cables, tethers) on the node masses, an estimate on
+/// the safe side (a node is held by its rod, so it moves with more inertia).
 pub(crate) fn stability_limit(b: &SimulationBuffers) -> f64 {
     let mut bound = StabilityBound::new(b.entities.len());
     let spring = |bound: &mut StabilityBound, p: &AttachPoint, c: f64, d: f64, share: f64| {
@@ -436,7 +448,11 @@ pub(crate) fn stability_limit(b: &SimulationBuffers) -> f64 {
             bound.add(p.j, share * p.w, c, d);
         }
     };
-    for r in &b.rods {
+    let rods: &[crate::buffers::RodRuntime] = match b.integrator {
+        crate::Integrator::ImplicitRods => &[],
+        crate::Integrator::SymplecticEuler => &b.rods,
+    };
+    for r in rods {
         let k = &r.constants;
         for n in r.first..r.first + r.count - 1 {
             spring(

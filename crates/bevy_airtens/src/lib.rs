@@ -78,7 +78,7 @@ pub use plugin::AirtensPlugin;
 pub use rod::Rod;
 pub use rod_contacts::{RodContact, RodContacts};
 pub use schedule::{ForceSet, PhysicsSet, PhysicsSubstep, SubstepSet};
-pub use settings::PhysicsSettings;
+pub use settings::{Integrator, PhysicsSettings};
 pub use spawn::{Structure, spawn_blueprint};
 pub use telemetry::{KiteSample, KiteTelemetry};
 pub use tether::{GroundAnchor, Tether};
@@ -91,11 +91,12 @@ pub use airtens_physics;
 pub mod prelude {
     pub use crate::{
         AirtensPlugin, Attachment, Cable, CableActuator, ControlAction, FlightState, Foil,
-        FoilState, ForceSet, GroundAnchor, GroundContact, GroundContacts, KeyboardSteered, Kite,
-        KiteAssetPlugin, KiteCrashed, KiteDesignAsset, KiteKeyboardPlugin, KiteSample,
-        KiteSteering, KiteTelemetry, Particle, PhysicsSet, PhysicsSettings, PhysicsSubstep, Rod,
-        RodContact, RodContacts, SimulationBuffers, SimulationClock, SimulationError, SpawnKite,
-        Structure, SubstepSet, Tether, Wind, spawn_blueprint, spawn_kite, spawn_kite_design,
+        FoilState, ForceSet, GroundAnchor, GroundContact, GroundContacts, Integrator,
+        KeyboardSteered, Kite, KiteAssetPlugin, KiteCrashed, KiteDesignAsset, KiteKeyboardPlugin,
+        KiteSample, KiteSteering, KiteTelemetry, Particle, PhysicsSet, PhysicsSettings,
+        PhysicsSubstep, Rod, RodContact, RodContacts, SimulationBuffers, SimulationClock,
+        SimulationError, SpawnKite, Structure, SubstepSet, Tether, Wind, spawn_blueprint,
+        spawn_kite, spawn_kite_design,
     };
     pub use airtens_physics::blueprint::{
         Blueprint, BuildError, CableEntry, FoilEntry, PointRef, RestLength, StructureBuilder,

@@ -118,6 +118,7 @@ impl Plugin for AirtensPlugin {
                     .in_set(SubstepSet::Contacts),
                 check_finite.in_set(SubstepSet::Validate),
             ));
+        app.insert_resource(crate::schedule::BuiltinSubsteps(substep.systems_len()));
         app.add_schedule(substep);
 
         app.configure_sets(

@@ -35,6 +35,15 @@ pub(crate) fn rod_contacts(
     settings: Res<PhysicsSettings>,
     mut contacts: ResMut<RodContacts>,
 ) {
+    rod_contacts_step(&mut buffers, &settings, &mut contacts);
+}
+
+/// One substep's rod-rod contacts, recorded into `contacts`.
+pub(crate) fn rod_contacts_step(
+    buffers: &mut SimulationBuffers,
+    settings: &PhysicsSettings,
+    contacts: &mut RodContacts,
+) {
     if !settings.rod_collisions {
         return;
     }
@@ -64,25 +73,63 @@ impl SimulationBuffers {
         mut on_hit: impl FnMut(Entity, Entity, f64),
     ) {
         let rods = self.rods.len();
-        for ra in 0..rods {
-            for rb in 0..rods {
-                if ra == rb {
-                    continue;
+        let largest = |r: &[f64]| r.iter().copied().fold(0.0, f64::max);
+        // Each rod's box and largest node radius, once per substep (in a
+        // buffer kept between substeps: no allocation).
+        let mut boxes = std::mem::take(&mut self.rod_boxes);
+        boxes.clear();
+        boxes.extend(self.rods.iter().map(|r| {
+            let range = r.first..r.first + r.count;
+            (
+                bounds(&self.position[range.clone()]),
+                largest(&self.radius[range]),
+            )
+        }));
+        // Sweep and prune along the axis the rods spread most: sort the rods
+        // by their boxes' low end, and pair only rods whose boxes overlap
+        // there (each pair is resolved both ways, node of one against the
+        // other's segments, in the order of the rods' indices).
+        let axis = spread_axis(&boxes);
+        let mut order = std::mem::take(&mut self.rod_order);
+        order.clear();
+        order.extend(0..rods);
+        order.sort_by(|&a, &b| {
+            boxes[a].0.0[axis]
+                .total_cmp(&boxes[b].0.0[axis])
+                .then(a.cmp(&b))
+        });
+        let mut pairs = std::mem::take(&mut self.rod_pairs);
+        pairs.clear();
+        for (k, &ra) in order.iter().enumerate() {
+            let ((_, a_hi), a_radius) = boxes[ra];
+            for &rb in &order[k + 1..] {
+                let ((b_lo, _), b_radius) = boxes[rb];
+                if b_lo[axis] > a_hi[axis] + a_radius + b_radius {
+                    break;
                 }
+                pairs.push((ra.min(rb), ra.max(rb)));
+                pairs.push((ra.max(rb), ra.min(rb)));
+            }
+        }
+        pairs.sort_unstable();
+        for &(ra, rb) in &pairs {
+            {
                 let (a, b) = (&self.rods[ra], &self.rods[rb]);
                 let (ia, na) = (a.first, a.count);
                 let (ib, nb) = (b.first, b.count);
-                let (r_node, r_seg) = (self.radius[ia], self.radius[ib]);
-                let reach = r_node + r_seg;
-                if !boxes_overlap(
-                    &self.position[ia..ia + na],
-                    &self.position[ib..ib + nb],
-                    reach,
-                ) {
+                let ((a_box, a_radius), (b_box, b_radius)) = (boxes[ra], boxes[rb]);
+                let reach = a_radius + b_radius;
+                if !boxes_overlap(a_box, b_box, reach) {
                     continue;
                 }
                 let rod_entity = b.entity;
                 for p in ia..ia + na {
+                    // Only nodes near the other rod's box can touch it: for
+                    // two crossing rods that is the few nodes at the crossing.
+                    let x = self.position[p];
+                    if !(0..3).all(|k| x[k] >= b_box.0[k] - reach && x[k] <= b_box.1[k] + reach) {
+                        continue;
+                    }
                     for s in ib..ib + nb - 1 {
                         let Some(contact) = sphere_segment(
                             &self.position[p],
@@ -121,17 +168,33 @@ impl SimulationBuffers {
                 }
             }
         }
+        self.rod_boxes = boxes;
+        self.rod_order = order;
+        self.rod_pairs = pairs;
     }
 }
 
-/// Whether the bounding boxes of two node sets, grown by `margin`, overlap.
-fn boxes_overlap(a: &[Vec3], b: &[Vec3], margin: f64) -> bool {
-    let bounds = |x: &[Vec3]| {
-        x.iter().fold(
-            (Vec3::repeat(f64::INFINITY), Vec3::repeat(f64::NEG_INFINITY)),
-            |(lo, hi), p| (lo.inf(p), hi.sup(p)),
-        )
-    };
-    let ((alo, ahi), (blo, bhi)) = (bounds(a), bounds(b));
+/// The bounding box (lowest and highest corner) of a node set.
+fn bounds(x: &[Vec3]) -> (Vec3, Vec3) {
+    x.iter().fold(
+        (Vec3::repeat(f64::INFINITY), Vec3::repeat(f64::NEG_INFINITY)),
+        |(lo, hi), p| (lo.inf(p), hi.sup(p)),
+    )
+}
+
+/// The axis (0, 1, 2) along which the boxes' centres spread most.
+fn spread_axis(boxes: &[((Vec3, Vec3), f64)]) -> usize {
+    let (mut lo, mut hi) = (Vec3::repeat(f64::INFINITY), Vec3::repeat(f64::NEG_INFINITY));
+    for ((a, b), _) in boxes {
+        let c = (a + b) / 2.0;
+        lo = lo.inf(&c);
+        hi = hi.sup(&c);
+    }
+    let spread = hi - lo;
+    (0..3).fold(0, |best, k| if spread[k] > spread[best] { k } else { best })
+}
+
+/// Whether two bounding boxes, grown by `margin`, overlap.
+fn boxes_overlap((alo, ahi): (Vec3, Vec3), (blo, bhi): (Vec3, Vec3), margin: f64) -> bool {
     (0..3).all(|k| alo[k] - margin <= bhi[k] && blo[k] - margin <= ahi[k])
 }

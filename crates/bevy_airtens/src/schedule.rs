@@ -54,6 +54,10 @@ pub enum ForceSet {
     Tether,
 }
 
+/// How many systems the plugin itself puts in [`PhysicsSubstep`].
+#[derive(Resource, Clone, Copy, Debug)]
+pub(crate) struct BuiltinSubsteps(pub usize);
+
 /// The schedule run once per physics substep.
 #[derive(ScheduleLabel, Debug, Clone, PartialEq, Eq, Hash)]
 pub struct PhysicsSubstep;
@@ -95,8 +99,19 @@ pub(crate) fn run_substeps(world: &mut World) {
         (0.0, 0.0)
     };
     world.resource_mut::<SimulationBuffers>().dt = dt;
+    // With only the built-in systems in the substep schedule, run them
+    // directly: the scheduler's cost per substep is then gone.
+    let builtin = world.resource::<BuiltinSubsteps>().0;
+    let fused = world
+        .resource::<Schedules>()
+        .get(PhysicsSubstep)
+        .is_some_and(|s| s.systems_len() == builtin);
     for _ in 0..steps {
-        world.run_schedule(PhysicsSubstep);
+        if fused {
+            SimulationBuffers::fused_substep(world);
+        } else {
+            world.run_schedule(PhysicsSubstep);
+        }
         let mut clock = world.resource_mut::<SimulationClock>();
         clock.steps += 1;
         clock.time = clock.steps as f64 * dt;

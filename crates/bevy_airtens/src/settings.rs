@@ -4,12 +4,28 @@ use airtens_physics::ground::GroundMaterial;
 use bevy::math::DVec3;
 use bevy::prelude::*;
 
+/// How particles are advanced each step.
+#[derive(Reflect, Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Integrator {
+    /// Rods by the linearly implicit Euler step (their axial, bending and
+    /// end-damper forces implicit, see [`airtens_physics::implicit`]), every
+    /// other particle by symplectic Euler: the step is set by the flight,
+    /// not by the rods' highest modes.
+    #[default]
+    ImplicitRods,
+    /// The report's scheme: symplectic Euler for everything; the stable step
+    /// falls as `1 / N^2` with the rods' resolution.
+    SymplecticEuler,
+}
+
 /// Settings read every fixed tick.
 #[derive(Resource, Reflect, Clone, Debug, PartialEq)]
 #[reflect(Resource)]
 pub struct PhysicsSettings {
     /// Physics steps per fixed tick: `dt = tick / substeps`.
     pub substeps: u32,
+    /// How the step advances particles.
+    pub integrator: Integrator,
     /// Gravity, m/s^2.
     pub gravity: DVec3,
     /// Air density, kg/m^3.
@@ -42,6 +58,7 @@ impl Default for PhysicsSettings {
         let g = GroundMaterial::default();
         PhysicsSettings {
             substeps: 16,
+            integrator: Integrator::default(),
             gravity: DVec3::new(0.0, -9.81, 0.0),
             air_density: 1.225,
             time_scale: 1.0,

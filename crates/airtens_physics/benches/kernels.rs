@@ -1,0 +1,84 @@
+//! Criterion benches of the physics kernels: the implicit rod step (with and
+//! without refactorising), the block band factorisation and solve, a foil's
+//! aerodynamics, and the explicit rod forces. `cargo bench -p airtens_physics`.
+
+use airtens_physics::Vec3;
+use airtens_physics::bending::{BendingLaw, TorsionScaling};
+use airtens_physics::foil::foil_aero;
+use airtens_physics::implicit::RodSolver;
+use airtens_physics::rod::{RodConstants, RodSpec};
+use airtens_physics::rod_forces::{add_bending_forces, add_segment_forces};
+use criterion::{Criterion, criterion_group, criterion_main};
+use std::hint::black_box;
+
+fn rod(nodes: usize) -> (RodConstants, Vec<Vec3>, Vec<Vec3>, Vec<Vec3>, Vec<f64>) {
+    let spec = RodSpec {
+        bending_law: BendingLaw::Curvature { damping: 0.3 },
+        end_damping: 20.0,
+        torsion_scaling: TorsionScaling::Uniform,
+        ..RodSpec::new(nodes, 0.35, 5.8, 20_000.0, 2.0, 600.0)
+    };
+    let k = spec.constants();
+    let x: Vec<Vec3> = (0..nodes)
+        .map(|i| {
+            let s = i as f64 * k.segment_length;
+            Vec3::new(s, 0.01 * (s * 1.3).sin(), 0.02 * s)
+        })
+        .collect();
+    let v = vec![Vec3::new(0.1, 0.0, -0.2); nodes];
+    let f = vec![Vec3::new(0.0, -3.0, 1.0); nodes];
+    let inv_mass = vec![1.0 / k.node_mass; nodes];
+    (k, x, v, f, inv_mass)
+}
+
+fn implicit_rod_step(c: &mut Criterion) {
+    for nodes in [10, 20, 40] {
+        let (k, x0, v0, f, inv_mass) = rod(nodes);
+        for (label, every) in [("refactor every step", 1), ("refactor every 4 steps", 4)] {
+            let mut solver = RodSolver::new(nodes);
+            solver.refactor_every = every;
+            let (mut x, mut v) = (x0.clone(), v0.clone());
+            c.bench_function(&format!("implicit rod step N={nodes}, {label}"), |b| {
+                b.iter(|| {
+                    solver
+                        .step(&k, &mut x, &mut v, black_box(&f), &inv_mass, &[], 1e-2)
+                        .unwrap();
+                    // Keep the rod where it was, so every iteration is alike.
+                    x.copy_from_slice(&x0);
+                    v.copy_from_slice(&v0);
+                })
+            });
+        }
+    }
+}
+
+fn explicit_rod_forces(c: &mut Criterion) {
+    for nodes in [10, 20, 40] {
+        let (k, x, v, _, _) = rod(nodes);
+        let mut f = vec![Vec3::zeros(); nodes];
+        c.bench_function(&format!("rod springs and bending N={nodes}"), |b| {
+            b.iter(|| {
+                f.fill(Vec3::zeros());
+                add_segment_forces(&k, &x, &v, &mut f);
+                add_bending_forces(&k, &x, &v, &mut f);
+                black_box(&f);
+            })
+        });
+    }
+}
+
+fn foil(c: &mut Criterion) {
+    let x = [
+        Vec3::new(0.0, 2.9, 0.0),
+        Vec3::new(0.0, 0.0, 2.5),
+        Vec3::new(0.3, 0.0, 0.0),
+    ];
+    let v = [Vec3::new(0.1, 0.0, 0.0); 3];
+    let wind = Vec3::new(6.0, 0.0, 0.0);
+    c.bench_function("foil aerodynamics", |b| {
+        b.iter(|| black_box(foil_aero(black_box(&x), &v, &wind, 1.225)))
+    });
+}
+
+criterion_group!(benches, implicit_rod_step, explicit_rod_forces, foil);
+criterion_main!(benches);

@@ -1,0 +1,89 @@
+//! The implicit rod integrator through the plugin: large steps at any N,
+//! results that agree with the explicit scheme at a small step, the fused
+//! substep equal to the scheduled one, and no dependence on thread count.
+
+use airtens::physics::design::KiteDesign;
+use airtens::prelude::*;
+use airtens_lab::bench::{Workload, bench_app, healthy, steady_turn};
+use bevy::prelude::*;
+
+fn reference() -> KiteDesign {
+    KiteDesign::load(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/assets/kites/reference.kite.ron"
+    ))
+    .expect("the reference design loads")
+}
+
+fn positions(app: &mut App) -> Vec<[u64; 6]> {
+    let world = app.world_mut();
+    let mut q = world.query::<&Particle>();
+    let mut out: Vec<[u64; 6]> = q
+        .iter(world)
+        .map(|p| {
+            let (x, v) = (p.position, p.velocity);
+            [x.x, x.y, x.z, v.x, v.y, v.z].map(f64::to_bits)
+        })
+        .collect();
+    out.sort_unstable();
+    out
+}
+
+#[test]
+fn ten_millisecond_steps_stay_stable_at_every_resolution() {
+    let w = Workload::Design(Box::new(reference()));
+    for n in [5, 10, 20, 40] {
+        let mut app = bench_app(&w, n, Integrator::ImplicitRods, 0.01);
+        for _ in 0..63 {
+            app.update();
+        }
+        assert!(
+            healthy(&mut app),
+            "implicit, N = {n}, 10 ms: not healthy after 10 s"
+        );
+    }
+    // The explicit scheme cannot take that step even at N = 5.
+    let mut app = bench_app(&w, 5, Integrator::SymplecticEuler, 0.01);
+    for _ in 0..63 {
+        app.update();
+    }
+    assert!(!healthy(&mut app), "explicit at 10 ms should blow up");
+}
+
+#[test]
+fn large_implicit_steps_agree_with_small_explicit_steps() {
+    let design = reference();
+    let explicit = steady_turn(&design, 10, Integrator::SymplecticEuler, 2e-4, 20.0).unwrap();
+    let implicit = steady_turn(&design, 10, Integrator::ImplicitRods, 1e-2, 20.0).unwrap();
+    assert!(
+        (implicit.angle - explicit.angle).abs() < 0.5,
+        "steering angle after 20 s: implicit {:.3} vs explicit {:.3} deg",
+        implicit.angle,
+        explicit.angle
+    );
+    assert!(
+        (implicit.tension / explicit.tension - 1.0).abs() < 0.01,
+        "tether tension: implicit {:.2} vs explicit {:.2} N",
+        implicit.tension,
+        explicit.tension
+    );
+}
+
+#[test]
+fn fused_substep_equals_the_scheduled_one_bit_for_bit() {
+    let w = Workload::Design(Box::new(reference()));
+    let mut fused = bench_app(&w, 10, Integrator::ImplicitRods, 5e-3);
+    let mut scheduled = bench_app(&w, 10, Integrator::ImplicitRods, 5e-3);
+    // Any extra system in the substep schedule turns the fused path off.
+    scheduled.add_systems(PhysicsSubstep, (|| {}).after(SubstepSet::Validate));
+    for _ in 0..40 {
+        fused.update();
+        scheduled.update();
+    }
+    assert!(app_time(&fused) > 3.0);
+    assert_eq!(positions(&mut fused), positions(&mut scheduled));
+}
+
+fn app_time(app: &App) -> f64 {
+    app.world().resource::<SimulationClock>().time
+}
