@@ -52,21 +52,26 @@ fn ten_millisecond_steps_stay_stable_at_every_resolution() {
 
 #[test]
 fn large_implicit_steps_agree_with_small_explicit_steps() {
+    // 16 ms against 0.2 ms, N = 10: during the turn (20 s, still rising
+    // about 0.5 deg/s) and held (60 s).
     let design = reference();
-    let explicit = steady_turn(&design, 10, Integrator::SymplecticEuler, 2e-4, 20.0).unwrap();
-    let implicit = steady_turn(&design, 10, Integrator::ImplicitRods, 1e-2, 20.0).unwrap();
-    assert!(
-        (implicit.angle - explicit.angle).abs() < 0.5,
-        "steering angle after 20 s: implicit {:.3} vs explicit {:.3} deg",
-        implicit.angle,
-        explicit.angle
-    );
-    assert!(
-        (implicit.tension / explicit.tension - 1.0).abs() < 0.01,
-        "tether tension: implicit {:.2} vs explicit {:.2} N",
-        implicit.tension,
-        explicit.tension
-    );
+    for (seconds, angle_tolerance) in [(20.0, 1.0), (60.0, 0.3)] {
+        let explicit =
+            steady_turn(&design, 10, Integrator::SymplecticEuler, 2e-4, seconds).unwrap();
+        let implicit = steady_turn(&design, 10, Integrator::ImplicitRods, 1.6e-2, seconds).unwrap();
+        assert!(
+            (implicit.angle - explicit.angle).abs() < angle_tolerance,
+            "steering angle after {seconds} s: implicit {:.3} vs explicit {:.3} deg",
+            implicit.angle,
+            explicit.angle
+        );
+        assert!(
+            (implicit.tension / explicit.tension - 1.0).abs() < 0.01,
+            "tether tension after {seconds} s: implicit {:.2} vs explicit {:.2} N",
+            implicit.tension,
+            explicit.tension
+        );
+    }
 }
 
 #[test]

@@ -24,10 +24,11 @@ pub const SIZES: [f64; 4] = [2.9, 3.3, 3.9, 5.8];
 pub const WIND_SPEED: f64 = 6.0;
 /// Half-width of the report's uniform wind noise, m/s (5 to 7 m/s).
 pub const NOISE_HALF_RANGE: f64 = 1.0;
-/// Physics step, s (stable for the reference kite at 10 nodes per rod).
-pub const DT: f64 = 2e-4;
-/// Physics steps per fixed tick.
-pub const SUBSTEPS: u32 = 16;
+/// Physics step, s (the implicit rods take it at any N; see the README's
+/// speed table).
+pub const DT: f64 = 4e-3;
+/// Physics steps per fixed tick (a 16 ms tick, about Bevy's default rate).
+pub const SUBSTEPS: u32 = 4;
 /// Seed of the wind noise.
 pub const SEED: u64 = 1;
 

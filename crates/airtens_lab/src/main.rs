@@ -113,7 +113,7 @@ struct BenchArgs {
     #[arg(long, value_delimiter = ',', default_value = "5,10,20,40")]
     resolutions: Vec<usize>,
     /// The implicit integrator's step, s (the same at every N).
-    #[arg(long, default_value_t = 8e-3)]
+    #[arg(long, default_value_t = 16e-3)]
     implicit_dt: f64,
     /// Explicit rows run at this fraction of the plugin's stability estimate.
     #[arg(long, default_value_t = 0.9)]

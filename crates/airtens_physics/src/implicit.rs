@@ -66,9 +66,7 @@ pub fn free_particle_step(
         return;
     }
     let rhs = (f - coupling.stiffness * *v * dt) * dt;
-    let a = Mat3::from_diagonal_element(1.0 / inv_mass)
-        + coupling.damping * dt
-        + coupling.stiffness * (dt * dt);
+    let a = free_particle_matrix(inv_mass, coupling, dt);
     let dv = a.cholesky().map_or(rhs * inv_mass, |c| c.solve(&rhs));
     *v += dv;
     *x += *v * dt;
@@ -212,6 +210,55 @@ impl BlockBand {
     }
 }
 
+/// Factorises the dense symmetric `m x m` matrix `a` (row-major) in place
+/// as `L L^T` (lower triangle); `false` if it is not positive definite.
+pub fn dense_cholesky(a: &mut [f64], m: usize) -> bool {
+    for j in 0..m {
+        let mut d = a[j * m + j];
+        for k in 0..j {
+            d -= a[j * m + k] * a[j * m + k];
+        }
+        if d.is_nan() || d <= 0.0 {
+            return false;
+        }
+        let d = d.sqrt();
+        a[j * m + j] = d;
+        for i in j + 1..m {
+            let mut t = a[i * m + j];
+            for k in 0..j {
+                t -= a[i * m + k] * a[j * m + k];
+            }
+            a[i * m + j] = t / d;
+        }
+    }
+    true
+}
+
+/// Solves `L L^T x = b` in place with a factor from [`dense_cholesky`].
+pub fn dense_solve(l: &[f64], m: usize, b: &mut [f64]) {
+    for i in 0..m {
+        let mut t = b[i];
+        for k in 0..i {
+            t -= l[i * m + k] * b[k];
+        }
+        b[i] = t / l[i * m + i];
+    }
+    for i in (0..m).rev() {
+        let mut t = b[i];
+        for k in i + 1..m {
+            t -= l[k * m + i] * b[k];
+        }
+        b[i] = t / l[i * m + i];
+    }
+}
+
+/// The 3x3 matrix of a free particle's implicit step, `m + dt D + dt^2 K`.
+pub fn free_particle_matrix(inv_mass: f64, coupling: &NodeCoupling, dt: f64) -> Mat3 {
+    Mat3::from_diagonal_element(1.0 / inv_mass)
+        + coupling.damping * dt
+        + coupling.stiffness * (dt * dt)
+}
+
 /// Steps between refactorisations of a rod's matrix by default.
 pub const REFACTOR_EVERY: u32 = 4;
 
@@ -295,16 +342,44 @@ impl RodSolver {
         coupling: &[NodeCoupling],
         dt: f64,
     ) -> Result<(), NotPositiveDefinite> {
-        let n = x.len();
-        debug_assert_eq!(self.rhs.len(), n);
+        self.refactor_if_due(k, x, inv_mass, coupling, dt)?;
+        self.velocity_change(k, v, f, inv_mass, dt);
+        self.apply(x, v, inv_mass, dt);
+        Ok(())
+    }
+
+    /// Factorises the matrix if it is due (see [`Self::due`]).
+    pub fn refactor_if_due(
+        &mut self,
+        k: &RodConstants,
+        x: &[Vec3],
+        inv_mass: &[f64],
+        coupling: &[NodeCoupling],
+        dt: f64,
+    ) -> Result<(), NotPositiveDefinite> {
         if self.due(dt)
             && let Err(e) = self.factorise(k, x, inv_mass, coupling, dt)
         {
             self.age = u32::MAX;
             return Err(e);
         }
-        self.age += 1;
-        let b = &mut self.rhs;
+        Ok(())
+    }
+
+    /// The step's velocity change `dv` (into [`Self::dv`]) with the current
+    /// factorisation, for velocities `v` and total forces `f`.
+    pub fn velocity_change(
+        &mut self,
+        k: &RodConstants,
+        v: &[Vec3],
+        f: &[Vec3],
+        inv_mass: &[f64],
+        dt: f64,
+    ) {
+        let n = v.len();
+        debug_assert_eq!(self.rhs.len(), n);
+        self.age = self.age.saturating_add(1);
+        let mut b = std::mem::take(&mut self.rhs);
         for i in 0..n {
             b[i] = f[i] * dt;
         }
@@ -325,33 +400,54 @@ impl RodSolver {
             b[p] += rate * 2.0;
             b[p + 1] -= rate;
         }
+        self.solve(&mut b, inv_mass, k, dt);
+        self.rhs = b;
+    }
+
+    /// Solves `A x = b` in place with the current factorisation, the end
+    /// damper included (Sherman-Morrison); held nodes get zero.
+    pub fn solve(&self, b: &mut [Vec3], inv_mass: &[f64], k: &RodConstants, dt: f64) {
+        let n = b.len();
         if self.any_held {
             for i in (0..n).filter(|&i| inv_mass[i] == 0.0) {
                 b[i] = Vec3::zeros();
             }
         }
         self.matrix.solve(b);
-        // The end damper: + dt e w w^T with w = (e_0 - e_last) (x) u, by
-        // Sherman-Morrison with the factorisation's y = A^-1 w.
-        let scale = match self.chord {
-            Some(u) => {
-                let y = &self.coupling;
-                let wz = u.dot(&(b[0] - b[n - 1]));
-                let wy = u.dot(&(y[0] - y[n - 1]));
-                let e = dt * k.end_damping;
-                e * wz / (1.0 + e * wy)
+        // The end damper: + dt e w w^T with w = (e_0 - e_last) (x) u, with
+        // the factorisation's y = A^-1 w.
+        if let Some(u) = self.chord {
+            let y = &self.coupling;
+            let wz = u.dot(&(b[0] - b[n - 1]));
+            let wy = u.dot(&(y[0] - y[n - 1]));
+            let e = dt * k.end_damping;
+            let scale = e * wz / (1.0 + e * wy);
+            for (bi, yi) in b.iter_mut().zip(y.iter()) {
+                *bi -= yi * scale;
             }
-            None => 0.0,
-        };
-        for i in 0..n {
+        }
+    }
+
+    /// The last [`Self::velocity_change`], node 0 first.
+    pub fn dv(&self) -> &[Vec3] {
+        &self.rhs
+    }
+
+    /// The last velocity change, to correct before [`Self::apply`].
+    pub fn dv_mut(&mut self) -> &mut [Vec3] {
+        &mut self.rhs
+    }
+
+    /// `v += dv`, `x += dt v` (held nodes stay).
+    pub fn apply(&self, x: &mut [Vec3], v: &mut [Vec3], inv_mass: &[f64], dt: f64) {
+        for i in 0..x.len() {
             if inv_mass[i] == 0.0 {
                 v[i] = Vec3::zeros();
                 continue;
             }
-            v[i] += b[i] - self.coupling[i] * scale;
+            v[i] += self.rhs[i];
             x[i] += v[i] * dt;
         }
-        Ok(())
     }
 
     /// Assembles and factorises `M + dt D + dt^2 K` at the current positions.
@@ -499,6 +595,22 @@ mod tests {
         for (x, t) in b.iter().zip(&x_true) {
             assert!((x - t).norm() < 1e-12, "{x} vs {t}");
         }
+    }
+
+    #[test]
+    fn dense_cholesky_solves() {
+        let mut a = vec![4.0, 1.0, 0.5, 1.0, 3.0, 0.2, 0.5, 0.2, 2.0];
+        let full = a.clone();
+        let x = [1.0, -2.0, 0.5];
+        let mut b: Vec<f64> = (0..3)
+            .map(|i| (0..3).map(|j| full[i * 3 + j] * x[j]).sum())
+            .collect();
+        assert!(dense_cholesky(&mut a, 3));
+        dense_solve(&a, 3, &mut b);
+        for (got, want) in b.iter().zip(x) {
+            assert!((got - want).abs() < 1e-12);
+        }
+        assert!(!dense_cholesky(&mut [1.0, 2.0, 2.0, 1.0], 2));
     }
 
     #[test]

@@ -97,6 +97,12 @@ pub struct SimulationBuffers {
     /// Steps since the couplings were refreshed, and the step they were for.
     pub(crate) coupling_age: u32,
     pub(crate) coupling_dt: f64,
+    /// The cables' implicit terms.
+    pub(crate) cable_links: crate::cable_coupling::CableLinks,
+    /// Scratch: this step's velocity change of every particle.
+    pub(crate) dv: Vec<Vec3>,
+    /// The rod each particle is a node of (`usize::MAX` for none).
+    pub(crate) rod_of: Vec<usize>,
     /// Scratch: each rod's bounding box and largest node radius.
     pub(crate) rod_boxes: Vec<((Vec3, Vec3), f64)>,
     /// Scratch: rods sorted along the sweep axis, and the candidate pairs.

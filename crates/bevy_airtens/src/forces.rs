@@ -96,6 +96,7 @@ impl SimulationBuffers {
             force,
             inv_mass,
             coupling,
+            dv,
             ..
         } = self;
         for r in rods.iter_mut() {
@@ -105,7 +106,8 @@ impl SimulationBuffers {
                 v: &mut velocity[range.clone()],
                 f: &mut force[range.clone()],
                 inv_mass: &inv_mass[range.clone()],
-                coupling: &coupling[range],
+                coupling: &coupling[range.clone()],
+                dv: &mut dv[range],
             };
             work(r, parts);
         }
@@ -255,8 +257,9 @@ impl SimulationBuffers {
                 dt,
             ),
             crate::Integrator::ImplicitRods => {
-                use airtens_physics::implicit::{REFACTOR_EVERY, free_particle_step};
-                if b.coupling_age >= REFACTOR_EVERY || b.coupling_dt != dt {
+                use airtens_physics::implicit::{REFACTOR_EVERY, free_particle_matrix};
+                let refresh = b.coupling_age >= REFACTOR_EVERY || b.coupling_dt != dt;
+                if refresh {
                     b.refresh_couplings();
                     b.coupling_age = 0;
                     b.coupling_dt = dt;
@@ -265,26 +268,44 @@ impl SimulationBuffers {
                     }
                 }
                 b.coupling_age += 1;
-                for &i in &b.free {
-                    free_particle_step(
-                        &mut b.position[i],
-                        &mut b.velocity[i],
-                        &b.force[i],
-                        b.inv_mass[i],
-                        &b.coupling[i],
-                        dt,
-                    );
-                }
+                // Each rod's own step, and each free particle's.
                 b.each_rod(|r, p| {
-                    let stepped =
+                    let factorised =
                         r.solver
-                            .step(&r.constants, p.x, p.v, p.f, p.inv_mass, p.coupling, dt);
-                    if stepped.is_err() {
+                            .refactor_if_due(&r.constants, p.x, p.inv_mass, p.coupling, dt);
+                    if factorised.is_err() {
                         // A non-finite or degenerate state: make it visible to
                         // the validation, which freezes the structure.
-                        p.v.fill(Vec3::repeat(f64::NAN));
+                        p.dv.fill(Vec3::repeat(f64::NAN));
+                        return;
                     }
+                    r.solver
+                        .velocity_change(&r.constants, p.v, p.f, p.inv_mass, dt);
+                    p.dv.copy_from_slice(r.solver.dv());
                 });
+                for &i in &b.free {
+                    if b.inv_mass[i] == 0.0 {
+                        b.dv[i] = Vec3::zeros();
+                        continue;
+                    }
+                    let c = &b.coupling[i];
+                    let rhs = (b.force[i] - c.stiffness * b.velocity[i] * dt) * dt;
+                    let a = free_particle_matrix(b.inv_mass[i], c, dt);
+                    b.dv[i] = a.cholesky().map_or(rhs * b.inv_mass[i], |c| c.solve(&rhs));
+                }
+                // The cables, across rods.
+                if refresh {
+                    b.build_cable_links(dt);
+                }
+                b.apply_cable_links();
+                for i in 0..b.position.len() {
+                    if b.inv_mass[i] == 0.0 {
+                        b.velocity[i] = Vec3::zeros();
+                        continue;
+                    }
+                    b.velocity[i] += b.dv[i];
+                    b.position[i] += b.velocity[i] * dt;
+                }
             }
         }
     }
@@ -297,6 +318,7 @@ struct RodParts<'a> {
     f: &'a mut [Vec3],
     inv_mass: &'a [f64],
     coupling: &'a [NodeCoupling],
+    dv: &'a mut [Vec3],
 }
 
 /// Motors move cable rest lengths toward their targets; tethers reel.

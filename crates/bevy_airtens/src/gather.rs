@@ -316,11 +316,13 @@ pub(crate) fn rebuild_layout(world: &mut World) {
     b.group = group;
     b.group_names = group_names;
     b.group_frozen = vec![false; groups];
-    let mut in_rod = vec![false; n];
-    for r in &rods {
-        in_rod[r.first..r.first + r.count].fill(true);
+    let mut rod_of = vec![usize::MAX; n];
+    for (k, r) in rods.iter().enumerate() {
+        rod_of[r.first..r.first + r.count].fill(k);
     }
-    b.free = (0..n).filter(|&i| !in_rod[i]).collect();
+    b.free = (0..n).filter(|&i| rod_of[i] == usize::MAX).collect();
+    b.rod_of = rod_of;
+    b.dv = vec![Vec3::zeros(); n];
     b.coupling = vec![Default::default(); n];
     b.coupling_age = u32::MAX;
     b.rods = rods;

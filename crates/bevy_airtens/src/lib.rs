@@ -35,6 +35,7 @@ mod asset;
 mod attachment;
 mod buffers;
 mod cable;
+mod cable_coupling;
 mod clock;
 mod contacts;
 mod controls;
