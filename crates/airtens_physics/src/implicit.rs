@@ -51,8 +51,54 @@ impl Default for NodeCoupling {
     }
 }
 
-/// One free particle's linearly implicit Euler step with its couplings
-/// (`(m + dt D + dt^2 K) dv = dt (f - dt K v)`); explicit when they are zero.
+/// The stiffness block of a spring of stiffness `c` and rest length `rest`
+/// stretched along `u` to length `len`: `c (u u^T + max(0, 1 - rest/len)
+/// (I - u u^T))` (the transverse, geometric part dropped when compressed,
+/// which keeps it positive semi-definite).
+pub fn axial_stiffness(u: &Vec3, len: f64, rest: f64, c: f64) -> Mat3 {
+    let uu = u * u.transpose();
+    let geometric = (1.0 - rest / len).max(0.0);
+    (uu * (1.0 - geometric) + Mat3::from_diagonal_element(geometric)) * c
+}
+
+/// A free particle's velocity change in the linearly implicit Euler step
+/// with its couplings, `(m + dt D + dt^2 K) dv = dt (f - dt K v)` (the
+/// explicit one when they are zero); zero for a held particle.
+pub fn free_particle_dv(
+    v: &Vec3,
+    f: &Vec3,
+    inv_mass: f64,
+    coupling: &NodeCoupling,
+    dt: f64,
+) -> Vec3 {
+    if inv_mass == 0.0 {
+        return Vec3::zeros();
+    }
+    let rhs = (f - coupling.stiffness * v * dt) * dt;
+    let a = free_particle_matrix(inv_mass, coupling, dt);
+    a.cholesky().map_or(rhs * inv_mass, |c| c.solve(&rhs))
+}
+
+/// `v += dv`, `x += dt v` for every particle; held ones (`inv_mass == 0`)
+/// stop.
+pub fn apply_velocity_change(
+    x: &mut [Vec3],
+    v: &mut [Vec3],
+    dv: &[Vec3],
+    inv_mass: &[f64],
+    dt: f64,
+) {
+    for (((x, v), dv), &w) in x.iter_mut().zip(v.iter_mut()).zip(dv).zip(inv_mass) {
+        if w == 0.0 {
+            *v = Vec3::zeros();
+            continue;
+        }
+        *v += dv;
+        *x += *v * dt;
+    }
+}
+
+/// One free particle's linearly implicit Euler step with its couplings.
 pub fn free_particle_step(
     x: &mut Vec3,
     v: &mut Vec3,
@@ -61,15 +107,14 @@ pub fn free_particle_step(
     coupling: &NodeCoupling,
     dt: f64,
 ) {
-    if inv_mass == 0.0 {
-        *v = Vec3::zeros();
-        return;
-    }
-    let rhs = (f - coupling.stiffness * *v * dt) * dt;
-    let a = free_particle_matrix(inv_mass, coupling, dt);
-    let dv = a.cholesky().map_or(rhs * inv_mass, |c| c.solve(&rhs));
-    *v += dv;
-    *x += *v * dt;
+    let dv = free_particle_dv(v, f, inv_mass, coupling, dt);
+    apply_velocity_change(
+        std::slice::from_mut(x),
+        std::slice::from_mut(v),
+        &[dv],
+        &[inv_mass],
+        dt,
+    );
 }
 
 /// A symmetric positive definite matrix of 3x3 blocks in which block row
@@ -433,21 +478,9 @@ impl RodSolver {
         &self.rhs
     }
 
-    /// The last velocity change, to correct before [`Self::apply`].
-    pub fn dv_mut(&mut self) -> &mut [Vec3] {
-        &mut self.rhs
-    }
-
     /// `v += dv`, `x += dt v` (held nodes stay).
     pub fn apply(&self, x: &mut [Vec3], v: &mut [Vec3], inv_mass: &[f64], dt: f64) {
-        for i in 0..x.len() {
-            if inv_mass[i] == 0.0 {
-                v[i] = Vec3::zeros();
-                continue;
-            }
-            v[i] += self.rhs[i];
-            x[i] += v[i] * dt;
-        }
+        apply_velocity_change(x, v, &self.rhs, inv_mass, dt);
     }
 
     /// Assembles and factorises `M + dt D + dt^2 K` at the current positions.
@@ -481,10 +514,8 @@ impl RodSolver {
                 return Err(NotPositiveDefinite(i));
             }
             let u = d / len;
-            let uu = u * u.transpose();
-            let geometric = (1.0 - rest / len).max(0.0);
-            let stiff = (uu * (1.0 - geometric) + Mat3::from_diagonal_element(geometric)) * c_ax;
-            let block = uu * (dt * d_ax) + stiff * (dt * dt);
+            let stiff = axial_stiffness(&u, len, rest, c_ax);
+            let block = u * u.transpose() * (dt * d_ax) + stiff * (dt * dt);
             self.stiffness[i] = stiff;
             a.blocks[i][0] += block;
             a.blocks[i + 1][0] += block;

@@ -148,8 +148,10 @@ impl SimulationBuffers {
             }
             links.links[li].y = y;
         }
-        // One capacitance matrix per structure.
-        links.groups.clear();
+        // One capacitance matrix per structure (storage kept between
+        // refreshes: no allocation once the sizes have been seen).
+        let mut groups = std::mem::take(&mut links.groups);
+        let mut used = 0;
         let mut start = 0;
         while start < links.links.len() {
             let group = links.links[start].group;
@@ -159,37 +161,40 @@ impl SimulationBuffers {
                     .take_while(|l| l.group == group)
                     .count();
             let m = end - start;
-            let mut wty = vec![0.0; m * m];
+            if groups.len() <= used {
+                groups.push(LinkGroup::default());
+            }
+            let g = &mut groups[used];
+            used += 1;
+            g.wty.clear();
+            g.wty.resize(m * m, 0.0);
             for bcol in 0..m {
                 for &(p, v) in &links.links[start + bcol].y {
                     links.scatter[p] = v;
                 }
                 for arow in 0..m {
-                    wty[arow * m + bcol] = links.links[start + arow].dot(&links.scatter);
+                    g.wty[arow * m + bcol] = links.links[start + arow].dot(&links.scatter);
                 }
                 for &(p, _) in &links.links[start + bcol].y {
                     links.scatter[p] = Vec3::zeros();
                 }
             }
-            let mut factor: Vec<f64> = (0..m * m)
-                .map(|k| {
-                    // Symmetrise (W^T A0^-1 W is symmetric up to rounding).
-                    let (i, j) = (k / m, k % m);
-                    0.5 * (wty[i * m + j] + wty[j * m + i])
-                })
-                .collect();
+            // Symmetrise (W^T A0^-1 W is symmetric up to rounding).
+            g.factor.clear();
+            g.factor.extend((0..m * m).map(|k| {
+                let (i, j) = (k / m, k % m);
+                0.5 * (g.wty[i * m + j] + g.wty[j * m + i])
+            }));
             for i in 0..m {
-                factor[i * m + i] += 1.0 / links.links[start + i].s;
+                g.factor[i * m + i] += 1.0 / links.links[start + i].s;
             }
-            let ok = dense_cholesky(&mut factor, m);
-            links.groups.push(LinkGroup {
-                first: start,
-                count: if ok { m } else { 0 },
-                factor,
-                wty,
-            });
+            let ok = dense_cholesky(&mut g.factor, m);
+            g.first = start;
+            g.count = if ok { m } else { 0 };
             start = end;
         }
+        groups.truncate(used);
+        links.groups = groups;
         self.cable_links = links;
     }
 

@@ -119,7 +119,7 @@ impl SimulationBuffers {
     /// normal velocity, a third on each corner), lumped onto the particles
     /// the attachments weigh.
     fn refresh_couplings(&mut self) {
-        use airtens_physics::implicit::{Mat3, NodeCoupling};
+        use airtens_physics::implicit::{Mat3, NodeCoupling, axial_stiffness};
         let b = self;
         b.coupling.fill(NodeCoupling::default());
         let add = |coupling: &mut [NodeCoupling], p: &AttachPoint, k: &Mat3, d: &Mat3| {
@@ -138,11 +138,13 @@ impl SimulationBuffers {
                 continue;
             }
             let u = d / len;
-            let uu = u * u.transpose();
-            let geometric = 1.0 - t.params.rest_length / len;
-            let k = (uu * (1.0 - geometric) + Mat3::from_diagonal_element(geometric))
-                * t.params.stiffness;
-            add(&mut b.coupling, &t.end, &k, &(uu * t.params.damping));
+            let k = axial_stiffness(&u, len, t.params.rest_length, t.params.stiffness);
+            add(
+                &mut b.coupling,
+                &t.end,
+                &k,
+                &(u * u.transpose() * t.params.damping),
+            );
         }
         const EPS: f64 = 1e-2;
         let (wind, rho) = (b.wind, b.air_density);
@@ -257,7 +259,9 @@ impl SimulationBuffers {
                 dt,
             ),
             crate::Integrator::ImplicitRods => {
-                use airtens_physics::implicit::{REFACTOR_EVERY, free_particle_matrix};
+                use airtens_physics::implicit::{
+                    REFACTOR_EVERY, apply_velocity_change, free_particle_dv,
+                };
                 let refresh = b.coupling_age >= REFACTOR_EVERY || b.coupling_dt != dt;
                 if refresh {
                     b.refresh_couplings();
@@ -284,28 +288,20 @@ impl SimulationBuffers {
                     p.dv.copy_from_slice(r.solver.dv());
                 });
                 for &i in &b.free {
-                    if b.inv_mass[i] == 0.0 {
-                        b.dv[i] = Vec3::zeros();
-                        continue;
-                    }
-                    let c = &b.coupling[i];
-                    let rhs = (b.force[i] - c.stiffness * b.velocity[i] * dt) * dt;
-                    let a = free_particle_matrix(b.inv_mass[i], c, dt);
-                    b.dv[i] = a.cholesky().map_or(rhs * b.inv_mass[i], |c| c.solve(&rhs));
+                    b.dv[i] = free_particle_dv(
+                        &b.velocity[i],
+                        &b.force[i],
+                        b.inv_mass[i],
+                        &b.coupling[i],
+                        dt,
+                    );
                 }
                 // The cables, across rods.
                 if refresh {
                     b.build_cable_links(dt);
                 }
                 b.apply_cable_links();
-                for i in 0..b.position.len() {
-                    if b.inv_mass[i] == 0.0 {
-                        b.velocity[i] = Vec3::zeros();
-                        continue;
-                    }
-                    b.velocity[i] += b.dv[i];
-                    b.position[i] += b.velocity[i] * dt;
-                }
+                apply_velocity_change(&mut b.position, &mut b.velocity, &b.dv, &b.inv_mass, dt);
             }
         }
     }
