@@ -2,6 +2,8 @@
 //! results that agree with the explicit scheme at a small step, the fused
 //! substep equal to the scheduled one, and no dependence on thread count.
 
+mod common;
+
 use airtens::physics::design::KiteDesign;
 use airtens::prelude::*;
 use airtens_lab::bench::{Workload, bench_app, healthy, steady_turn};
@@ -13,20 +15,6 @@ fn reference() -> KiteDesign {
         "/assets/kites/reference.kite.ron"
     ))
     .expect("the reference design loads")
-}
-
-fn positions(app: &mut App) -> Vec<[u64; 6]> {
-    let world = app.world_mut();
-    let mut q = world.query::<&Particle>();
-    let mut out: Vec<[u64; 6]> = q
-        .iter(world)
-        .map(|p| {
-            let (x, v) = (p.position, p.velocity);
-            [x.x, x.y, x.z, v.x, v.y, v.z].map(f64::to_bits)
-        })
-        .collect();
-    out.sort_unstable();
-    out
 }
 
 #[test]
@@ -86,7 +74,10 @@ fn fused_substep_equals_the_scheduled_one_bit_for_bit() {
         scheduled.update();
     }
     assert!(app_time(&fused) > 3.0);
-    assert_eq!(positions(&mut fused), positions(&mut scheduled));
+    assert_eq!(
+        common::state_bits(&mut fused),
+        common::state_bits(&mut scheduled)
+    );
 }
 
 fn app_time(app: &App) -> f64 {

@@ -63,6 +63,7 @@ pub fn bench_app(workload: &Workload, nodes: usize, integrator: Integrator, dt: 
                     },
                     12345,
                 ));
+            crate::flight::single_threaded_schedules(&mut app);
             {
                 let mut s = app.world_mut().resource_mut::<PhysicsSettings>();
                 // The bench's ground is out of reach (z = -50 m).
@@ -98,9 +99,11 @@ pub fn kernel_step_cost(app: &mut App, steps: usize) -> f64 {
     let world = app.world_mut();
     let mut buffers = world.remove_resource::<SimulationBuffers>().unwrap();
     let mut wind = world.remove_resource::<Wind>().unwrap();
+    let settings = world.resource::<PhysicsSettings>().clone();
+    let mut contacts = Default::default();
     let start = Instant::now();
     for _ in 0..steps {
-        buffers.substep_kernels(&mut wind, None);
+        buffers.substep_kernels(&mut wind, &settings, &mut contacts);
     }
     let us = start.elapsed().as_secs_f64() * 1e6 / steps as f64;
     world.insert_resource(buffers);
@@ -402,8 +405,12 @@ pub fn step_table_markdown(rows: &[StepRow], reference: Option<(usize, f64, Stea
 pub struct ScalingRow {
     /// Kites in the world.
     pub kites: usize,
-    /// Median wall microseconds per step per kite.
+    /// Median wall microseconds per step per kite, all kites on one thread.
     pub us_per_kite: f64,
+    /// The same with islands (kites stepped in parallel), and the islands used.
+    pub us_per_kite_islands: f64,
+    /// Islands the last measured tick used (0: it did not split).
+    pub islands: usize,
     /// Live heap bytes of the whole app with its kites (if a counter is given).
     pub app_bytes: Option<usize>,
 }
@@ -465,14 +472,21 @@ pub fn scaling_table(
                 _ => None,
             };
             let per_run = (steps / count).max(SUBSTEPS as usize);
-            let us = median(
-                (0..repeats)
-                    .map(|_| plugin_step_cost(&mut app, per_run) / count as f64)
-                    .collect(),
-            );
+            let measure = |app: &mut App, parallel: bool| {
+                app.world_mut().resource_mut::<PhysicsSettings>().parallel = parallel;
+                median(
+                    (0..repeats)
+                        .map(|_| plugin_step_cost(app, per_run) / count as f64)
+                        .collect(),
+                )
+            };
+            let us = measure(&mut app, false);
+            let us_islands = measure(&mut app, true);
             ScalingRow {
                 kites: count,
                 us_per_kite: us,
+                us_per_kite_islands: us_islands,
+                islands: app.world().resource::<SimulationClock>().islands,
                 app_bytes: bytes,
             }
         })
@@ -483,7 +497,7 @@ pub fn scaling_table(
 /// and the heap each added kite takes (`(bytes(k) - bytes(1)) / (k - 1)`).
 pub fn scaling_markdown(rows: &[ScalingRow]) -> String {
     let mut md = String::from(
-        "| kites | us/step per kite | vs 1 kite | heap per added kite (KiB) |\n|---|---|---|---|\n",
+        "| kites | us/step per kite, one thread | vs 1 kite | islands | us/step per kite, islands | speed-up | heap per added kite (KiB) |\n|---|---|---|---|---|---|---|\n",
     );
     let one = rows.iter().find(|r| r.kites == 1);
     for r in rows {
@@ -500,8 +514,12 @@ pub fn scaling_markdown(rows: &[ScalingRow]) -> String {
             _ => "-".to_owned(),
         };
         md += &format!(
-            "| {} | {:.2} | {ratio} | {heap} |\n",
-            r.kites, r.us_per_kite
+            "| {} | {:.2} | {ratio} | {} | {:.2} | {:.2} | {heap} |\n",
+            r.kites,
+            r.us_per_kite,
+            r.islands,
+            r.us_per_kite_islands,
+            r.us_per_kite / r.us_per_kite_islands
         );
     }
     md

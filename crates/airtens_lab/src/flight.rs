@@ -83,6 +83,7 @@ impl Flight {
             .insert_resource(
                 Wind::new(self.wind, self.seed).with_ramp_up(self.design.launch.wind_ramp),
             );
+        single_threaded_schedules(&mut app);
         {
             let mut settings = app.world_mut().resource_mut::<PhysicsSettings>();
             settings.substeps = self.substeps;
@@ -164,5 +165,15 @@ impl Flight {
     /// Flies and records.
     pub fn run(&self) -> FlightRecord {
         self.run_with_progress(|_| {})
+    }
+}
+
+/// Runs every schedule of `app` on the calling thread. The lab runs many
+/// flights at once, one per thread, and times the plugin on one core; the
+/// physics may still split a tick into islands on the compute task pool.
+pub fn single_threaded_schedules(app: &mut App) {
+    let mut schedules = app.world_mut().resource_mut::<Schedules>();
+    for (_, schedule) in schedules.iter_mut() {
+        schedule.set_executor(bevy::ecs::schedule::SingleThreadedExecutor::new());
     }
 }

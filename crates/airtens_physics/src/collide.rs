@@ -38,7 +38,8 @@ pub fn sphere_segment(p: &Vec3, rp: f64, a: &Vec3, b: &Vec3, rs: f64) -> Option<
     let d = p - c;
     let dist = d.norm();
     let reach = rp + rs;
-    if dist >= reach || dist < 1e-12 {
+    // A NaN (a segment gone non-finite) is no contact.
+    if dist.is_nan() || dist >= reach || dist < 1e-12 {
         return None;
     }
     Some(SegmentContact {
@@ -112,6 +113,16 @@ pub fn resolve_segment_contact(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_segment_gone_non_finite_or_huge_touches_nothing() {
+        let p = Vec3::new(0.5, 0.15, 0.0);
+        let nan = Vec3::repeat(f64::NAN);
+        assert!(sphere_segment(&p, 0.1, &Vec3::zeros(), &nan, 0.1).is_none());
+        // Ends so far apart that the projection overflows to NaN.
+        let huge = Vec3::new(1e300, 1e300, 0.0);
+        assert!(sphere_segment(&p, 0.1, &(-huge), &huge, 0.1).is_none());
+    }
 
     #[test]
     fn finds_the_closest_point_and_overlap() {

@@ -72,6 +72,9 @@ pub struct SimulationBuffers {
     pub(crate) radius: Vec<f64>,
     /// Structure (connected group) of each particle.
     pub(crate) group: Vec<usize>,
+    /// First particle of each group (structures are contiguous), and the
+    /// particle count at the end.
+    pub(crate) group_start: Vec<usize>,
     /// Particles held still (frozen by the user or by an error).
     pub(crate) pinned: Vec<bool>,
     /// Human-readable name of each group, for error messages.

@@ -237,3 +237,65 @@ impl SimulationBuffers {
         self.cable_links = links;
     }
 }
+
+impl CableLinks {
+    /// Moves the links of the structures before `group_end` (the front of
+    /// the list: links are in structure order) into `into`, re-indexed so
+    /// that particle `first` and structure `group_first` become 0.
+    pub(crate) fn move_front_into(
+        &mut self,
+        group_end: usize,
+        first: usize,
+        group_first: usize,
+        into: &mut CableLinks,
+    ) {
+        let links = self.links.partition_point(|l| l.group < group_end);
+        let groups = self.groups.partition_point(|g| g.first < links);
+        into.links.clear();
+        into.groups.clear();
+        into.links.extend(self.links.drain(..links).map(|mut l| {
+            l.rebase(first, group_first, false);
+            l
+        }));
+        into.groups.extend(self.groups.drain(..groups));
+        for g in &mut self.groups {
+            g.first -= links;
+        }
+    }
+
+    /// Appends `from`'s links (emptying it), re-indexed so that its particle
+    /// 0 becomes `first` and its structure 0 becomes `group_first`.
+    pub(crate) fn append_from(&mut self, from: &mut CableLinks, first: usize, group_first: usize) {
+        let offset = self.links.len();
+        self.links.extend(from.links.drain(..).map(|mut l| {
+            l.rebase(first, group_first, true);
+            l
+        }));
+        self.groups.extend(from.groups.drain(..).map(|mut g| {
+            g.first += offset;
+            g
+        }));
+    }
+}
+
+impl CableLink {
+    /// Shifts the link's particle and structure indices down by `first` and
+    /// `group_first` (or up, with `up`).
+    fn rebase(&mut self, first: usize, group_first: usize, up: bool) {
+        let shift = |i: &mut usize, by: usize| {
+            if up {
+                *i += by;
+            } else {
+                *i -= by;
+            }
+        };
+        for p in &mut self.ends {
+            shift(&mut p.i, first);
+            shift(&mut p.j, first);
+        }
+        for (p, _) in &mut self.y {
+            shift(p, first);
+        }
+        shift(&mut self.group, group_first);
+    }
+}

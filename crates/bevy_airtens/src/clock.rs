@@ -15,6 +15,9 @@ pub struct SimulationClock {
     /// Largest step the explicit integrator is estimated to tolerate, s
     /// (Gershgorin bound over the current structures).
     pub stable_dt: f64,
+    /// Islands the last tick was stepped in: 0 when it ran on the shared
+    /// arrays, 2 or more when runs of structures were stepped in parallel.
+    pub islands: usize,
     /// Fractional steps carried to the next tick when `time_scale` is not whole.
     pub(crate) pending_steps: f64,
     /// The (step, estimate) pair last warned about.

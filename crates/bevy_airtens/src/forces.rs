@@ -13,38 +13,19 @@ use airtens_physics::spring::cable_force;
 use bevy::prelude::*;
 
 impl SimulationBuffers {
-    /// The built-in substep without the scheduler: actuators, wind, forces,
-    /// integration, (if `ground` is given) ground contact and rod contacts
-    /// with the default settings, in the order of
-    /// [`crate::SubstepSet`]. For benchmarks that measure what the ECS costs;
-    /// apps step through the schedule.
+    /// The built-in substep without the scheduler, as the fused path runs
+    /// it (validation apart), with the contacts recorded into `contacts`.
+    /// For benchmarks that measure what the ECS costs; apps step through the
+    /// schedule.
     #[doc(hidden)]
     pub fn substep_kernels(
         &mut self,
         wind: &mut Wind,
-        ground: Option<&airtens_physics::ground::GroundMaterial>,
+        settings: &crate::PhysicsSettings,
+        contacts: &mut (crate::GroundContacts, crate::RodContacts),
     ) {
-        self.drive_actuators();
-        self.wind = wind.sample(self.dt);
-        self.clear_forces();
-        self.apply_gravity();
-        self.spring_forces();
-        self.bending_forces();
-        self.aero_forces();
-        self.tether_forces();
-        self.integrate();
-        if let Some(g) = ground {
-            self.resolve_ground_contacts(g, |_, _| {});
-        }
-        let rods = crate::PhysicsSettings::default();
-        self.resolve_rod_contacts(
-            &airtens_physics::ground::GroundMaterial {
-                restitution: rods.rod_restitution,
-                friction: rods.rod_friction,
-                rest_speed: rods.ground_rest_speed,
-            },
-            |_, _, _| {},
-        );
+        let wind = wind.sample(self.dt);
+        self.builtin_substep(wind, settings, &mut contacts.0, &mut contacts.1);
     }
 
     /// Whether every particle's state is finite (one sum per coordinate: a
@@ -63,28 +44,39 @@ impl SimulationBuffers {
     /// non-finite.
     pub(crate) fn fused_substep(world: &mut World) {
         world.resource_scope(|world, mut buffers: Mut<SimulationBuffers>| {
-            world.resource_scope(|world, mut wind: Mut<Wind>| {
-                let b = &mut *buffers;
-                b.drive_actuators();
-                b.wind = wind.sample(b.dt);
-                b.clear_forces();
-                b.apply_gravity();
-                b.spring_forces();
-                b.bending_forces();
-                b.aero_forces();
-                b.tether_forces();
-                b.integrate();
-                world.resource_scope(|world, settings: Mut<crate::PhysicsSettings>| {
-                    let mut ground = world.resource_mut::<crate::GroundContacts>();
-                    crate::contacts::ground_contacts_step(b, &settings, &mut ground);
+            let wind = world.resource_mut::<Wind>().sample(buffers.dt);
+            world.resource_scope(|world, settings: Mut<crate::PhysicsSettings>| {
+                world.resource_scope(|world, mut ground: Mut<crate::GroundContacts>| {
                     let mut rods = world.resource_mut::<crate::RodContacts>();
-                    crate::rod_contacts::rod_contacts_step(b, &settings, &mut rods);
+                    buffers.builtin_substep(wind, &settings, &mut ground, &mut rods);
                 });
             });
         });
         if !world.resource::<SimulationBuffers>().all_finite() {
             let _ = world.run_system_cached(crate::validate::check_finite);
         }
+    }
+
+    /// The built-in systems of one substep, in their order, with this
+    /// substep's wind (validation apart).
+    pub(crate) fn builtin_substep(
+        &mut self,
+        wind: Vec3,
+        settings: &crate::PhysicsSettings,
+        ground: &mut crate::GroundContacts,
+        rods: &mut crate::RodContacts,
+    ) {
+        self.drive_actuators();
+        self.wind = wind;
+        self.clear_forces();
+        self.apply_gravity();
+        self.spring_forces();
+        self.bending_forces();
+        self.aero_forces();
+        self.tether_forces();
+        self.integrate();
+        crate::contacts::ground_contacts_step(self, settings, ground);
+        crate::rod_contacts::rod_contacts_step(self, settings, rods);
     }
 
     /// Runs `work` on every rod with its own nodes' slices of the arrays.

@@ -301,7 +301,49 @@ pub(crate) fn rebuild_layout(world: &mut World) {
         .collect::<Vec<_>>();
 
     let groups = roots.len();
+    // Structure-major order: each structure's particles contiguous (its rods'
+    // nodes, then its free particles, each in the order above) and every
+    // element list sorted by structure, so that a run of structures is a
+    // self-contained range of every array (see `islands`).
+    let mut order: Vec<usize> = (0..n).collect();
+    order.sort_by_key(|&i| group[i]);
+    let mut new_index = vec![0; n];
+    for (new, &old) in order.iter().enumerate() {
+        new_index[old] = new;
+    }
+    let entities: Vec<Entity> = order.iter().map(|&i| entities[i]).collect();
+    let group: Vec<usize> = order.iter().map(|&i| group[i]).collect();
+    let index: HashMap<Entity, usize> = entities.iter().enumerate().map(|(i, &e)| (e, i)).collect();
+    let moved = |p: &mut AttachPoint| {
+        p.i = new_index[p.i];
+        p.j = new_index[p.j];
+    };
+    for r in &mut rods {
+        r.first = new_index[r.first];
+    }
+    rods.sort_by_key(|r| r.first);
+    for c in &mut cables {
+        c.ends.iter_mut().for_each(moved);
+    }
+    cables.sort_by_key(|c| group[c.ends[0].i]);
+    for f in &mut foils {
+        f.corners.iter_mut().for_each(moved);
+    }
+    foils.sort_by_key(|f| group[f.corners[0].i]);
+    for t in &mut tethers {
+        moved(&mut t.end);
+    }
+    tethers.sort_by_key(|t| group[t.end.i]);
+    let mut group_start = vec![0; groups + 1];
+    for &g in &group {
+        group_start[g + 1] += 1;
+    }
+    for g in 0..groups {
+        group_start[g + 1] += group_start[g];
+    }
+
     let mut b = world.resource_mut::<SimulationBuffers>();
+    b.group_start = group_start;
     b.index = index;
     b.position = vec![Vec3::zeros(); n];
     b.velocity = vec![Vec3::zeros(); n];

@@ -45,6 +45,7 @@ mod flight;
 mod foil;
 mod forces;
 mod gather;
+mod islands;
 mod kite;
 mod particle;
 mod plugin;

@@ -56,6 +56,7 @@ impl Plugin for AirtensPlugin {
             .init_resource::<PhysicsSettings>()
             .init_resource::<SimulationClock>()
             .init_resource::<SimulationBuffers>()
+            .init_resource::<crate::islands::Islands>()
             .init_resource::<GroundContacts>()
             .init_resource::<Wind>()
             .add_message::<SimulationError>()

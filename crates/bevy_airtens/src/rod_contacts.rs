@@ -92,7 +92,12 @@ impl SimulationBuffers {
         let axis = spread_axis(&boxes);
         let mut order = std::mem::take(&mut self.rod_order);
         order.clear();
-        order.extend(0..rods);
+        // A rod whose state went non-finite touches nothing (validation
+        // freezes its structure after this substep; it must not spread).
+        order.extend((0..rods).filter(|&r| {
+            let ((lo, hi), radius) = boxes[r];
+            (lo.x + lo.y + lo.z + hi.x + hi.y + hi.z + radius).is_finite()
+        }));
         order.sort_by(|&a, &b| {
             boxes[a].0.0[axis]
                 .total_cmp(&boxes[b].0.0[axis])

@@ -106,6 +106,18 @@ pub(crate) fn run_substeps(world: &mut World) {
         .resource::<Schedules>()
         .get(PhysicsSubstep)
         .is_some_and(|s| s.systems_len() == builtin);
+    let islands = if fused && steps > 0 {
+        crate::islands::run_tick_in_islands(world, steps, dt)
+    } else {
+        0
+    };
+    world.resource_mut::<SimulationClock>().islands = islands;
+    if islands > 0 {
+        let mut clock = world.resource_mut::<SimulationClock>();
+        clock.steps += steps;
+        clock.time = clock.steps as f64 * dt;
+        return;
+    }
     for _ in 0..steps {
         if fused {
             SimulationBuffers::fused_substep(world);

@@ -51,6 +51,10 @@ pub struct PhysicsSettings {
     pub rod_restitution: f64,
     /// Friction coefficient of rod-rod contacts.
     pub rod_friction: f64,
+    /// Whether structures far apart may be stepped in parallel on Bevy's
+    /// compute task pool (with the `parallel` feature; the trajectory is
+    /// the same either way).
+    pub parallel: bool,
 }
 
 impl Default for PhysicsSettings {
@@ -71,6 +75,7 @@ impl Default for PhysicsSettings {
             rod_collisions: true,
             rod_restitution: 0.2,
             rod_friction: 0.3,
+            parallel: true,
         }
     }
 }

@@ -12,15 +12,22 @@ fn finite(v: &airtens_physics::Vec3) -> bool {
     v.x.is_finite() && v.y.is_finite() && v.z.is_finite()
 }
 
-/// Freezes every structure with a non-finite particle; `what` says how it
-/// got there (e.g. "became non-finite").
-pub(crate) fn freeze_non_finite(
-    b: &mut SimulationBuffers,
-    time: f64,
-    what: &str,
-    names: &Query<&Name>,
-    errors: &mut MessageWriter<SimulationError>,
-) {
+/// A structure frozen by [`freeze_groups`].
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Frozen {
+    /// The particle found non-finite.
+    pub entity: Entity,
+    /// Its group.
+    pub group: usize,
+    /// How many particles were frozen.
+    pub count: usize,
+}
+
+/// Freezes every structure with a non-finite particle: its particles go
+/// back to their positions at the start of the tick, at rest and pinned.
+/// Returns what it froze (empty, with no allocation, when all is finite).
+pub(crate) fn freeze_groups(b: &mut SimulationBuffers) -> Vec<Frozen> {
+    let mut frozen_now = Vec::new();
     for i in 0..b.entities.len() {
         let g = b.group[i];
         let ok = finite(&b.position[i])
@@ -31,7 +38,7 @@ pub(crate) fn freeze_non_finite(
             continue;
         }
         b.group_frozen[g] = true;
-        let mut frozen = 0;
+        let mut count = 0;
         for k in 0..b.entities.len() {
             if b.group[k] == g {
                 let start = b.tick_start_position[k];
@@ -44,25 +51,63 @@ pub(crate) fn freeze_non_finite(
                 b.force[k] = airtens_physics::Vec3::zeros();
                 b.pinned[k] = true;
                 b.inv_mass[k] = 0.0;
-                frozen += 1;
+                count += 1;
             }
         }
-        let entity = b.entities[i];
-        let particle = match names.get(entity) {
-            Ok(n) => format!("'{n}' ({entity})"),
-            Err(_) => format!("{entity}"),
-        };
-        let message = format!(
-            "{}: particle {particle} {what} at t = {time:.4} s; froze its {frozen} particles \
-             (check stiffness, time step and inputs)",
-            b.group_names[g]
-        );
-        error!("{message}");
-        errors.write(SimulationError {
-            entity,
-            time,
-            message,
+        frozen_now.push(Frozen {
+            entity: b.entities[i],
+            group: g,
+            count,
         });
+    }
+    frozen_now
+}
+
+/// Logs and sends the error for a frozen structure; `what` says how its
+/// particle got there (e.g. "became non-finite").
+pub(crate) fn report_frozen(
+    group_name: &str,
+    frozen: Frozen,
+    time: f64,
+    what: &str,
+    names: &Query<&Name>,
+    errors: &mut MessageWriter<SimulationError>,
+) {
+    let entity = frozen.entity;
+    let particle = match names.get(entity) {
+        Ok(n) => format!("'{n}' ({entity})"),
+        Err(_) => format!("{entity}"),
+    };
+    let message = format!(
+        "{group_name}: particle {particle} {what} at t = {time:.4} s; froze its {} particles \
+         (check stiffness, time step and inputs)",
+        frozen.count
+    );
+    error!("{message}");
+    errors.write(SimulationError {
+        entity,
+        time,
+        message,
+    });
+}
+
+/// Freezes every structure with a non-finite particle and reports each.
+pub(crate) fn freeze_non_finite(
+    b: &mut SimulationBuffers,
+    time: f64,
+    what: &str,
+    names: &Query<&Name>,
+    errors: &mut MessageWriter<SimulationError>,
+) {
+    for frozen in freeze_groups(b) {
+        report_frozen(
+            &b.group_names[frozen.group],
+            frozen,
+            time,
+            what,
+            names,
+            errors,
+        );
     }
 }
 

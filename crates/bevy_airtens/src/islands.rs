@@ -1,0 +1,382 @@
+//! Structures stepped in parallel. Structures (kites) share nothing but the
+//! wind, and rod contacts between them need them close. When a tick has
+//! enough work and the structures split into runs whose boxes lie far apart,
+//! each run (an island) is moved into arrays of its own and steps the whole
+//! tick on a thread of Bevy's compute task pool; then everything is moved
+//! back. An island steps exactly as the same structures do in the shared
+//! arrays (the layout keeps each structure's particles contiguous and its
+//! elements in order), so a trajectory is the same bit for bit with or
+//! without islands, and whatever the thread count.
+
+use crate::buffers::SimulationBuffers;
+use crate::clock::SimulationClock;
+use crate::contacts::GroundContacts;
+use crate::diagnostics::SimulationError;
+use crate::rod_contacts::RodContacts;
+use crate::settings::PhysicsSettings;
+use crate::validate::{Frozen, freeze_groups, report_frozen};
+use crate::wind::Wind;
+use airtens_physics::Vec3;
+use airtens_physics::attachment::AttachPoint;
+use bevy::prelude::*;
+
+/// A tick is split only if it has at least this many particle steps (below
+/// that, handing work to another thread costs more than it saves).
+pub(crate) const PARALLEL_MIN_WORK: u64 = 256;
+
+/// Islands' boxes at the start of a tick must be this far apart, plus twice
+/// the distance the fastest particle covers in the tick at its speed, m.
+pub(crate) const ISLAND_GAP: f64 = 1.0;
+
+/// A run of whole structures stepped on its own for one tick.
+#[derive(Default)]
+struct Island {
+    buffers: SimulationBuffers,
+    /// Its first particle and first structure in the shared arrays.
+    first: usize,
+    first_group: usize,
+    ground: GroundContacts,
+    rods: RodContacts,
+    /// Structures frozen during the tick, with the time.
+    frozen: Vec<(Frozen, f64)>,
+    /// Box of every position it took during the tick.
+    swept: (Vec3, Vec3),
+}
+
+/// The islands' storage, kept between ticks so that splitting allocates
+/// nothing once the sizes have been seen.
+#[derive(Resource, Default)]
+pub(crate) struct Islands {
+    islands: Vec<Island>,
+    winds: Vec<Vec3>,
+    cuts: Vec<usize>,
+    boxes: Vec<(Vec3, Vec3)>,
+    warned: bool,
+}
+
+/// Runs this tick's `steps` built-in substeps in islands if the tick allows
+/// it, returning the number of islands used (0 when it did not split: the
+/// caller then steps the shared arrays).
+pub(crate) fn run_tick_in_islands(world: &mut World, steps: u64, dt: f64) -> usize {
+    if !cfg!(feature = "parallel") || !world.resource::<PhysicsSettings>().parallel {
+        return 0;
+    }
+    let b = world.resource::<SimulationBuffers>();
+    if b.group_start.len() < 3 || (b.len() as u64) * steps < PARALLEL_MIN_WORK {
+        return 0;
+    }
+    let threads = bevy::tasks::ComputeTaskPool::get_or_init(Default::default).thread_num() + 1;
+    let (count, frozen) = world.resource_scope(|world, mut islands: Mut<Islands>| {
+        world.resource_scope(|world, mut buffers: Mut<SimulationBuffers>| {
+            let b = &mut *buffers;
+            let Islands {
+                islands,
+                winds,
+                cuts,
+                boxes,
+                warned,
+            } = &mut *islands;
+            if !choose_cuts(b, steps, dt, threads, cuts, boxes) {
+                return (0, Vec::new());
+            }
+            winds.clear();
+            let mut wind = world.resource_mut::<Wind>();
+            winds.extend((0..steps).map(|_| wind.sample(dt)));
+            let settings = world.resource::<PhysicsSettings>().clone();
+            let first_step = world.resource::<SimulationClock>().steps;
+            let count = cuts.len() - 1;
+            islands.resize_with(islands.len().max(count), Island::default);
+            split(b, cuts, &mut islands[..count]);
+
+            let (head, tail) = islands[..count].split_first_mut().expect("two islands");
+            let (winds, settings) = (&winds[..], &settings);
+            bevy::tasks::ComputeTaskPool::get().scope(|scope| {
+                for island in tail.iter_mut() {
+                    scope.spawn(async move { island.run(winds, settings, first_step, dt) });
+                }
+                head.run(winds, settings, first_step, dt);
+            });
+
+            if !*warned && swept_boxes_meet(&islands[..count], b) {
+                *warned = true;
+                warn!(
+                    "structures stepped in parallel came within contact range of each other \
+                     during a tick; contacts between them were not resolved in that tick"
+                );
+            }
+            let mut frozen = Vec::new();
+            {
+                let mut ground = world.resource_mut::<GroundContacts>();
+                for island in &mut islands[..count] {
+                    ground.contacts.append(&mut island.ground.contacts);
+                }
+                let mut rods = world.resource_mut::<RodContacts>();
+                for island in &mut islands[..count] {
+                    rods.contacts.append(&mut island.rods.contacts);
+                    frozen.extend(island.frozen.drain(..).map(|(mut f, time)| {
+                        f.group += island.first_group;
+                        (f, time)
+                    }));
+                }
+            }
+            merge(b, &mut islands[..count]);
+            b.wind = *winds.last().expect("at least one step");
+            (count, frozen)
+        })
+    });
+    for (f, time) in frozen {
+        let _ = world.run_system_cached_with(report, (f, time));
+    }
+    count
+}
+
+/// Logs and sends an island's frozen structure, named from the shared arrays.
+fn report(
+    In((frozen, time)): In<(Frozen, f64)>,
+    buffers: Res<SimulationBuffers>,
+    names: Query<&Name>,
+    mut errors: MessageWriter<SimulationError>,
+) {
+    let name = &buffers.group_names[frozen.group];
+    report_frozen(name, frozen, time, "became non-finite", &names, &mut errors);
+}
+
+/// Chooses where to split (structure indices, first 0 and last the count)
+/// into at most `threads` runs of about equal particle count. False if the
+/// tick is too small, or runs' boxes lie too close.
+fn choose_cuts(
+    b: &SimulationBuffers,
+    steps: u64,
+    dt: f64,
+    threads: usize,
+    cuts: &mut Vec<usize>,
+    boxes: &mut Vec<(Vec3, Vec3)>,
+) -> bool {
+    let groups = b.group_start.len().saturating_sub(1);
+    let n = b.len();
+    if groups < 2 || threads < 2 || n == 0 || (n as u64) * steps < PARALLEL_MIN_WORK {
+        return false;
+    }
+    let runs = threads.min(groups);
+    cuts.clear();
+    cuts.push(0);
+    for k in 1..runs {
+        let target = k * n / runs;
+        let g = b.group_start.partition_point(|&p| p < target).min(groups);
+        if g > *cuts.last().expect("cuts") && g < groups {
+            cuts.push(g);
+        }
+    }
+    cuts.push(groups);
+    if cuts.len() < 3 {
+        return false;
+    }
+    let fastest = b.velocity.iter().map(|v| v.norm()).fold(0.0, f64::max);
+    let widest = b.radius.iter().copied().fold(0.0, f64::max);
+    let gap = ISLAND_GAP + 2.0 * widest + 2.0 * fastest * steps as f64 * dt;
+    if !gap.is_finite() {
+        return false;
+    }
+    boxes.clear();
+    boxes.extend(
+        cuts.windows(2)
+            .map(|w| bounds(&b.position[b.group_start[w[0]]..b.group_start[w[1]]])),
+    );
+    for (i, a) in boxes.iter().enumerate() {
+        for c in &boxes[i + 1..] {
+            if boxes_meet(a, c, gap) {
+                return false;
+            }
+        }
+    }
+    true
+}
+
+/// Whether any two islands' swept boxes came within contact range.
+fn swept_boxes_meet(islands: &[Island], b: &SimulationBuffers) -> bool {
+    let reach = 2.0 * b.radius.iter().copied().fold(0.0, f64::max);
+    islands.iter().enumerate().any(|(i, a)| {
+        islands[i + 1..]
+            .iter()
+            .any(|c| boxes_meet(&a.swept, &c.swept, reach))
+    })
+}
+
+/// Whether two boxes come within `gap` of each other (NaN corners count as meeting).
+fn boxes_meet((alo, ahi): &(Vec3, Vec3), (blo, bhi): &(Vec3, Vec3), gap: f64) -> bool {
+    (0..3).all(|k| !(alo[k] - gap > bhi[k] || blo[k] - gap > ahi[k]))
+}
+
+/// The box of a set of points.
+fn bounds(x: &[Vec3]) -> (Vec3, Vec3) {
+    x.iter().fold(
+        (Vec3::repeat(f64::INFINITY), Vec3::repeat(f64::NEG_INFINITY)),
+        |(lo, hi), p| (lo.inf(p), hi.sup(p)),
+    )
+}
+
+/// Moves an attachment point by `-by` (or `+by` with `up`).
+fn shifted(mut p: AttachPoint, by: usize, up: bool) -> AttachPoint {
+    if up {
+        p.i += by;
+        p.j += by;
+    } else {
+        p.i -= by;
+        p.j -= by;
+    }
+    p
+}
+
+/// Moves the structures `cuts[k]..cuts[k + 1]` of the shared arrays into
+/// island `k`, re-indexed from 0. The shared element lists are left empty.
+fn split(b: &mut SimulationBuffers, cuts: &[usize], islands: &mut [Island]) {
+    let mut rods_before = 0;
+    for (island, w) in islands.iter_mut().zip(cuts.windows(2)) {
+        let (g0, g1) = (w[0], w[1]);
+        let (p0, p1) = (b.group_start[g0], b.group_start[g1]);
+        island.first = p0;
+        island.first_group = g0;
+        let d = &mut island.buffers;
+        macro_rules! copy {
+            ($($field:ident),*) => {$(
+                d.$field.clear();
+                d.$field.extend_from_slice(&b.$field[p0..p1]);
+            )*};
+        }
+        copy!(
+            entities,
+            position,
+            velocity,
+            force,
+            external,
+            mass,
+            inv_mass,
+            radius,
+            pinned,
+            tick_start_position,
+            coupling
+        );
+        d.group.clear();
+        d.group.extend(b.group[p0..p1].iter().map(|g| g - g0));
+        d.group_start.clear();
+        d.group_start
+            .extend(b.group_start[g0..=g1].iter().map(|p| p - p0));
+        d.group_frozen.clear();
+        d.group_frozen.extend_from_slice(&b.group_frozen[g0..g1]);
+        d.group_names.clear();
+        d.group_names
+            .extend(b.group_names[g0..g1].iter_mut().map(std::mem::take));
+        d.dv.clear();
+        d.dv.resize(p1 - p0, Vec3::zeros());
+
+        let rods = b.rods.partition_point(|r| r.first < p1);
+        d.rods.clear();
+        d.rods.extend(b.rods.drain(..rods).map(|mut r| {
+            r.first -= p0;
+            r
+        }));
+        d.rod_of.clear();
+        d.rod_of.extend(
+            b.rod_of[p0..p1]
+                .iter()
+                .map(|&r| if r == usize::MAX { r } else { r - rods_before }),
+        );
+        rods_before += rods;
+        let free = b.free.partition_point(|&i| i < p0)..b.free.partition_point(|&i| i < p1);
+        d.free.clear();
+        d.free.extend(b.free[free].iter().map(|i| i - p0));
+
+        let group = &b.group;
+        let cables = b.cables.partition_point(|c| group[c.ends[0].i] < g1);
+        d.cables.clear();
+        d.cables.extend(b.cables.drain(..cables).map(|mut c| {
+            c.ends = c.ends.map(|p| shifted(p, p0, false));
+            c
+        }));
+        let foils = b.foils.partition_point(|f| group[f.corners[0].i] < g1);
+        d.foils.clear();
+        d.foils.extend(b.foils.drain(..foils).map(|mut f| {
+            f.corners = f.corners.map(|p| shifted(p, p0, false));
+            f
+        }));
+        let tethers = b.tethers.partition_point(|t| group[t.end.i] < g1);
+        d.tethers.clear();
+        d.tethers.extend(b.tethers.drain(..tethers).map(|mut t| {
+            t.end = shifted(t.end, p0, false);
+            t
+        }));
+        b.cable_links
+            .move_front_into(g1, p0, g0, &mut d.cable_links);
+
+        d.dt = b.dt;
+        d.wind = b.wind;
+        d.gravity = b.gravity;
+        d.air_density = b.air_density;
+        d.integrator = b.integrator;
+        d.coupling_age = b.coupling_age;
+        d.coupling_dt = b.coupling_dt;
+    }
+    debug_assert!(b.rods.is_empty() && b.cables.is_empty());
+    debug_assert!(b.foils.is_empty() && b.tethers.is_empty());
+}
+
+/// Moves every island's state back into the shared arrays, in order.
+fn merge(b: &mut SimulationBuffers, islands: &mut [Island]) {
+    for island in islands.iter_mut() {
+        let (p0, g0) = (island.first, island.first_group);
+        let d = &mut island.buffers;
+        let p1 = p0 + d.position.len();
+        macro_rules! copy_back {
+            ($($field:ident),*) => {$(
+                b.$field[p0..p1].copy_from_slice(&d.$field);
+            )*};
+        }
+        copy_back!(position, velocity, force, inv_mass, pinned, coupling);
+        let g1 = g0 + d.group_frozen.len();
+        b.group_frozen[g0..g1].copy_from_slice(&d.group_frozen);
+        for (to, from) in b.group_names[g0..g1].iter_mut().zip(&mut d.group_names) {
+            *to = std::mem::take(from);
+        }
+        b.rods.extend(d.rods.drain(..).map(|mut r| {
+            r.first += p0;
+            r
+        }));
+        b.cables.extend(d.cables.drain(..).map(|mut c| {
+            c.ends = c.ends.map(|p| shifted(p, p0, true));
+            c
+        }));
+        b.foils.extend(d.foils.drain(..).map(|mut f| {
+            f.corners = f.corners.map(|p| shifted(p, p0, true));
+            f
+        }));
+        b.tethers.extend(d.tethers.drain(..).map(|mut t| {
+            t.end = shifted(t.end, p0, true);
+            t
+        }));
+        b.cable_links.append_from(&mut d.cable_links, p0, g0);
+        b.coupling_age = d.coupling_age;
+        b.coupling_dt = d.coupling_dt;
+    }
+}
+
+impl Island {
+    /// Steps the island through the tick, one substep per wind sample.
+    fn run(&mut self, winds: &[Vec3], settings: &PhysicsSettings, first_step: u64, dt: f64) {
+        self.ground.contacts.clear();
+        self.rods.contacts.clear();
+        self.frozen.clear();
+        self.swept = bounds(&self.buffers.position);
+        for (s, &wind) in winds.iter().enumerate() {
+            self.buffers
+                .builtin_substep(wind, settings, &mut self.ground, &mut self.rods);
+            if !self.buffers.all_finite() {
+                let time = (first_step + s as u64) as f64 * dt;
+                for f in freeze_groups(&mut self.buffers) {
+                    self.frozen.push((f, time));
+                }
+            }
+            let (lo, hi) = bounds(&self.buffers.position);
+            self.swept = (self.swept.0.inf(&lo), self.swept.1.sup(&hi));
+        }
+    }
+}

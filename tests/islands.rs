@@ -1,0 +1,134 @@
+//! Kites far apart stepped in parallel (islands): the same trajectory, bit
+//! for bit, as in the shared arrays; a kite going non-finite in an island
+//! frozen and reported as in the shared arrays; kites close together not
+//! split.
+
+mod common;
+
+use airtens::physics::design::KiteDesign;
+use airtens::prelude::*;
+use airtens_lab::bench::many_kites_app;
+use bevy::prelude::*;
+
+fn reference() -> KiteDesign {
+    KiteDesign::load(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/assets/kites/reference.kite.ron"
+    ))
+    .expect("the reference design loads")
+}
+
+/// Six steered kites 20 m apart, with or without islands.
+fn six_kites(parallel: bool) -> App {
+    let mut app = many_kites_app(&reference(), 10, 6, Integrator::ImplicitRods, 4e-3);
+    app.world_mut().resource_mut::<PhysicsSettings>().parallel = parallel;
+    app
+}
+
+fn islands(app: &App) -> usize {
+    app.world().resource::<SimulationClock>().islands
+}
+
+/// This update's errors.
+fn errors(app: &App) -> Vec<String> {
+    let messages = app.world().resource::<Messages<SimulationError>>();
+    messages
+        .iter_current_update_messages()
+        .map(|e| e.message.clone())
+        .collect()
+}
+
+#[test]
+fn kites_in_islands_fly_as_in_the_shared_arrays_bit_for_bit() {
+    let mut parallel = six_kites(true);
+    let mut shared = six_kites(false);
+    let mut split_ticks = 0;
+    for _ in 0..150 {
+        parallel.update();
+        shared.update();
+        assert_eq!(islands(&shared), 0);
+        if islands(&parallel) >= 2 {
+            split_ticks += 1;
+        }
+    }
+    let time = parallel.world().resource::<SimulationClock>().time;
+    assert!(time > 2.0, "only {time} s simulated");
+    assert!(
+        split_ticks > 100,
+        "only {split_ticks} of 150 ticks used islands"
+    );
+    assert_eq!(
+        common::state_bits(&mut parallel),
+        common::state_bits(&mut shared)
+    );
+    let tensions = |app: &mut App| {
+        let world = app.world_mut();
+        let mut q = world.query::<&Cable>();
+        let mut t: Vec<u64> = q.iter(world).map(|c| c.tension.to_bits()).collect();
+        t.sort_unstable();
+        t
+    };
+    assert_eq!(tensions(&mut parallel), tensions(&mut shared));
+}
+
+#[test]
+fn a_kite_going_non_finite_in_an_island_is_frozen_as_in_the_shared_arrays() {
+    let mut parallel = six_kites(true);
+    let mut shared = six_kites(false);
+    for _ in 0..20 {
+        parallel.update();
+        shared.update();
+    }
+    // A huge push on the last kite's outermost particle overflows its state.
+    for app in [&mut parallel, &mut shared] {
+        let world = app.world_mut();
+        let mut q = world.query::<&mut Particle>();
+        let mut far = q
+            .iter_mut(world)
+            .max_by(|a, b| a.position.z.total_cmp(&b.position.z))
+            .expect("particles");
+        far.external_force = bevy::math::DVec3::new(1e300, 1e300, 0.0);
+    }
+    let (mut in_islands, mut in_shared) = (Vec::new(), Vec::new());
+    for _ in 0..20 {
+        parallel.update();
+        shared.update();
+        in_islands.extend(errors(&parallel));
+        in_shared.extend(errors(&shared));
+    }
+    assert!(islands(&parallel) >= 2);
+    assert_eq!(in_islands.len(), 1, "{in_islands:?} / shared {in_shared:?}");
+    assert!(
+        in_islands[0].contains("became non-finite"),
+        "{in_islands:?}"
+    );
+    assert_eq!(in_islands, in_shared);
+    assert_eq!(
+        common::state_bits(&mut parallel),
+        common::state_bits(&mut shared)
+    );
+}
+
+#[test]
+fn kites_close_together_are_not_split() {
+    let mut app = six_kites(true);
+    app.update();
+    assert!(islands(&app) >= 2);
+    // A seventh kite launched 1 m beside the first.
+    let world = app.world_mut();
+    let mut queue = bevy::ecs::world::CommandQueue::default();
+    {
+        let mut commands = Commands::new(&mut queue, world);
+        spawn_kite_design(
+            &mut commands,
+            &reference().with_nodes(10),
+            airtens::physics::Vec3::new(0.0, 0.0, 1.0),
+            airtens::physics::Vec3::x(),
+        )
+        .expect("the design builds");
+    }
+    queue.apply(world);
+    app.update();
+    app.update();
+    assert_eq!(islands(&app), 0);
+}
