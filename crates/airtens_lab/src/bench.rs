@@ -472,16 +472,16 @@ pub fn scaling_table(
                 _ => None,
             };
             let per_run = (steps / count).max(SUBSTEPS as usize);
-            let measure = |app: &mut App, parallel: bool| {
-                app.world_mut().resource_mut::<PhysicsSettings>().parallel = parallel;
-                median(
-                    (0..repeats)
-                        .map(|_| plugin_step_cost(app, per_run) / count as f64)
-                        .collect(),
-                )
-            };
-            let us = measure(&mut app, false);
-            let us_islands = measure(&mut app, true);
+            // One thread and islands alternate run by run, so that the
+            // machine's noise falls on both alike.
+            let (mut one, mut islands) = (Vec::new(), Vec::new());
+            for _ in 0..repeats {
+                for (parallel, out) in [(false, &mut one), (true, &mut islands)] {
+                    app.world_mut().resource_mut::<PhysicsSettings>().parallel = parallel;
+                    out.push(plugin_step_cost(&mut app, per_run) / count as f64);
+                }
+            }
+            let (us, us_islands) = (median(one), median(islands));
             ScalingRow {
                 kites: count,
                 us_per_kite: us,

@@ -13,7 +13,9 @@ pub struct SimulationClock {
     /// The physics step in use, s.
     pub dt: f64,
     /// Largest step the explicit integrator is estimated to tolerate, s
-    /// (Gershgorin bound over the current structures).
+    /// (Gershgorin bound over the current structures); infinite with
+    /// [`crate::Integrator::ImplicitRods`], whose matrices take the stiff
+    /// parts in.
     pub stable_dt: f64,
     /// Islands the last tick was stepped in: 0 when it ran on the shared
     /// arrays, 2 or more when runs of structures were stepped in parallel.

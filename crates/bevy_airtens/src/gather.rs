@@ -485,6 +485,12 @@ pub(crate) fn gather_state(
 /// the explicit elements (cables, tethers) on the node masses, an estimate on
 /// the safe side (a node is held by its rod, so it moves with more inertia).
 pub(crate) fn stability_limit(b: &SimulationBuffers) -> f64 {
+    // The implicit step takes the rods, taut cables and tethers into its
+    // matrices: no explicit bound applies (its limit, near 40 ms for the
+    // reference kite, is measured by the lab's `bench`).
+    if b.integrator == crate::Integrator::ImplicitRods {
+        return f64::INFINITY;
+    }
     let mut bound = StabilityBound::new(b.entities.len());
     let spring = |bound: &mut StabilityBound, p: &AttachPoint, c: f64, d: f64, share: f64| {
         bound.add(p.i, share * (1.0 - p.w), c, d);
@@ -492,11 +498,7 @@ pub(crate) fn stability_limit(b: &SimulationBuffers) -> f64 {
             bound.add(p.j, share * p.w, c, d);
         }
     };
-    let rods: &[crate::buffers::RodRuntime] = match b.integrator {
-        crate::Integrator::ImplicitRods => &[],
-        crate::Integrator::SymplecticEuler => &b.rods,
-    };
-    for r in rods {
+    for r in &b.rods {
         let k = &r.constants;
         for n in r.first..r.first + r.count - 1 {
             spring(
