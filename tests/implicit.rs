@@ -4,22 +4,13 @@
 
 mod common;
 
-use airtens::physics::design::KiteDesign;
 use airtens::prelude::*;
 use airtens_lab::bench::{Workload, bench_app, healthy, steady_turn};
 use bevy::prelude::*;
 
-fn reference() -> KiteDesign {
-    KiteDesign::load(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/assets/kites/reference.kite.ron"
-    ))
-    .expect("the reference design loads")
-}
-
 #[test]
 fn ten_millisecond_steps_stay_stable_at_every_resolution() {
-    let w = Workload::Design(Box::new(reference()));
+    let w = Workload::Design(Box::new(common::reference_design()));
     for n in [5, 10, 20, 40] {
         let mut app = bench_app(&w, n, Integrator::ImplicitRods, 0.01);
         for _ in 0..63 {
@@ -42,7 +33,7 @@ fn ten_millisecond_steps_stay_stable_at_every_resolution() {
 fn large_implicit_steps_agree_with_small_explicit_steps() {
     // 16 ms against 0.2 ms, N = 10: during the turn (20 s, still rising
     // about 0.5 deg/s) and held (60 s).
-    let design = reference();
+    let design = common::reference_design();
     for (seconds, angle_tolerance) in [(20.0, 1.0), (60.0, 0.3)] {
         let explicit =
             steady_turn(&design, 10, Integrator::SymplecticEuler, 2e-4, seconds).unwrap();
@@ -64,7 +55,7 @@ fn large_implicit_steps_agree_with_small_explicit_steps() {
 
 #[test]
 fn fused_substep_equals_the_scheduled_one_bit_for_bit() {
-    let w = Workload::Design(Box::new(reference()));
+    let w = Workload::Design(Box::new(common::reference_design()));
     let mut fused = bench_app(&w, 10, Integrator::ImplicitRods, 5e-3);
     let mut scheduled = bench_app(&w, 10, Integrator::ImplicitRods, 5e-3);
     // Any extra system in the substep schedule turns the fused path off.

@@ -5,22 +5,19 @@
 
 mod common;
 
-use airtens::physics::design::KiteDesign;
 use airtens::prelude::*;
 use airtens_lab::bench::many_kites_app;
 use bevy::prelude::*;
 
-fn reference() -> KiteDesign {
-    KiteDesign::load(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/assets/kites/reference.kite.ron"
-    ))
-    .expect("the reference design loads")
-}
-
 /// Six steered kites 20 m apart, with or without islands.
 fn six_kites(parallel: bool) -> App {
-    let mut app = many_kites_app(&reference(), 10, 6, Integrator::ImplicitRods, 4e-3);
+    let mut app = many_kites_app(
+        &common::reference_design(),
+        10,
+        6,
+        Integrator::ImplicitRods,
+        4e-3,
+    );
     app.world_mut().resource_mut::<PhysicsSettings>().parallel = parallel;
     app
 }
@@ -121,7 +118,7 @@ fn kites_close_together_are_not_split() {
         let mut commands = Commands::new(&mut queue, world);
         spawn_kite_design(
             &mut commands,
-            &reference().with_nodes(10),
+            &common::reference_design().with_nodes(10),
             airtens::physics::Vec3::new(0.0, 0.0, 1.0),
             airtens::physics::Vec3::x(),
         )

@@ -2,21 +2,14 @@
 //! the plugin (the lab's flight runner). Long runs belong to the lab; these
 //! are the shortest flights that show each behaviour.
 
-use airtens::physics::design::KiteDesign;
+mod common;
+
 use airtens::physics::wind::{WindModel, WindSpec};
 use airtens::prelude::*;
 use airtens_lab::flight::{Flight, FlightRecord, turn};
 
-fn reference() -> KiteDesign {
-    KiteDesign::load(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/assets/kites/reference.kite.ron"
-    ))
-    .expect("the reference design loads")
-}
-
 fn flight(duration: f64) -> Flight {
-    let mut f = Flight::new(reference(), duration);
+    let mut f = Flight::new(common::reference_design(), duration);
     f.record_every = 25;
     f
 }
@@ -126,7 +119,7 @@ fn steering_converges_as_the_rods_get_finer() {
     // The turn's first 10 s at N = 10, 20, 40, each at 0.8 of its stable step.
     // (The lab's `converge` command runs the long version.)
     let run = |n: usize| {
-        let mut f = Flight::new(reference().with_nodes(n), 10.0);
+        let mut f = Flight::new(common::reference_design().with_nodes(n), 10.0);
         f.steering = turn(0.0, f64::INFINITY, 1.0);
         f.dt = (0.8 * f.stable_dt()).min(2e-4);
         let r = f.run();

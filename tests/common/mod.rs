@@ -74,3 +74,12 @@ pub fn state_bits(app: &mut App) -> Vec<[u64; 6]> {
     out.sort_unstable();
     out
 }
+
+/// The reference kite design from `assets/kites/`.
+pub fn reference_design() -> airtens::physics::design::KiteDesign {
+    airtens::physics::design::KiteDesign::load(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/assets/kites/reference.kite.ron"
+    ))
+    .expect("the reference design loads")
+}

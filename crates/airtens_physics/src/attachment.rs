@@ -51,6 +51,20 @@ impl AttachPoint {
             forces[self.j] += force * self.w;
         }
     }
+
+    /// The same point after its particles' arrays were re-indexed by
+    /// `delta` (both indices move together).
+    pub fn shifted(self, delta: isize) -> Self {
+        let shift = |k: usize| {
+            k.checked_add_signed(delta)
+                .expect("a shifted particle index stays in range")
+        };
+        AttachPoint {
+            i: shift(self.i),
+            j: shift(self.j),
+            w: self.w,
+        }
+    }
 }
 
 #[cfg(test)]
@@ -76,5 +90,23 @@ mod tests {
         assert!((moment - p.sample(&x).cross(&Vec3::new(0.0, 8.0, 0.0))).norm() < 1e-12);
         let single = AttachPoint::on(1);
         assert_eq!(single.sample(&x), x[1]);
+    }
+
+    #[test]
+    fn shifting_moves_both_indices_and_keeps_the_weight() {
+        let p = AttachPoint {
+            i: 5,
+            j: 6,
+            w: 0.25,
+        };
+        assert_eq!(
+            p.shifted(-5),
+            AttachPoint {
+                i: 0,
+                j: 1,
+                w: 0.25
+            }
+        );
+        assert_eq!(p.shifted(-5).shifted(5), p);
     }
 }

@@ -685,20 +685,48 @@ mod tests {
         (x, v)
     }
 
+    /// A perturbed rod of `n` nodes, its forces, and its velocities after
+    /// one implicit step of `dt`.
+    struct OneStep {
+        k: RodConstants,
+        x0: Vec<Vec3>,
+        v0: Vec<Vec3>,
+        f0: Vec<Vec3>,
+        inv_mass: Vec<f64>,
+        v: Vec<Vec3>,
+    }
+
+    fn one_step(n: usize, dt: f64) -> OneStep {
+        let k = constants(n);
+        let (x0, v0) = perturbed_rod(n);
+        let f0 = rod_forces(&k, &x0, &v0);
+        let inv_mass = vec![1.0 / k.node_mass; n];
+        let (mut x, mut v) = (x0.clone(), v0.clone());
+        RodSolver::new(n)
+            .step(&k, &mut x, &mut v, &f0, &inv_mass, &[], dt)
+            .unwrap();
+        OneStep {
+            k,
+            x0,
+            v0,
+            f0,
+            inv_mass,
+            v,
+        }
+    }
+
     #[test]
     fn small_steps_match_the_explicit_step() {
         // As dt -> 0 the implicit update agrees with symplectic Euler to
         // first order: compare the velocity change per unit time.
-        let n = 6;
-        let k = constants(n);
-        let (x0, v0) = perturbed_rod(n);
-        let f = rod_forces(&k, &x0, &v0);
-        let inv_mass = vec![1.0 / k.node_mass; n];
-        let dt = 1e-7;
-        let (mut x, mut v) = (x0.clone(), v0.clone());
-        RodSolver::new(n)
-            .step(&k, &mut x, &mut v, &f, &inv_mass, &[], dt)
-            .unwrap();
+        let (n, dt) = (6, 1e-7);
+        let OneStep {
+            v0,
+            f0: f,
+            inv_mass,
+            v,
+            ..
+        } = one_step(n, dt);
         for i in 0..n {
             let implicit = (v[i] - v0[i]) / dt;
             let explicit = f[i] * inv_mass[i];
@@ -714,16 +742,10 @@ mod tests {
     fn step_solves_the_linearised_backward_euler_equations() {
         // Check (M + dt D + dt^2 K) dv = dt (f - dt K v) against Jacobians
         // taken by central differences of the force laws themselves.
-        let n = 5;
-        let k = constants(n);
-        let (x0, v0) = perturbed_rod(n);
-        let f0 = rod_forces(&k, &x0, &v0);
-        let inv_mass = vec![1.0 / k.node_mass; n];
-        let dt = 2e-3;
-        let (mut x, mut v) = (x0.clone(), v0.clone());
-        RodSolver::new(n)
-            .step(&k, &mut x, &mut v, &f0, &inv_mass, &[], dt)
-            .unwrap();
+        let (n, dt) = (5, 2e-3);
+        let OneStep {
+            k, x0, v0, f0, v, ..
+        } = one_step(n, dt);
         let dv: Vec<f64> = (0..n)
             .flat_map(|i| (0..3).map(move |c| (i, c)))
             .map(|(i, c)| v[i][c] - v0[i][c])

@@ -254,7 +254,7 @@ impl CableLinks {
         into.links.clear();
         into.groups.clear();
         into.links.extend(self.links.drain(..links).map(|mut l| {
-            l.rebase(first, group_first, false);
+            l.shift(-(first as isize), -(group_first as isize));
             l
         }));
         into.groups.extend(self.groups.drain(..groups));
@@ -268,7 +268,7 @@ impl CableLinks {
     pub(crate) fn append_from(&mut self, from: &mut CableLinks, first: usize, group_first: usize) {
         let offset = self.links.len();
         self.links.extend(from.links.drain(..).map(|mut l| {
-            l.rebase(first, group_first, true);
+            l.shift(first as isize, group_first as isize);
             l
         }));
         self.groups.extend(from.groups.drain(..).map(|mut g| {
@@ -279,23 +279,17 @@ impl CableLinks {
 }
 
 impl CableLink {
-    /// Shifts the link's particle and structure indices down by `first` and
-    /// `group_first` (or up, with `up`).
-    fn rebase(&mut self, first: usize, group_first: usize, up: bool) {
-        let shift = |i: &mut usize, by: usize| {
-            if up {
-                *i += by;
-            } else {
-                *i -= by;
-            }
+    /// Moves the link's particle indices by `particles` and its structure
+    /// index by `groups` (the arrays were re-indexed).
+    fn shift(&mut self, particles: isize, groups: isize) {
+        let moved = |k: usize, by: isize| {
+            k.checked_add_signed(by)
+                .expect("a shifted index stays in range")
         };
-        for p in &mut self.ends {
-            shift(&mut p.i, first);
-            shift(&mut p.j, first);
-        }
+        self.ends = self.ends.map(|p| p.shifted(particles));
         for (p, _) in &mut self.y {
-            shift(p, first);
+            *p = moved(*p, particles);
         }
-        shift(&mut self.group, group_first);
+        self.group = moved(self.group, groups);
     }
 }

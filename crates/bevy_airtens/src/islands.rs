@@ -12,12 +12,11 @@ use crate::buffers::SimulationBuffers;
 use crate::clock::SimulationClock;
 use crate::contacts::GroundContacts;
 use crate::diagnostics::SimulationError;
-use crate::rod_contacts::RodContacts;
+use crate::rod_contacts::{RodContacts, bounds, boxes_overlap};
 use crate::settings::PhysicsSettings;
 use crate::validate::{Frozen, freeze_groups, report_frozen};
 use crate::wind::Wind;
 use airtens_physics::Vec3;
-use airtens_physics::attachment::AttachPoint;
 use bevy::prelude::*;
 
 /// A tick is split only if it has at least this many particle steps (below
@@ -76,7 +75,8 @@ pub(crate) fn run_tick_in_islands(world: &mut World, steps: u64, dt: f64) -> usi
                 boxes,
                 warned,
             } = &mut *islands;
-            if !choose_cuts(b, steps, dt, threads, cuts, boxes) {
+            let widest = b.radius.iter().copied().fold(0.0, f64::max);
+            if !choose_cuts(b, steps, dt, threads, widest, cuts, boxes) {
                 return (0, Vec::new());
             }
             winds.clear();
@@ -97,7 +97,7 @@ pub(crate) fn run_tick_in_islands(world: &mut World, steps: u64, dt: f64) -> usi
                 head.run(winds, settings, first_step, dt);
             });
 
-            if !*warned && swept_boxes_meet(&islands[..count], b) {
+            if !*warned && swept_boxes_meet(&islands[..count], widest) {
                 *warned = true;
                 warn!(
                     "structures stepped in parallel came within contact range of each other \
@@ -142,21 +142,20 @@ fn report(
 }
 
 /// Chooses where to split (structure indices, first 0 and last the count)
-/// into at most `threads` runs of about equal particle count. False if the
-/// tick is too small, or runs' boxes lie too close.
+/// into at most `threads` runs of about equal particle count, for a tick
+/// the caller found large enough. False if runs' boxes lie too close
+/// (`widest` is the largest particle radius).
 fn choose_cuts(
     b: &SimulationBuffers,
     steps: u64,
     dt: f64,
     threads: usize,
+    widest: f64,
     cuts: &mut Vec<usize>,
     boxes: &mut Vec<(Vec3, Vec3)>,
 ) -> bool {
-    let groups = b.group_start.len().saturating_sub(1);
+    let groups = b.group_start.len() - 1;
     let n = b.len();
-    if groups < 2 || threads < 2 || n == 0 || (n as u64) * steps < PARALLEL_MIN_WORK {
-        return false;
-    }
     let runs = threads.min(groups);
     cuts.clear();
     cuts.push(0);
@@ -172,7 +171,6 @@ fn choose_cuts(
         return false;
     }
     let fastest = b.velocity.iter().map(|v| v.norm()).fold(0.0, f64::max);
-    let widest = b.radius.iter().copied().fold(0.0, f64::max);
     let gap = ISLAND_GAP + 2.0 * widest + 2.0 * fastest * steps as f64 * dt;
     if !gap.is_finite() {
         return false;
@@ -184,7 +182,7 @@ fn choose_cuts(
     );
     for (i, a) in boxes.iter().enumerate() {
         for c in &boxes[i + 1..] {
-            if boxes_meet(a, c, gap) {
+            if boxes_overlap(*a, *c, gap) {
                 return false;
             }
         }
@@ -192,39 +190,15 @@ fn choose_cuts(
     true
 }
 
-/// Whether any two islands' swept boxes came within contact range.
-fn swept_boxes_meet(islands: &[Island], b: &SimulationBuffers) -> bool {
-    let reach = 2.0 * b.radius.iter().copied().fold(0.0, f64::max);
+/// Whether any two islands' swept boxes came within contact range
+/// (`widest` is the largest particle radius).
+fn swept_boxes_meet(islands: &[Island], widest: f64) -> bool {
+    let reach = 2.0 * widest;
     islands.iter().enumerate().any(|(i, a)| {
         islands[i + 1..]
             .iter()
-            .any(|c| boxes_meet(&a.swept, &c.swept, reach))
+            .any(|c| boxes_overlap(a.swept, c.swept, reach))
     })
-}
-
-/// Whether two boxes come within `gap` of each other (NaN corners count as meeting).
-fn boxes_meet((alo, ahi): &(Vec3, Vec3), (blo, bhi): &(Vec3, Vec3), gap: f64) -> bool {
-    (0..3).all(|k| !(alo[k] - gap > bhi[k] || blo[k] - gap > ahi[k]))
-}
-
-/// The box of a set of points.
-fn bounds(x: &[Vec3]) -> (Vec3, Vec3) {
-    x.iter().fold(
-        (Vec3::repeat(f64::INFINITY), Vec3::repeat(f64::NEG_INFINITY)),
-        |(lo, hi), p| (lo.inf(p), hi.sup(p)),
-    )
-}
-
-/// Moves an attachment point by `-by` (or `+by` with `up`).
-fn shifted(mut p: AttachPoint, by: usize, up: bool) -> AttachPoint {
-    if up {
-        p.i += by;
-        p.j += by;
-    } else {
-        p.i -= by;
-        p.j -= by;
-    }
-    p
 }
 
 /// Moves the structures `cuts[k]..cuts[k + 1]` of the shared arrays into
@@ -286,23 +260,23 @@ fn split(b: &mut SimulationBuffers, cuts: &[usize], islands: &mut [Island]) {
         d.free.clear();
         d.free.extend(b.free[free].iter().map(|i| i - p0));
 
-        let group = &b.group;
+        let (group, down) = (&b.group, -(p0 as isize));
         let cables = b.cables.partition_point(|c| group[c.ends[0].i] < g1);
         d.cables.clear();
         d.cables.extend(b.cables.drain(..cables).map(|mut c| {
-            c.ends = c.ends.map(|p| shifted(p, p0, false));
+            c.ends = c.ends.map(|p| p.shifted(down));
             c
         }));
         let foils = b.foils.partition_point(|f| group[f.corners[0].i] < g1);
         d.foils.clear();
         d.foils.extend(b.foils.drain(..foils).map(|mut f| {
-            f.corners = f.corners.map(|p| shifted(p, p0, false));
+            f.corners = f.corners.map(|p| p.shifted(down));
             f
         }));
         let tethers = b.tethers.partition_point(|t| group[t.end.i] < g1);
         d.tethers.clear();
         d.tethers.extend(b.tethers.drain(..tethers).map(|mut t| {
-            t.end = shifted(t.end, p0, false);
+            t.end = t.end.shifted(down);
             t
         }));
         b.cable_links
@@ -332,7 +306,7 @@ fn merge(b: &mut SimulationBuffers, islands: &mut [Island]) {
             )*};
         }
         copy_back!(position, velocity, force, inv_mass, pinned, coupling);
-        let g1 = g0 + d.group_frozen.len();
+        let (g1, up) = (g0 + d.group_frozen.len(), p0 as isize);
         b.group_frozen[g0..g1].copy_from_slice(&d.group_frozen);
         for (to, from) in b.group_names[g0..g1].iter_mut().zip(&mut d.group_names) {
             *to = std::mem::take(from);
@@ -342,15 +316,15 @@ fn merge(b: &mut SimulationBuffers, islands: &mut [Island]) {
             r
         }));
         b.cables.extend(d.cables.drain(..).map(|mut c| {
-            c.ends = c.ends.map(|p| shifted(p, p0, true));
+            c.ends = c.ends.map(|p| p.shifted(up));
             c
         }));
         b.foils.extend(d.foils.drain(..).map(|mut f| {
-            f.corners = f.corners.map(|p| shifted(p, p0, true));
+            f.corners = f.corners.map(|p| p.shifted(up));
             f
         }));
         b.tethers.extend(d.tethers.drain(..).map(|mut t| {
-            t.end = shifted(t.end, p0, true);
+            t.end = t.end.shifted(up);
             t
         }));
         b.cable_links.append_from(&mut d.cable_links, p0, g0);

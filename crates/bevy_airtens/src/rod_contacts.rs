@@ -180,7 +180,7 @@ impl SimulationBuffers {
 }
 
 /// The bounding box (lowest and highest corner) of a node set.
-fn bounds(x: &[Vec3]) -> (Vec3, Vec3) {
+pub(crate) fn bounds(x: &[Vec3]) -> (Vec3, Vec3) {
     x.iter().fold(
         (Vec3::repeat(f64::INFINITY), Vec3::repeat(f64::NEG_INFINITY)),
         |(lo, hi), p| (lo.inf(p), hi.sup(p)),
@@ -199,7 +199,12 @@ fn spread_axis(boxes: &[((Vec3, Vec3), f64)]) -> usize {
     (0..3).fold(0, |best, k| if spread[k] > spread[best] { k } else { best })
 }
 
-/// Whether two bounding boxes, grown by `margin`, overlap.
-fn boxes_overlap((alo, ahi): (Vec3, Vec3), (blo, bhi): (Vec3, Vec3), margin: f64) -> bool {
-    (0..3).all(|k| alo[k] - margin <= bhi[k] && blo[k] - margin <= ahi[k])
+/// Whether two bounding boxes, grown by `margin`, overlap (a NaN corner
+/// counts as overlapping: on the safe side).
+pub(crate) fn boxes_overlap(
+    (alo, ahi): (Vec3, Vec3),
+    (blo, bhi): (Vec3, Vec3),
+    margin: f64,
+) -> bool {
+    (0..3).all(|k| !(alo[k] - margin > bhi[k] || blo[k] - margin > ahi[k]))
 }
