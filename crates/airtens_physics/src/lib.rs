@@ -22,6 +22,8 @@
 //!   oscillation) and a CSV writer;
 //! - [`presets`]: ready-made structures (the bench kite).
 //!
+//! - [`analysis`]: trim (the steady flight state, by a nonlinear solve) and
+//!   linear stability (eigenvalues and named mode shapes) of a simulation;
 //! - [`sim`]: the engine. A [`sim::Simulation`] owns the elements (by handle),
 //!   the wind and the settings and runs the whole step, islands included, with
 //!   no Bevy: the Bevy plugin (`bevy_airtens`) only maps entities to its
@@ -29,6 +31,7 @@
 
 #![warn(missing_docs)]
 
+pub mod analysis;
 pub mod attachment;
 pub mod bending;
 pub mod blueprint;

@@ -35,6 +35,7 @@ mod buffers;
 mod cable_coupling;
 mod contacts;
 mod elements;
+mod equations;
 mod events;
 mod force_law;
 mod ids;
@@ -50,6 +51,7 @@ pub use elements::{
     Cable, CableId, CableMotor, Foil, FoilId, Particle, ParticleId, Point, Rod, RodId, Tether,
     TetherId,
 };
+pub use equations::{Equations, ForceTerm, JACOBIAN_STEP};
 pub use events::{
     ElementId, ErrorKind, Events, GroundContact, KiteCrash, RodContact, SimulationError, Warning,
 };
@@ -586,6 +588,16 @@ impl Simulation {
             crashes.extend(kite.measure(id, elements, time, &mean_wind, ground_contacts));
         });
         &self.events
+    }
+
+    /// Measures every kite where its particles are now (after the
+    /// particles were placed by hand, as the trim does), with no contacts.
+    pub(crate) fn measure_kites(&mut self) {
+        let mean_wind = self.wind.spec.mean();
+        let (elements, time) = (&self.elements, self.time);
+        self.kites.for_each_mut(|id, kite| {
+            kite.measure(id, elements, time, &mean_wind, &[]);
+        });
     }
 
     /// Refuses a wind that cannot be used, with an error naming it: bad

@@ -162,7 +162,7 @@ impl Buffers {
         }
     }
 
-    fn apply_gravity(&mut self) {
+    pub(super) fn apply_gravity(&mut self) {
         let g = self.gravity;
         for (f, &m) in self.force.iter_mut().zip(&self.mass) {
             *f += g * m;
@@ -172,6 +172,11 @@ impl Buffers {
     /// Rod segments (spring-dampers), end-to-end dampers and cables.
     fn spring_forces(&mut self) {
         self.each_rod(|r, p| add_segment_forces(&r.constants, p.x, p.v, p.f));
+        self.cable_forces();
+    }
+
+    /// Cables (tension-only spring-dampers between attachment points).
+    pub(super) fn cable_forces(&mut self) {
         let b = self;
         for c in &mut b.cables {
             let [pa, pb] = c.ends;
@@ -190,7 +195,7 @@ impl Buffers {
     /// itself depends on the wind being sampled), split onto its corners. A
     /// foil that feels a non-finite wind gets a non-finite force, so that its
     /// structure is frozen, and is noted.
-    fn aero_forces(&mut self, air: &Air<'_>) {
+    pub(super) fn aero_forces(&mut self, air: &Air<'_>) {
         let b = self;
         let rho = b.air_density;
         for f in &mut b.foils {
@@ -227,7 +232,7 @@ impl Buffers {
     }
 
     /// Tethers pull their end toward the fixed anchor when taut.
-    fn tether_forces(&mut self) {
+    pub(super) fn tether_forces(&mut self) {
         let b = self;
         for t in &mut b.tethers {
             let x = t.end.sample(&b.position);

@@ -270,6 +270,26 @@ impl WindState {
         }
     }
 
+    /// This wind's mean: the same speed, direction, shear and field of your
+    /// own, with no noise, gust, turbulence or ramp (the wind a trim is
+    /// found in).
+    pub fn mean_part(&self) -> WindState {
+        let mut spec = self.spec;
+        spec.model = WindModel::Steady;
+        let mut mean = WindState::new(spec, self.seed).with_shear(self.shear);
+        mean.field = self.field.clone();
+        mean
+    }
+
+    /// The step sample of the mean wind at full strength.
+    pub fn mean_sample(&self) -> WindSample {
+        WindSample {
+            velocity: self.spec.mean(),
+            ramp: 1.0,
+            advected: 0.0,
+        }
+    }
+
     /// The same wind rising from zero over `seconds`.
     pub fn with_ramp_up(mut self, seconds: f64) -> Self {
         self.ramp_up = seconds;
