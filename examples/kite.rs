@@ -1,4 +1,4 @@
-//! The reference kite in 6 m/s wind, flown from the keyboard.
+//! The all-round kite (or `--design reference`) in 6 m/s wind, flown from the keyboard.
 //!
 //! Left/Right or A/D steer, Up/Down reel, Space pause, `.` step, `[` `]`
 //! speed, R reset, 1-4 sizes, N noise, C camera, G debug layer, W wind field; the panel
@@ -30,7 +30,7 @@ struct Flight {
 
 fn main() {
     let options = support::Options::from_args();
-    let design = support::reference_design();
+    let design = support::chosen_design(&options, "allround");
     let mut app = App::new();
     app.add_plugins(support::window_plugins("airtens: kite"))
         .add_plugins((

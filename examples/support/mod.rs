@@ -32,6 +32,27 @@ pub const SUBSTEPS: u32 = 4;
 /// Seed of the wind noise.
 pub const SEED: u64 = 1;
 
+/// The all-round design (holds the middle from 3 to 12 m/s).
+pub const ALLROUND_DESIGN: &str = concat!(
+    env!("CARGO_MANIFEST_DIR"),
+    "/assets/kites/allround.kite.ron"
+);
+
+/// The design `--design` names (`allround`, `reference` or a file), or
+/// `default` when it is not given; exits with the error if it does not load.
+pub fn chosen_design(options: &Options, default: &str) -> KiteDesign {
+    let name = options.design.as_deref().unwrap_or(default);
+    let path = match name {
+        "allround" => ALLROUND_DESIGN,
+        "reference" => REFERENCE_DESIGN,
+        file => file,
+    };
+    KiteDesign::load(path).unwrap_or_else(|e| {
+        eprintln!("{e}");
+        std::process::exit(1)
+    })
+}
+
 /// The reference design, or exit with its error.
 pub fn reference_design() -> KiteDesign {
     KiteDesign::load(REFERENCE_DESIGN).unwrap_or_else(|e| {
@@ -224,11 +245,14 @@ pub struct Options {
     pub shear: Option<f64>,
     /// Show the wind field arrows from the start.
     pub wind_field: bool,
+    /// The design to fly: `allround`, `reference` or a `.kite.ron` file.
+    pub design: Option<String>,
 }
 
 impl Options {
     /// Reads `--screenshot PATH`, `--frames N`, `--speed X`, `--steer U`,
-    /// `--wind steady|noise|gusts|turbulence`, `--shear EXPONENT`, `--wind-field`.
+    /// `--wind steady|noise|gusts|turbulence`, `--shear EXPONENT`, `--wind-field`,
+    /// `--design allround|reference|FILE`.
     pub fn from_args() -> Options {
         let mut options = Options {
             frames: 60,
@@ -265,10 +289,12 @@ impl Options {
                 }
                 "--shear" => options.shear = Some(parse(&arg, &value())),
                 "--wind-field" => options.wind_field = true,
+                "--design" => options.design = Some(value()),
                 other => {
                     eprintln!(
                         "unknown option {other}; options: --screenshot PATH --frames N --speed X \
-                         --steer U --wind steady|noise|gusts|turbulence --shear EXPONENT --wind-field"
+                         --steer U --wind steady|noise|gusts|turbulence --shear EXPONENT --wind-field \
+                         --design allround|reference|FILE"
                     );
                     std::process::exit(2)
                 }

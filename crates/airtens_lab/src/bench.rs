@@ -502,3 +502,59 @@ pub fn wind_markdown(rows: &[WindRow]) -> String {
     }
     md
 }
+
+/// The trim (from the launch pose) and the whole eigen-analysis of the
+/// design in steady 6 m/s wind at each N: median wall seconds over
+/// `repeats` runs, with the split into trim and analysis and the state's size.
+pub fn analysis_table(design: &KiteDesign, nodes: &[usize], repeats: usize) -> String {
+    use airtens_physics::Vector3;
+    use airtens_physics::analysis::TrimOptions;
+    use airtens_physics::design::KitePose;
+    use airtens_physics::sim::{Settings, Simulation};
+    use airtens_physics::wind::{WindSpec, WindState};
+    let mut md = String::from(
+        "| N | state size | trim (ms) | linearise + eigen + names (ms) | total (ms) | Newton steps |\n\
+         |---|---|---|---|---|---|\n",
+    );
+    for &n in nodes {
+        let d = design.with_nodes(n);
+        let anchor = Vector3::zeros();
+        let Ok(kite) = d.build(&KitePose::launch(&d, anchor, Vector3::x()), anchor) else {
+            continue;
+        };
+        let (mut trims, mut totals, mut steps, mut size) = (Vec::new(), Vec::new(), 0, 0);
+        for _ in 0..repeats.max(1) {
+            let mut sim = Simulation::new(Settings::default());
+            sim.set_wind(WindState::new(WindSpec::default(), 1));
+            let id = sim.add_kite(&kite);
+            let start = std::time::Instant::now();
+            let Ok(trim) = sim.trim(&TrimOptions::default()) else {
+                break;
+            };
+            let trimmed = start.elapsed().as_secs_f64();
+            // The analysis proper, from the trim just found.
+            let Ok(s) = sim.kite_stability(id, &TrimOptions::default()) else {
+                break;
+            };
+            let whole = start.elapsed().as_secs_f64();
+            // kite_stability re-solved an already solved trim (no steps):
+            // the rest is the linearisation, the eigen-solve and the names.
+            trims.push(trimmed);
+            totals.push(whole);
+            steps = trim.iterations;
+            size = 2 * s.linearisation.dofs();
+        }
+        let (Some(t), Some(all)) = (crate::stats::median(&trims), crate::stats::median(&totals))
+        else {
+            md += &format!("| {n} | - | no trim | | | |\n");
+            continue;
+        };
+        md += &format!(
+            "| {n} | {size} | {:.1} | {:.1} | {:.1} | {steps} |\n",
+            t * 1e3,
+            (all - t) * 1e3,
+            all * 1e3
+        );
+    }
+    md
+}

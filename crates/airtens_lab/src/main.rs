@@ -7,6 +7,8 @@
 //! airtens_lab reproduce   # all three and summary.md
 //! airtens_lab wind        # the turbulence field against its model
 //! airtens_lab foils       # both foil models' lift and drag
+//! airtens_lab trim        # the trim and modes at --wind
+//! airtens_lab envelope    # trim, stability and flights from 2 to 14 m/s
 //! ```
 
 use airtens_lab::experiments::{
@@ -230,6 +232,23 @@ enum Command {
     Wind,
     /// Lift and drag of both foil models against the angle of attack.
     Foils,
+    /// The trim at --wind (a Newton solve on the whole structure) and the
+    /// modes there, least stable first.
+    Trim {
+        /// Modes to list.
+        #[arg(long, default_value_t = 12)]
+        modes: usize,
+        /// List only the modes under this frequency, Hz.
+        #[arg(long, default_value_t = airtens_lab::envelope::FLIGHT_MODE_MAX_HZ)]
+        below_hz: f64,
+        /// Steering input held, in [-1, 1] (the turned trim: the steering
+        /// angle the kite holds).
+        #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
+        input: f64,
+    },
+    /// The flight envelope: trim, least-damped mode and flights against
+    /// wind speed (and size).
+    Envelope(EnvelopeArgs),
     /// All three, and summary.md beside the report's figures.
     Reproduce {
         #[command(flatten)]
@@ -271,6 +290,44 @@ struct BenchArgs {
     /// Skip the table of step cost per wind model.
     #[arg(long)]
     no_wind_table: bool,
+}
+
+#[derive(Args, Clone)]
+struct EnvelopeArgs {
+    /// Kite sizes (spine length), m (default: the design's own).
+    #[arg(long, value_delimiter = ',')]
+    sizes: Option<Vec<f64>>,
+    /// The analysis' wind speeds: from,to,step in m/s.
+    #[arg(long, value_delimiter = ',', default_value = "2,14,0.25")]
+    speeds: Vec<f64>,
+    /// Wind speeds to fly, m/s.
+    #[arg(
+        long,
+        value_delimiter = ',',
+        default_value = "2,3,4,5,6,7,8,9,10,11,12,13,14"
+    )]
+    flight_speeds: Vec<f64>,
+    /// Seconds per flight.
+    #[arg(long, default_value_t = 120.0)]
+    flight_duration: f64,
+    /// Gust seeds per speed and integrator.
+    #[arg(long, default_value_t = 2)]
+    seeds: usize,
+    /// Integrators to fly.
+    #[arg(long, value_delimiter = ',', default_value = "implicit,explicit")]
+    integrators: Vec<IntegratorArg>,
+    /// The implicit flights' step, s.
+    #[arg(long, default_value_t = 1e-3)]
+    implicit_dt: f64,
+    /// The explicit flights' step, s.
+    #[arg(long, default_value_t = 1.25e-4)]
+    explicit_dt: f64,
+    /// Sideways launch offset, degrees (seeds the asymmetric modes).
+    #[arg(long, default_value_t = 2.0)]
+    yaw_kick: f64,
+    /// Only the analysis, no flights.
+    #[arg(long)]
+    no_flights: bool,
 }
 
 #[derive(Args, Clone)]
@@ -507,6 +564,12 @@ fn run(cli: Cli) -> Result<(), String> {
             check_flights(failed, runs.len())?;
         }
         Command::Bench(b) => bench(&lab, b)?,
+        Command::Trim {
+            modes,
+            below_hz,
+            input,
+        } => trim(&lab, *modes, *below_hz, *input)?,
+        Command::Envelope(e) => envelope(&lab, e)?,
         Command::Wind => {
             print!("{}", airtens_lab::turbulence::turbulence_report(&lab)?);
             wrote(&[
@@ -564,6 +627,165 @@ fn run(cli: Cli) -> Result<(), String> {
         }
     }
     Ok(())
+}
+
+/// Prints the trim at the lab's wind and its modes; errs if there is none.
+fn trim(lab: &Lab, modes: usize, below_hz: f64, input: f64) -> Result<(), String> {
+    if !(-1.0..=1.0).contains(&input) {
+        return Err(format!("--input must be in [-1, 1], got {input}"));
+    }
+    let (mut sim, id) = airtens_lab::envelope::kite_sim(lab, lab.design.size, lab.wind_speed)?;
+    if let Some(k) = sim.kite_mut(id) {
+        k.input = input;
+    }
+    let start = std::time::Instant::now();
+    let s = sim
+        .kite_stability(id, &airtens_physics::analysis::TrimOptions::default())
+        .map_err(|e| e.to_string())?;
+    println!(
+        "{} at {} m/s, input {input}: trim in {} Newton steps (largest force left {:.1e} N), \
+         elevation {:.2} deg, steering angle {:.2} deg, tether tension {:.2} N; {} modes ({}); \
+         analysis {:.0} ms",
+        lab.design.name,
+        lab.wind_speed,
+        s.trim.iterations,
+        s.trim.residual,
+        s.elevation,
+        sim.kite(id)
+            .and_then(|k| k.sample())
+            .map_or(f64::NAN, |k| k.steering_angle),
+        s.tether_tension,
+        s.modes.len(),
+        if s.is_stable() {
+            "all decay"
+        } else {
+            "some grow"
+        },
+        start.elapsed().as_secs_f64() * 1e3
+    );
+    println!(
+        "| mode | frequency (Hz) | damping ratio | growth (1/s) | lateral | elevation | radial | roll | pitch | yaw | deformation |"
+    );
+    println!("|---|---|---|---|---|---|---|---|---|---|---|");
+    for m in s
+        .modes
+        .iter()
+        .filter(|m| m.mode.frequency() < below_hz)
+        .take(modes)
+    {
+        let h = m.shares;
+        println!(
+            "| {} | {:.3} | {:+.4} | {:+.4} | {:.2} | {:.2} | {:.2} | {:.2} | {:.2} | {:.2} | {:.2} |",
+            m.kind,
+            m.mode.frequency(),
+            m.mode.damping_ratio(),
+            m.mode.growth_rate(),
+            h.lateral,
+            h.elevation,
+            h.radial,
+            h.roll,
+            h.pitch,
+            h.yaw,
+            h.deformation
+        );
+    }
+    Ok(())
+}
+
+/// The flight envelope (see `airtens_lab::envelope`).
+fn envelope(lab: &Lab, e: &EnvelopeArgs) -> Result<(), String> {
+    use airtens_lab::envelope::*;
+    let [from, to, step] = <[f64; 3]>::try_from(e.speeds.as_slice()).map_err(|_| {
+        format!(
+            "--speeds takes from,to,step, got {} numbers",
+            e.speeds.len()
+        )
+    })?;
+    if !(from > 0.0 && to >= from && step > 0.0 && (to - from) / step <= 1000.0) {
+        return Err(format!(
+            "--speeds {from},{to},{step}: need 0 < from <= to and a step giving at most 1000 speeds"
+        ));
+    }
+    let mut speeds: Vec<f64> = (0..=((to - from) / step + 1e-9).floor() as usize)
+        .map(|k| from + k as f64 * step)
+        .collect();
+    // Every speed flown is analysed too.
+    if !e.no_flights {
+        speeds.extend(e.flight_speeds.iter().copied());
+    }
+    speeds.sort_by(f64::total_cmp);
+    speeds.dedup_by(|a, b| (*a - *b).abs() < 1e-9);
+    let plan = EnvelopePlan {
+        sizes: e.sizes.clone().unwrap_or_else(|| vec![lab.design.size]),
+        speeds,
+        flight_speeds: if e.no_flights {
+            Vec::new()
+        } else {
+            e.flight_speeds.clone()
+        },
+        flight_duration: e.flight_duration,
+        seeds: e.seeds,
+        integrators: e
+            .integrators
+            .iter()
+            .map(|i| match i {
+                IntegratorArg::Implicit => (
+                    airtens_physics::sim::Integrator::ImplicitRods,
+                    e.implicit_dt,
+                ),
+                IntegratorArg::Explicit => (
+                    airtens_physics::sim::Integrator::SymplecticEuler,
+                    e.explicit_dt,
+                ),
+            })
+            .collect(),
+        yaw_kick: e.yaw_kick,
+    };
+    let mut points = Vec::new();
+    let mut onsets = Vec::new();
+    for &size in &plan.sizes {
+        eprintln!(
+            "analysing the {size} m kite at {} speeds",
+            plan.speeds.len()
+        );
+        let (p, onset) = sweep(lab, size, &plan.speeds)?;
+        for q in &p {
+            if let Err(why) = &q.result {
+                eprintln!("{size} m at {} m/s: {why}", q.speed);
+            }
+        }
+        points.extend(p);
+        onsets.extend(onset);
+    }
+    if points.iter().all(|p| p.result.is_err()) {
+        return Err("no trim at any speed swept".into());
+    }
+    let flights = fly(lab, &plan);
+    let md = write_envelope(lab, &plan, &points, &onsets, &flights)?;
+    print!("{md}");
+    for n in [
+        "envelope.csv",
+        "envelope_modes.csv",
+        "envelope_flights.csv",
+        "envelope.png",
+        "envelope.md",
+    ] {
+        println!("wrote {}", lab.path(n).display());
+    }
+    let failed: Vec<String> = flights
+        .iter()
+        .filter(|f| f.verdict == "failed")
+        .map(|f| {
+            format!(
+                "{} m at {} m/s in {} ({}): the flight went non-finite",
+                f.size,
+                f.speed,
+                f.wind.name(),
+                f.integrator_name()
+            )
+        })
+        .collect();
+    check_flights(failed, flights.len())
 }
 
 /// Counts live heap bytes, for the memory per kite.
@@ -672,6 +894,12 @@ fn bench(lab: &Lab, b: &BenchArgs) -> Result<(), String> {
         );
         md += &wind_markdown(&winds);
     }
+    eprintln!("timing the trim and stability analysis");
+    md += &format!(
+        "\nTrim from launch and stability analysis ({}, steady 6 m/s, medians of {} runs, one core):\n\n",
+        lab.design.name, plan.repeats
+    );
+    md += &analysis_table(&lab.design, &[10, 20], plan.repeats);
     std::fs::write(lab.out.join("bench.md"), &md).map_err(|e| e.to_string())?;
     print!("{md}");
     println!("wrote {}", lab.out.join("bench.md").display());
