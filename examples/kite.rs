@@ -1,7 +1,8 @@
 //! The all-round kite (or `--design reference`) in 6 m/s wind, flown from the keyboard.
 //!
 //! Left/Right or A/D steer, Up/Down reel, Space pause, `.` step, `[` `]`
-//! speed, R reset, 1-4 sizes, N noise, C camera, G debug layer, W wind field; the panel
+//! speed, R reset, 1-4 sizes, N noise, C camera, G debug layer, W wind field, M the
+//! least-damped mode animated at the trim; the panel
 //! has the same controls, the wind model, shear and foil model, and live plots. `--screenshot PATH --frames N`
 //! saves a picture and exits.
 //!
@@ -15,8 +16,8 @@ use airtens::physics::design::KiteDesign;
 use airtens::prelude::*;
 use bevy::prelude::*;
 use bevy_airtens_render::{
-    AirtensRenderPlugin, KiteCamera, KiteCameraPlugin, KitePanel, KitePanelPlugin, RenderSettings,
-    toggle_debug_layer,
+    AirtensRenderPlugin, KiteCamera, KiteCameraPlugin, KitePanel, KitePanelPlugin, ModeViewer,
+    RenderSettings, toggle_debug_layer,
 };
 use support::ExampleAction;
 
@@ -91,7 +92,8 @@ fn carry_out_actions(
             }
             ExampleAction::ToggleDebug
             | ExampleAction::ToggleCamera
-            | ExampleAction::ToggleWindField => continue,
+            | ExampleAction::ToggleWindField
+            | ExampleAction::ToggleMode => continue,
         }
         if let Some(old) = flight.kite.take() {
             commands.entity(old).despawn();
@@ -105,18 +107,21 @@ fn carry_out_actions(
     }
 }
 
-/// Camera, debug layer and wind field keys.
+/// Camera, debug layer, wind field and mode viewer keys.
 fn toggle_views(
     mut actions: MessageReader<ExampleAction>,
     mut gizmos: ResMut<GizmoConfigStore>,
     mut cameras: Query<&mut KiteCamera>,
     mut render: ResMut<RenderSettings>,
+    mut viewer: ResMut<ModeViewer>,
+    flight: Res<Flight>,
 ) {
     for action in actions.read() {
         match *action {
             ExampleAction::ToggleDebug => toggle_debug_layer(&mut gizmos),
             ExampleAction::ToggleCamera => cameras.iter_mut().for_each(|mut c| c.toggle_mode()),
             ExampleAction::ToggleWindField => render.wind_field = !render.wind_field,
+            ExampleAction::ToggleMode => viewer.toggle(flight.kite),
             ExampleAction::Reset | ExampleAction::Size(_) | ExampleAction::ToggleNoise => {}
         }
     }

@@ -112,3 +112,61 @@ fn plugins_step_and_draw_a_kite_inside_default_plugins() {
     let world = app.world_mut();
     assert_eq!(world.query::<&VisualOf>().iter(world).count(), 0);
 }
+
+#[test]
+fn the_mode_viewer_draws_the_kite_along_its_mode_and_gives_it_back() {
+    use bevy_airtens_render::ModeViewer;
+    let mut app = common::default_plugins_app();
+    app.add_systems(Startup, |mut commands: Commands| {
+        spawn_kite_design(
+            &mut commands,
+            &common::reference_design(),
+            DVec3::ZERO,
+            DVec3::X,
+        )
+        .unwrap();
+    });
+    for _ in 0..65 {
+        app.update();
+    }
+    let offsets = |app: &mut App| -> f64 {
+        let world = app.world_mut();
+        let mut q = world.query::<(&Particle, &InterpolatedPosition)>();
+        q.iter(world)
+            .map(|(p, i)| (i.drawn.as_dvec3() - p.position).length())
+            .fold(0.0, f64::max)
+    };
+    assert!(offsets(&mut app) < 0.05, "drawn where it flies");
+    app.world_mut().resource_mut::<ModeViewer>().toggle(None);
+    // It opens after that frame's tick, and the physics stays paused.
+    app.update();
+    let clock = app.world().resource::<SimulationClock>().time;
+    for _ in 0..10 {
+        app.update();
+    }
+    let viewer = app.world().resource::<ModeViewer>();
+    let shown = viewer
+        .shown
+        .as_ref()
+        .unwrap_or_else(|| panic!("{:?}", viewer.message));
+    assert!(
+        shown.growth_rate < 0.0 && shown.frequency < 20.0,
+        "{}",
+        shown.describe()
+    );
+    assert!(app.world().resource::<PhysicsSettings>().paused);
+    assert_eq!(
+        app.world().resource::<SimulationClock>().time,
+        clock,
+        "paused"
+    );
+    // Drawn at the trim displaced along the mode, up to 0.4 m: not where the
+    // simulation has the kite.
+    let off = offsets(&mut app);
+    assert!(off > 0.01 && off < 3.0, "drawn {off} m from the flight");
+    app.world_mut().resource_mut::<ModeViewer>().toggle(None);
+    app.update();
+    assert!(!app.world().resource::<ModeViewer>().is_open());
+    assert!(!app.world().resource::<PhysicsSettings>().paused);
+    assert!(offsets(&mut app) < 0.05, "drawn where it flies again");
+}

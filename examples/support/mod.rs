@@ -110,9 +110,11 @@ pub enum ExampleAction {
     ToggleDebug,
     /// The wind field arrows on or off (W).
     ToggleWindField,
+    /// The least-damped mode animated at the trim, or back to the flight (M).
+    ToggleMode,
 }
 
-/// The example-level keys: R, 1-4, N, C, G, W as [`ExampleAction`]s, and the
+/// The example-level keys: R, 1-4, N, C, G, W, M as [`ExampleAction`]s, and the
 /// panel's buttons too when it is there.
 pub struct ExampleKeysPlugin;
 
@@ -131,6 +133,7 @@ fn name_keys_on_panel(panel: Option<ResMut<bevy_airtens_render::KitePanel>>) {
         panel.restart_key = Some("R".into());
         panel.noise_key = Some("N".into());
         panel.wind_field_key = Some("W".into());
+        panel.mode_key = Some("M".into());
     }
 }
 
@@ -146,6 +149,7 @@ fn read_example_keys(keys: Res<ButtonInput<KeyCode>>, mut actions: MessageWriter
         (KeyC, ExampleAction::ToggleCamera),
         (KeyG, ExampleAction::ToggleDebug),
         (KeyW, ExampleAction::ToggleWindField),
+        (KeyM, ExampleAction::ToggleMode),
     ];
     for (key, action) in pressed {
         if keys.just_pressed(key) {
@@ -247,12 +251,14 @@ pub struct Options {
     pub wind_field: bool,
     /// The design to fly: `allround`, `reference` or a `.kite.ron` file.
     pub design: Option<String>,
+    /// Open the mode viewer at this frame.
+    pub show_mode: Option<u32>,
 }
 
 impl Options {
     /// Reads `--screenshot PATH`, `--frames N`, `--speed X`, `--steer U`,
     /// `--wind steady|noise|gusts|turbulence`, `--shear EXPONENT`, `--wind-field`,
-    /// `--design allround|reference|FILE`.
+    /// `--design allround|reference|FILE`, `--show-mode FRAME`.
     pub fn from_args() -> Options {
         let mut options = Options {
             frames: 60,
@@ -290,11 +296,12 @@ impl Options {
                 "--shear" => options.shear = Some(parse(&arg, &value())),
                 "--wind-field" => options.wind_field = true,
                 "--design" => options.design = Some(value()),
+                "--show-mode" => options.show_mode = Some(parse(&arg, &value())),
                 other => {
                     eprintln!(
                         "unknown option {other}; options: --screenshot PATH --frames N --speed X \
                          --steer U --wind steady|noise|gusts|turbulence --shear EXPONENT --wind-field \
-                         --design allround|reference|FILE"
+                         --design allround|reference|FILE --show-mode FRAME"
                     );
                     std::process::exit(2)
                 }
@@ -336,6 +343,10 @@ pub fn apply_options(app: &mut App, options: &Options) {
             .wind_field = true;
     }
     app.add_systems(Update, hold_steering);
+    if let Some(frame) = options.show_mode {
+        app.insert_resource(ShowModeAt { frame, seen: 0 })
+            .add_systems(Update, show_mode_at);
+    }
     if let Some(path) = &options.screenshot {
         app.insert_resource(ScreenshotMode {
             path: path.clone(),
@@ -348,6 +359,25 @@ pub fn apply_options(app: &mut App, options: &Options) {
 
 #[derive(Resource)]
 struct HeldSteering(f64);
+
+#[derive(Resource)]
+struct ShowModeAt {
+    frame: u32,
+    seen: u32,
+}
+
+/// Opens the mode viewer once, at the frame `--show-mode` names.
+fn show_mode_at(
+    mut at: ResMut<ShowModeAt>,
+    viewer: Option<ResMut<bevy_airtens_render::ModeViewer>>,
+) {
+    at.seen += 1;
+    if at.seen == at.frame
+        && let Some(mut viewer) = viewer
+    {
+        viewer.toggle(None);
+    }
+}
 
 fn hold_steering(
     held: Res<HeldSteering>,

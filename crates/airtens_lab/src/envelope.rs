@@ -16,10 +16,9 @@ use airtens_physics::sim::{Integrator, KiteId, ParticleId, Settings, Simulation}
 use airtens_physics::wind::{WindSpec, WindState};
 use std::fmt::Write as _;
 
-/// Modes above this frequency are the rods' and cables' own vibrations,
-/// not the kite's flight: the envelope's least-damped mode is the least
-/// damped below it, Hz.
-pub const FLIGHT_MODE_MAX_HZ: f64 = 20.0;
+/// The envelope's least-damped mode is the least damped below this, Hz
+/// (above it are the rods' and cables' own vibrations).
+pub use airtens_physics::analysis::FLIGHT_MODE_MAX_HZ;
 
 /// What to sweep.
 #[derive(Clone, Debug)]
@@ -236,6 +235,9 @@ fn analyse(sim: &mut Simulation, id: KiteId, speed: f64) -> Result<TrimSummary, 
     Ok(summarise(&s, start.elapsed().as_secs_f64()))
 }
 
+/// The largest change of wind speed between two trims of a continuation, m/s.
+pub const CONTINUATION_STEP: f64 = 0.5;
+
 /// Every particle's position.
 type Placement = Vec<(ParticleId, Vector3)>;
 
@@ -254,8 +256,9 @@ fn positions(sim: &Simulation) -> Vec<(ParticleId, Vector3)> {
 
 /// Trims and analyses the design at `size` at every speed, by continuation
 /// from the lab's wind speed (the trim at each speed starts from its
-/// neighbour's; a failed speed is retried from halfway), and bisects the
-/// onset: the lowest speed above which a flight mode grows.
+/// neighbour's, through intermediate trims at most [`CONTINUATION_STEP`]
+/// apart; a speed that still fails is tried from the launch pose), and
+/// bisects the onset: the lowest speed above which a flight mode grows.
 pub fn sweep(
     lab: &Lab,
     size: f64,
@@ -286,18 +289,23 @@ pub fn sweep(
             }
         }
         for &speed in &list {
-            let mut result = analyse(&mut sim, id, speed);
-            if result.is_err()
-                && let Some((previous, at, _)) = &last
-            {
-                // Retry through the speed halfway from the last good one.
-                let (previous, at) = (*previous, at.clone());
-                place(&mut sim, &at);
-                if analyse(&mut sim, id, 0.5 * (previous + speed)).is_ok() {
-                    result = analyse(&mut sim, id, speed);
+            // Walk from the last good trim in steps of at most
+            // CONTINUATION_STEP; if that fails, try again from the launch.
+            if let Some((previous, _, _)) = &last {
+                let previous = *previous;
+                let legs = ((speed - previous).abs() / CONTINUATION_STEP).ceil() as usize;
+                for k in 1..legs {
+                    let between = previous + (speed - previous) * k as f64 / legs as f64;
+                    analyse(&mut sim, id, between).ok();
                 }
-                if result.is_err() {
-                    place(&mut sim, &at);
+            }
+            let mut result = analyse(&mut sim, id, speed);
+            if result.is_err() {
+                let (mut fresh, fresh_id) = kite_sim(lab, size, speed)?;
+                if let Ok(r) = analyse(&mut fresh, fresh_id, speed) {
+                    (sim, result) = (fresh, Ok(r));
+                } else if let Some((_, at, _)) = &last {
+                    place(&mut sim, at);
                 }
             }
             if let Ok(summary) = &result {

@@ -106,7 +106,7 @@ fn the_all_round_kite_holds_the_middle_at_3_and_12_metres_per_second() {
         out,
         "envelope",
         "--speeds",
-        "3,12,4.5",
+        "3,12,1",
         "--flight-speeds",
         "3,12",
         "--integrators",

@@ -16,6 +16,7 @@ use crate::rod::Rod;
 use crate::telemetry::FlightState;
 use crate::tether::{GroundAnchor, Tether};
 use crate::wind::Wind;
+use airtens_physics::analysis::{KiteStability, StabilityError, TrimOptions};
 use airtens_physics::motor::MotorLimits;
 use airtens_physics::sim::{
     self, CableId, CableMotor, ErrorKind, FoilId, ForceLaw, ForceLawId, KiteId, KiteParts,
@@ -80,6 +81,34 @@ impl PhysicsEngine {
         self.maps.particle.get(&entity).copied()
     }
 
+    /// The trim and linear stability of a kite in the engine's current mean
+    /// wind (see `airtens_physics::analysis`), found on a copy of the engine
+    /// (`Simulation::snapshot`): nothing in the app moves. The trim starts
+    /// from where the kite is now; the kite must have been through a tick.
+    pub fn kite_stability(
+        &self,
+        kite: Entity,
+        options: &TrimOptions,
+    ) -> Result<KiteAnalysis, StabilityError> {
+        let Some(&(_, id)) = self.maps.kites.iter().find(|(e, _)| *e == kite) else {
+            return Err(StabilityError::NoKite);
+        };
+        let mut copy = self.sim.snapshot();
+        let stability = copy.kite_stability(id, options)?;
+        let entity_of: HashMap<ParticleId, Entity> =
+            self.maps.particles.iter().map(|&(e, p)| (p, e)).collect();
+        let particles = stability
+            .linearisation
+            .particles
+            .iter()
+            .map(|p| entity_of.get(p).copied().unwrap_or(Entity::PLACEHOLDER))
+            .collect();
+        Ok(KiteAnalysis {
+            stability,
+            particles,
+        })
+    }
+
     /// Registers a force law run in every substep after the built-in forces;
     /// its particles' `user_data` are their entities' bits
     /// (`Entity::from_bits`).
@@ -91,6 +120,15 @@ impl PhysicsEngine {
     pub fn remove_force_law(&mut self, id: ForceLawId) -> bool {
         self.sim.remove_force_law(id)
     }
+}
+
+/// A kite's trim and named modes (see [`PhysicsEngine::kite_stability`]).
+#[derive(Clone, Debug)]
+pub struct KiteAnalysis {
+    /// The trim, the linearisation about it and the named modes.
+    pub stability: KiteStability,
+    /// The entity of each of `stability.linearisation.particles`, in order.
+    pub particles: Vec<Entity>,
 }
 
 /// A readable label for an entity: its `Name`, or its id.

@@ -64,7 +64,7 @@ pub use controls::{KeyBindings, KeyboardSteered, KiteKeyboardPlugin, held_steeri
 pub use diagnostics::{
     AirtensDiagnosticsPlugin, ISLANDS, PARTICLES, REAL_TIME_FACTOR, STEP_TIME, SUBSTEPS,
 };
-pub use engine::PhysicsEngine;
+pub use engine::{KiteAnalysis, PhysicsEngine};
 pub use foil::{Foil, FoilState};
 pub use kite::{Kite, KiteSteering, SteeredCable, spawn_kite, spawn_kite_design};
 pub use messages::{GroundContact, RodContact, SimulationError};

@@ -15,6 +15,9 @@
 //!   of pressure, foil normals, particle nodes.
 //! - [`KiteCameraPlugin`]: an orbit camera that follows a kite, or the
 //!   flyer's view from the anchor, on cameras you mark [`KiteCamera`].
+//! - [`ModeViewer`]: a kite's least-damped flight mode from the stability
+//!   analysis, animated on the kite at its trim, with its frequency and
+//!   damping (the physics pauses while it shows).
 //! - Feature `panel`: `KitePanelPlugin`, an egui panel with the wind, speed,
 //!   size and steering controls, live plots, crash indicator and rates.
 
@@ -26,6 +29,7 @@ mod debug;
 mod foils;
 mod interpolate;
 mod lines;
+mod mode_viewer;
 #[cfg(feature = "panel")]
 mod panel;
 mod plugin;
@@ -40,6 +44,7 @@ pub use camera::{CameraMode, KiteCamera, KiteCameraPlugin};
 pub use debug::toggle_debug_layer;
 pub use foils::{FoilVisual, triangle_mesh, triangle_normal};
 pub use interpolate::InterpolatedPosition;
+pub use mode_viewer::{ModeViewer, ShownMode, toggle_mode_viewer};
 #[cfg(feature = "panel")]
 pub use panel::{KitePanel, KitePanelPlugin, PanelRequest, PanelWind, PlotSample};
 pub use plugin::{

@@ -90,6 +90,8 @@ pub struct KitePanel {
     pub shear_reference_height: f64,
     /// The app's wind field key, shown beside its switch.
     pub wind_field_key: Option<String>,
+    /// The app's mode viewer key, shown on its button.
+    pub mode_key: Option<String>,
     /// Plotted samples, oldest first.
     pub samples: VecDeque<PlotSample>,
     /// Names of the shown kite's cables.
@@ -120,6 +122,7 @@ impl Default for KitePanel {
             },
             shear_reference_height: 25.0,
             wind_field_key: None,
+            mode_key: None,
             samples: VecDeque::new(),
             cable_names: Vec::new(),
             fps: 0.0,
@@ -362,6 +365,7 @@ fn draw_panel(
         Has<KeyboardSteered>,
     )>,
     mut requests: MessageWriter<PanelRequest>,
+    mut viewer: Option<ResMut<crate::ModeViewer>>,
 ) -> Result {
     let Ok(ctx) = contexts.ctx_mut() else {
         return Ok(());
@@ -560,6 +564,23 @@ fn draw_panel(
                         requests.write(PanelRequest::Restart);
                     }
                 });
+            }
+            if let Some(viewer) = viewer.as_mut() {
+                ui.separator();
+                let label = if viewer.is_open() {
+                    "back to the flight"
+                } else {
+                    "show the least-damped mode"
+                };
+                let key = panel.mode_key.clone();
+                if ui.button(with_keys(label, key)).clicked() {
+                    viewer.toggle(shown);
+                }
+                if let Some(mode) = &viewer.shown {
+                    ui.label(mode.describe());
+                } else if let Some(message) = &viewer.message {
+                    ui.colored_label(egui::Color32::YELLOW, message);
+                }
             }
             ui.separator();
             plots(ui, &panel);

@@ -191,7 +191,9 @@ impl FromWorld for RenderAssets {
 impl Plugin for AirtensRenderPlugin {
     fn build(&self, app: &mut App) {
         app.init_resource::<RenderSettings>()
+            .init_resource::<crate::ModeViewer>()
             .register_type::<RenderSettings>()
+            .register_type::<crate::ModeViewer>()
             .register_type::<RenderAssets>()
             .register_type::<InterpolatedPosition>()
             .register_type::<crate::VisualOf>()
@@ -217,6 +219,15 @@ impl Plugin for AirtensRenderPlugin {
                 )
                     .chain()
                     .before(TransformSystems::Propagate),
+            )
+            .add_systems(
+                PostUpdate,
+                (
+                    crate::mode_viewer::open_or_close,
+                    crate::mode_viewer::animate,
+                )
+                    .chain()
+                    .before(AirtensRenderSystems::Spawn),
             )
             .add_systems(
                 PostUpdate,

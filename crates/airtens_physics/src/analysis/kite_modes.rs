@@ -111,10 +111,22 @@ pub struct KiteStability {
     pub modes: Vec<KiteMode>,
 }
 
+/// Modes above this frequency are the rods' and cables' own vibrations,
+/// not the kite's flight, Hz.
+pub const FLIGHT_MODE_MAX_HZ: f64 = 20.0;
+
 impl KiteStability {
     /// The least-damped mode (the largest real part).
     pub fn least_damped(&self) -> Option<&KiteMode> {
         self.modes.first()
+    }
+
+    /// The least-damped mode below [`FLIGHT_MODE_MAX_HZ`]: the kite's own
+    /// least stable motion.
+    pub fn least_damped_flight_mode(&self) -> Option<&KiteMode> {
+        self.modes
+            .iter()
+            .find(|m| m.mode.frequency() < FLIGHT_MODE_MAX_HZ)
     }
 
     /// Whether every mode decays.

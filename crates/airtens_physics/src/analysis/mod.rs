@@ -32,6 +32,8 @@ pub mod kite_modes;
 pub mod linear;
 pub mod trim;
 
-pub use kite_modes::{KiteMode, KiteStability, ModeKind, MotionShares, StabilityError};
+pub use kite_modes::{
+    FLIGHT_MODE_MAX_HZ, KiteMode, KiteStability, ModeKind, MotionShares, StabilityError,
+};
 pub use linear::{ENERGY_TERMS, LinearError, Linearisation, Mode};
 pub use trim::{Trim, TrimError, TrimOptions};

@@ -590,6 +590,23 @@ impl Simulation {
         &self.events
     }
 
+    /// A copy of the elements, kites, wind, settings and clock, without the
+    /// force laws (they are not cloneable) and without the stepping state
+    /// (laid out again at its first use): for analyses and what-ifs that
+    /// must not touch this simulation. Handles stay valid in the copy.
+    pub fn snapshot(&self) -> Simulation {
+        Simulation {
+            settings: self.settings.clone(),
+            wind: self.wind.clone(),
+            elements: self.elements.clone(),
+            kites: self.kites.clone(),
+            dirty: true,
+            steps: self.steps,
+            time: self.time,
+            ..Default::default()
+        }
+    }
+
     /// Measures every kite where its particles are now (after the
     /// particles were placed by hand, as the trim does), with no contacts.
     pub(crate) fn measure_kites(&mut self) {
