@@ -102,11 +102,7 @@ fn tether_reels_in_and_out_and_never_pushes() {
     let mut app = headless_app(50.0, 10);
     app.world_mut().resource_mut::<PhysicsSettings>().gravity = DVec3::ZERO;
     let world = app.world_mut();
-    let anchor = world
-        .spawn(GroundAnchor {
-            position: DVec3::ZERO,
-        })
-        .id();
+    let anchor = world.spawn(GroundAnchor::at(DVec3::ZERO)).id();
     let kite = world
         .spawn(Particle::new(1.0, DVec3::new(10.0, 0.5, 0.0)))
         .id();

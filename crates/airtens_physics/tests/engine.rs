@@ -307,3 +307,56 @@ fn removing_a_kite_removes_its_parts_and_the_rest_flies_on() {
     assert_eq!(sim.simulated_particles(), per_kite);
     assert!(sim.kite(ids[1]).unwrap().sample().unwrap().tether_tension > 0.0);
 }
+
+#[test]
+fn a_moving_anchor_damps_relative_speed_and_feels_the_pull() {
+    use airtens_physics::motor::MotorLimits;
+    use airtens_physics::sim::Tether;
+    let (k, c, rest) = (200.0, 30.0, 5.0);
+    let walk = Vector3::new(1.5, 0.0, 0.0);
+    let run = |anchor_velocity: Vector3| {
+        let mut sim = Simulation::new(Settings {
+            dt: 1e-3,
+            gravity: Vector3::zeros(),
+            ground: false,
+            ..Default::default()
+        });
+        // Stretched by 0.5 m and moving with the anchor's walk.
+        let p =
+            sim.add_particle(Particle::new(1.0, Vector3::new(5.5, 0.0, 0.0)).with_velocity(walk));
+        let mut t = Tether::new(
+            Vector3::zeros(),
+            Point::Particle(p),
+            SpringParams {
+                rest_length: rest,
+                stiffness: k,
+                damping: c,
+            },
+            MotorLimits {
+                max_speed: 0.0,
+                min_length: rest,
+                max_length: rest,
+            },
+        );
+        t.anchor_velocity = anchor_velocity;
+        let id = sim.add_tether(t);
+        sim.advance(1);
+        sim.tether(id).unwrap().clone()
+    };
+    // Walking with the particle: no relative speed, no damping; the pull on
+    // the anchor is the spring's alone, toward the particle.
+    let with = run(walk);
+    assert!(
+        (with.pull - Vector3::new(k * 0.5, 0.0, 0.0)).norm() < 1e-9,
+        "{:?}",
+        with.pull
+    );
+    assert!((with.tension - k * 0.5).abs() < 1e-9);
+    // A still anchor sees the particle receding at 1.5 m/s: damping adds c v.
+    let still = run(Vector3::zeros());
+    assert!(
+        (still.pull.x - (k * 0.5 + c * 1.5)).abs() < 1e-9,
+        "{:?}",
+        still.pull
+    );
+}

@@ -481,6 +481,7 @@ pub(crate) fn sync_in(
             r.reel = reel(t);
             if let Ok(a) = anchors.get(anchor) {
                 r.anchor = to_core(a.position);
+                r.anchor_velocity = to_core(a.velocity);
             }
         }
     }

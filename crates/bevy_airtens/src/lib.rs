@@ -78,7 +78,7 @@ pub use settings::{PhysicsSettings, SPEED_RANGE, next_speed};
 pub use spawn::{AirtensWorldExt, Structure, spawn_blueprint};
 pub use step::PhysicsTimings;
 pub use telemetry::{CRASH_HOLD, FlightState, KiteCrashed, KiteSample, KiteTelemetry};
-pub use tether::{GroundAnchor, Tether};
+pub use tether::{AnchorFollows, AnchorPull, GroundAnchor, Tether};
 pub use wind::Wind;
 
 /// Re-export of the physics core.
@@ -94,6 +94,8 @@ fn register_types(app: &mut bevy::prelude::App) {
         .register_type::<Foil>()
         .register_type::<Tether>()
         .register_type::<GroundAnchor>()
+        .register_type::<AnchorPull>()
+        .register_type::<AnchorFollows>()
         .register_type::<Structure>()
         .register_type::<Kite>()
         .register_type::<KiteSteering>()
@@ -111,11 +113,12 @@ fn register_types(app: &mut bevy::prelude::App) {
 pub mod prelude {
     pub use crate::{
         AirtensAppExt, AirtensDiagnosticsPlugin, AirtensPlugin, AirtensPlugins, AirtensWorldExt,
-        Attachment, Cable, CableActuator, ErrorKind, FlightState, Foil, FoilState, ForceContext,
-        ForceLaw, GroundAnchor, GroundContact, Integrator, Kite, KiteAssetPlugin, KiteCrashed,
-        KiteDesignAsset, KiteSample, KiteSteering, KiteTelemetry, Particle, PhysicsEngine,
-        PhysicsSettings, PhysicsSystems, Rod, RodContact, SimulationClock, SimulationError,
-        SpawnKite, Structure, Tether, Wind, spawn_blueprint, spawn_kite, spawn_kite_design,
+        AnchorFollows, AnchorPull, Attachment, Cable, CableActuator, ErrorKind, FlightState, Foil,
+        FoilState, ForceContext, ForceLaw, GroundAnchor, GroundContact, Integrator, Kite,
+        KiteAssetPlugin, KiteCrashed, KiteDesignAsset, KiteSample, KiteSteering, KiteTelemetry,
+        Particle, PhysicsEngine, PhysicsSettings, PhysicsSystems, Rod, RodContact, SimulationClock,
+        SimulationError, SpawnKite, Structure, Tether, Wind, spawn_blueprint, spawn_kite,
+        spawn_kite_design,
     };
     #[cfg(feature = "keyboard")]
     pub use crate::{KeyBindings, KeyboardSteered, KiteKeyboardPlugin};

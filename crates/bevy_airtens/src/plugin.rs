@@ -89,7 +89,9 @@ impl Plugin for AirtensPlugin {
         .add_systems(
             self.schedule,
             (
-                (rebuild, sync_in).chain().in_set(PhysicsSystems::Prepare),
+                (crate::tether::follow_targets, rebuild, sync_in)
+                    .chain()
+                    .in_set(PhysicsSystems::Prepare),
                 step.in_set(PhysicsSystems::Step),
                 (write_back, publish)
                     .chain()

@@ -148,9 +148,7 @@ pub(crate) fn spawn_parts(
         let anchor = commands
             .spawn((
                 Name::new(format!("{} anchor", entry.name)),
-                GroundAnchor {
-                    position: to_bevy(&entry.anchor),
-                },
+                GroundAnchor::at(to_bevy(&entry.anchor)),
                 ChildOf(root),
             ))
             .id();

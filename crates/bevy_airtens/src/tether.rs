@@ -5,10 +5,12 @@ use crate::registry::{Change, Kind, track};
 use bevy::math::DVec3;
 use bevy::prelude::*;
 
-/// A fixed point on the ground (or anywhere) that tethers pull against.
+/// A point on the ground (or anywhere) that tethers pull against: fixed,
+/// moved by you, or carried by an entity ([`AnchorFollows`]). Its
+/// [`AnchorPull`] says how hard the tethers pull it.
 #[derive(Component, Reflect, Clone, Debug, PartialEq)]
 #[reflect(Component)]
-#[require(Transform)]
+#[require(Transform, AnchorPull)]
 #[component(
     on_add = track(Kind::Anchor, Change::Added),
     on_insert = track(Kind::Anchor, Change::Inserted),
@@ -17,6 +19,73 @@ use bevy::prelude::*;
 pub struct GroundAnchor {
     /// Position, m.
     pub position: DVec3,
+    /// Velocity, m/s: the tethers' damping acts on their ends' speed
+    /// relative to it (set by [`AnchorFollows`], or by you when you move it).
+    pub velocity: DVec3,
+}
+
+impl GroundAnchor {
+    /// A still anchor at `position`.
+    pub fn at(position: DVec3) -> Self {
+        GroundAnchor {
+            position,
+            velocity: DVec3::ZERO,
+        }
+    }
+}
+
+/// The pull of every tether on a [`GroundAnchor`] in the last tick (an
+/// output, written after each tick): what a game drags its player with or
+/// shows on a tension meter.
+#[derive(Component, Reflect, Clone, Copy, Debug, Default, PartialEq)]
+#[reflect(Component)]
+pub struct AnchorPull {
+    /// The force on the anchor, N (toward the kites).
+    pub force: DVec3,
+    /// The tethers' tension, N (summed over the tethers held here).
+    pub tension: f64,
+}
+
+/// Carries a [`GroundAnchor`] with another entity (the player holding the
+/// line): before each tick the anchor moves to the entity's position plus
+/// `offset`, and its velocity is that move over the tick. The position is
+/// the entity's `Transform` when it has no parent (this frame's), else its
+/// `GlobalTransform` (as of the last propagation).
+#[derive(Component, Reflect, Clone, Copy, Debug, PartialEq)]
+#[reflect(Component)]
+pub struct AnchorFollows {
+    /// The entity that holds the line.
+    pub target: Entity,
+    /// Where on it, m (in world axes, from its origin).
+    pub offset: DVec3,
+}
+
+/// Moves each following anchor to its target (before the engine reads it).
+pub(crate) fn follow_targets(
+    time: Res<Time>,
+    targets: Query<(&Transform, Option<&GlobalTransform>, Has<ChildOf>)>,
+    mut anchors: Query<(&AnchorFollows, &mut GroundAnchor)>,
+) {
+    let dt = time.delta_secs_f64();
+    for (follows, mut anchor) in &mut anchors {
+        let Ok((local, global, child)) = targets.get(follows.target) else {
+            continue;
+        };
+        let at = match (child, global) {
+            (true, Some(g)) => g.translation(),
+            _ => local.translation,
+        };
+        let to = at.as_dvec3() + follows.offset;
+        if !to.is_finite() {
+            continue;
+        }
+        anchor.velocity = if dt > 0.0 {
+            (to - anchor.position) / dt
+        } else {
+            DVec3::ZERO
+        };
+        anchor.position = to;
+    }
 }
 
 /// A tension-only line from a [`GroundAnchor`] to a point of a structure.

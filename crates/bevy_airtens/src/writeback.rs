@@ -9,7 +9,7 @@ use crate::foil::{Foil, FoilState};
 use crate::messages::{GroundContact, RodContact, SimulationError};
 use crate::particle::Particle;
 use crate::telemetry::{FlightState, KiteCrashed, KiteSample, KiteTelemetry};
-use crate::tether::{GroundAnchor, Tether};
+use crate::tether::{AnchorPull, GroundAnchor, Tether};
 use crate::wind::Wind;
 use airtens_physics::sim::{ElementId, Simulation};
 use bevy::prelude::*;
@@ -22,7 +22,7 @@ pub(crate) fn write_back(
     mut cables: Query<(&mut Cable, Option<&mut CableActuator>)>,
     mut foils: Query<&mut Foil>,
     mut tethers: Query<&mut Tether>,
-    mut anchors: Query<(&GroundAnchor, &mut Transform), Without<Particle>>,
+    mut anchors: Query<(&GroundAnchor, &mut AnchorPull, &mut Transform), Without<Particle>>,
     mut wind: ResMut<Wind>,
 ) {
     let (sim, maps) = (&engine.sim, &engine.maps);
@@ -74,15 +74,22 @@ pub(crate) fn write_back(
             },
         };
     }
-    for &(e, id, _) in &maps.tethers {
+    for (_, mut pull, _) in &mut anchors {
+        *pull = AnchorPull::default();
+    }
+    for &(e, id, anchor) in &maps.tethers {
         let (Ok(mut tether), Some(r)) = (tethers.get_mut(e), sim.tether(id)) else {
             continue;
         };
         tether.rest_length = r.spring.rest_length;
         tether.tension = r.tension;
         tether.length = r.length;
+        if let Ok((_, mut pull, _)) = anchors.get_mut(anchor) {
+            pull.force += to_bevy(&r.pull);
+            pull.tension += r.tension;
+        }
     }
-    for (anchor, mut transform) in &mut anchors {
+    for (anchor, _, mut transform) in &mut anchors {
         transform.translation = anchor.position.as_vec3();
     }
     wind.current = to_bevy(&sim.wind().current());

@@ -51,12 +51,15 @@ pub(crate) struct FoilRuntime {
 pub(crate) struct TetherRuntime {
     pub id: TetherId,
     pub anchor: Vector3,
+    pub anchor_velocity: Vector3,
     pub end: AttachPoint,
     pub params: SpringParams,
     pub reel_rate: f64,
     pub limits: MotorLimits,
     pub tension: f64,
     pub length: f64,
+    /// The pull on the anchor, N.
+    pub pull: Vector3,
 }
 
 /// The arrays.

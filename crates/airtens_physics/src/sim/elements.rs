@@ -226,6 +226,9 @@ pub struct Tether {
     end: Point,
     /// The anchor, m (may be moved between steps).
     pub anchor: Vector3,
+    /// The anchor's velocity, m/s (an anchor a player carries): the
+    /// tether's damping acts on its end's speed relative to the anchor.
+    pub anchor_velocity: Vector3,
     /// Paid-out length (its rest length), stiffness and damping.
     pub spring: SpringParams,
     /// Reel speed, m/s (positive pays out), clamped to the reel's speed.
@@ -236,6 +239,9 @@ pub struct Tether {
     pub tension: f64,
     /// Length anchor to end in the last substep, m (written by the step).
     pub length: f64,
+    /// The tether's pull on its anchor in the last substep, N (written by
+    /// the step; zero when slack).
+    pub pull: Vector3,
     /// How messages name it.
     pub label: String,
     /// Free for the user.
@@ -248,11 +254,13 @@ impl Tether {
         Tether {
             end,
             anchor,
+            anchor_velocity: Vector3::zeros(),
             spring,
             reel_rate: 0.0,
             reel,
             tension: 0.0,
             length: 0.0,
+            pull: Vector3::zeros(),
             label: String::new(),
             user_data: 0,
         }

@@ -238,12 +238,14 @@ pub(crate) fn compile(e: &Elements, time: f64, errors: &mut Vec<SimulationError>
             Ok(end) => tethers.push(TetherRuntime {
                 id,
                 anchor: t.anchor,
+                anchor_velocity: t.anchor_velocity,
                 end,
                 params: t.spring,
                 reel_rate: 0.0,
                 limits: t.reel,
                 tension: 0.0,
                 length: 0.0,
+                pull: Vector3::zeros(),
             }),
             Err((kind, m)) => refuse(
                 errors,
@@ -439,6 +441,7 @@ impl Buffers {
                 t.reel_rate = tether.reel_rate;
                 t.limits = tether.reel;
                 t.anchor = tether.anchor;
+                t.anchor_velocity = tether.anchor_velocity;
             }
         }
         b.gravity = settings.gravity;
@@ -477,6 +480,7 @@ impl Buffers {
                 tether.spring.rest_length = t.params.rest_length;
                 tether.tension = t.tension;
                 tether.length = t.length;
+                tether.pull = t.pull;
             }
         }
     }

@@ -231,15 +231,17 @@ impl Buffers {
         }
     }
 
-    /// Tethers pull their end toward the fixed anchor when taut.
+    /// Tethers pull their end toward the anchor when taut (their damping on
+    /// the end's speed relative to the anchor's), and the anchor back.
     pub(super) fn tether_forces(&mut self) {
         let b = self;
         for t in &mut b.tethers {
             let x = t.end.sample(&b.position);
             let v = t.end.sample(&b.velocity);
-            let s = cable_force(&x, &t.anchor, &v, &Vector3::zeros(), &t.params);
+            let s = cable_force(&x, &t.anchor, &v, &t.anchor_velocity, &t.params);
             t.tension = s.tension;
             t.length = s.length;
+            t.pull = -s.on_a;
             t.end.apply(&mut b.force, s.on_a);
         }
     }
