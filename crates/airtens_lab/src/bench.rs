@@ -558,3 +558,71 @@ pub fn analysis_table(design: &KiteDesign, nodes: &[usize], repeats: usize) -> S
     }
     md
 }
+
+/// Times the reference kite at `nodes` per rod and step `dt` (full right
+/// input, implicit rods, steady wind) with 0, 10 and 100 static obstacles
+/// nearby: poles and boxes on a grid 4 m apart around and beside the kite's
+/// flight, none touching it. Medians of `repeats` runs of `steps` steps,
+/// taking turns; markdown against the empty world.
+pub fn obstacle_table(
+    lab: &crate::experiments::Lab,
+    nodes: usize,
+    dt: f64,
+    steps: usize,
+    repeats: usize,
+) -> String {
+    use bevy_airtens::{Obstacle, ObstacleShape};
+    let counts = [0usize, 10, 100];
+    let mut apps: Vec<App> = counts
+        .iter()
+        .map(|&count| {
+            let lab = crate::experiments::Lab {
+                nodes,
+                dt,
+                integrator: Integrator::ImplicitRods,
+                ..lab.clone()
+            };
+            let mut f = lab.flight(lab.design.size, crate::experiments::WindCase::Steady, 0.0);
+            f.substeps = SUBSTEPS;
+            let (mut app, kite) = f.app();
+            app.world_mut().get_mut::<KiteSteering>(kite).unwrap().input = 1.0;
+            for k in 0..count {
+                // A 10 x 10 grid, 4 m apart, on the ground beside the line
+                // (z from -60 to -24 m: within reach, never touched).
+                let (i, j) = (k % 10, k / 10);
+                let at = Transform::from_xyz(4.0 * i as f32, 2.0, -24.0 - 4.0 * j as f32);
+                let shape = if k % 2 == 0 {
+                    ObstacleShape::Cylinder {
+                        radius: 0.1,
+                        half_length: 2.0,
+                    }
+                } else {
+                    ObstacleShape::Cuboid {
+                        half_extents: bevy::math::DVec3::new(0.5, 2.0, 0.5),
+                    }
+                };
+                app.world_mut().spawn((Obstacle::new(shape), at));
+            }
+            app.update();
+            app
+        })
+        .collect();
+    let mut times = vec![Vec::new(); counts.len()];
+    let mut fine = vec![true; counts.len()];
+    for _ in 0..repeats {
+        for (k, app) in apps.iter_mut().enumerate() {
+            times[k].push(plugin_step_cost(app, steps));
+            fine[k] &= healthy(app);
+        }
+    }
+    let medians: Vec<f64> = times.into_iter().map(median).collect();
+    let mut md = String::from("| static obstacles | us/step, plugin | vs none |\n|---|---|---|\n");
+    for ((count, us), ok) in counts.iter().zip(&medians).zip(fine) {
+        md += &format!(
+            "| {count}{} | {us:.2} | {:+.0} % |\n",
+            if ok { "" } else { " (FAILED)" },
+            100.0 * (us / medians[0] - 1.0)
+        );
+    }
+    md
+}

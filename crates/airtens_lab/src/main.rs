@@ -894,6 +894,19 @@ fn bench(lab: &Lab, b: &BenchArgs) -> Result<(), String> {
         );
         md += &wind_markdown(&winds);
     }
+    eprintln!("timing obstacles");
+    md += &format!(
+        "\nObstacles (reference kite, N = {}, implicit rods, dt = {} ms, full right input, steady wind; poles and boxes nearby, none touched):\n\n",
+        b.scaling_nodes,
+        b.implicit_dt * 1e3
+    );
+    md += &obstacle_table(
+        lab,
+        b.scaling_nodes,
+        b.implicit_dt,
+        plan.steps,
+        plan.repeats,
+    );
     eprintln!("timing the trim and stability analysis");
     md += &format!(
         "\nTrim from launch and stability analysis ({}, steady 6 m/s, medians of {} runs, one core):\n\n",

@@ -14,6 +14,8 @@
 //! - [`wind`]: steady and stochastic wind from a seeded, portable generator;
 //! - [`ground`]: contact of a sphere with the ground plane, with friction;
 //! - [`collide`]: contact of a rod node with another rod's segment (capsule);
+//! - [`obstacle`]: shapes kites can touch (half-space, box, sphere, capsule,
+//!   cylinder, height field), their distances and contacts;
 //! - [`integrator`]: the symplectic Euler kernel and its stability limit;
 //! - [`motor`]: a length actuator with a speed limit and end stops;
 //! - [`blueprint`]: a named, validated description of a structure;
@@ -42,6 +44,7 @@ pub mod ground;
 pub mod implicit;
 pub mod integrator;
 pub mod motor;
+pub mod obstacle;
 pub mod parabola;
 pub mod presets;
 pub mod rod;

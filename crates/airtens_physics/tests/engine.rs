@@ -360,3 +360,151 @@ fn a_moving_anchor_damps_relative_speed_and_feels_the_pull() {
         still.pull
     );
 }
+
+/// The reference kite at N = 10 with its parts moving at `velocity`, in no
+/// wind, above the ground, nothing else in the world.
+fn thrown_kite(velocity: Vector3, height: f64) -> (Simulation, airtens_physics::sim::KiteId) {
+    let design = reference();
+    let anchor = Vector3::new(0.0, height, 0.0);
+    let mut pose = KitePose::launch(&design, anchor, Vector3::x());
+    pose.origin = anchor;
+    let kite = design.build(&pose, anchor).unwrap();
+    let mut sim = Simulation::new(Settings {
+        dt: 1e-3,
+        ..Default::default()
+    });
+    sim.set_wind(WindState::new(
+        WindSpec {
+            speed: 0.0,
+            ..Default::default()
+        },
+        1,
+    ));
+    let id = sim.add_kite(&kite);
+    let tether = sim.kite(id).unwrap().parts().tether;
+    sim.remove_tether(tether);
+    let ids: Vec<_> = sim.particles().map(|(p, _)| p).collect();
+    for p in ids {
+        sim.particle_mut(p).unwrap().velocity = velocity;
+    }
+    (sim, id)
+}
+
+#[test]
+fn a_kite_thrown_at_20_metres_per_second_does_not_pass_through_a_thin_pole() {
+    use airtens_physics::obstacle::{Placement, Shape};
+    use airtens_physics::sim::Obstacle;
+    // 4 ms steps: the kite moves 8 cm a step, more than the 5 cm pole and
+    // the nodes' 2 cm radius together.
+    let (mut sim, id) = thrown_kite(Vector3::new(20.0, 0.0, 0.0), 25.0);
+    sim.settings_mut().gravity = Vector3::zeros();
+    sim.settings_mut().dt = 4e-3;
+    let spar = sim.kite(id).unwrap().parts().spar;
+    let spar_nodes: Vec<_> = sim.rod(spar).unwrap().nodes().to_vec();
+    let centre = spar_nodes.iter().fold(Vector3::zeros(), |s, p| {
+        s + sim.particle(*p).unwrap().position
+    }) / spar_nodes.len() as f64;
+    // Upright, 3 m ahead of the spar, between two of its nodes.
+    let pole_x = centre.x + 3.0;
+    let pole = sim.add_obstacle(Obstacle::new(
+        Shape::Cylinder {
+            radius: 0.025,
+            half_length: 30.0,
+        },
+        Placement::at(Vector3::new(pole_x, 25.0, centre.z + 0.5)),
+    ));
+    let mut touched = false;
+    for _ in 0..75 {
+        let events = sim.advance(1);
+        touched |= events.obstacle_contacts.iter().any(|c| c.obstacle == pole);
+        assert!(events.errors.is_empty(), "{:?}", events.errors);
+    }
+    assert!(touched, "the kite never met the pole");
+    // Where the spar crosses the pole's line across the path, it is still
+    // short of the pole (it may swing around it, not pass through it).
+    let pole_z = centre.z + 0.5;
+    let xs: Vec<Vector3> = spar_nodes
+        .iter()
+        .map(|p| sim.particle(*p).unwrap().position)
+        .collect();
+    assert!(xs.iter().all(|x| x.iter().all(|v| v.is_finite())));
+    let crossing = xs
+        .windows(2)
+        .find(|w| (w[0].z - pole_z) * (w[1].z - pole_z) <= 0.0)
+        .map(|w| w[0].x + (w[1].x - w[0].x) * (pole_z - w[0].z) / (w[1].z - w[0].z))
+        .expect("the spar spans the pole's line");
+    assert!(
+        crossing < pole_x,
+        "the spar passed through the pole: {crossing} > {pole_x}"
+    );
+}
+
+#[test]
+fn a_kite_dropped_onto_a_box_rests_on_it() {
+    use airtens_physics::obstacle::{Placement, Shape};
+    use airtens_physics::sim::Obstacle;
+    let (mut sim, id) = thrown_kite(Vector3::zeros(), 4.0);
+    // A 10 x 2 x 10 m box whose top is at y = 2 under the kite.
+    let crate_ = sim.add_obstacle(Obstacle::new(
+        Shape::Cuboid {
+            half_extents: Vector3::new(5.0, 1.0, 5.0),
+        },
+        Placement::at(Vector3::new(0.0, 1.0, 0.0)),
+    ));
+    let parts = sim.kite(id).unwrap().parts().particles.clone();
+    let mut last = Vec::new();
+    for step in 0..12_000 {
+        let events = sim.advance(1);
+        assert!(events.errors.is_empty(), "{:?}", events.errors);
+        if step == 11_999 {
+            last = events.obstacle_contacts.clone();
+        }
+    }
+    assert!(
+        last.iter().any(|c| c.obstacle == crate_),
+        "resting on the box"
+    );
+    for p in &parts {
+        let p = sim.particle(*p).unwrap();
+        assert!(p.position.y > 1.9, "sank into the box: {:?}", p.position);
+        assert!(
+            p.velocity.norm() < 0.05,
+            "still moving after 12 s: {:?}",
+            p.velocity
+        );
+    }
+}
+
+#[test]
+fn a_bad_obstacle_is_named_and_left_out_and_the_rest_simulates() {
+    use airtens_physics::obstacle::{Placement, Shape};
+    use airtens_physics::sim::Obstacle;
+    let (mut sim, _) = thrown_kite(Vector3::zeros(), 10.0);
+    let mut bad = Obstacle::new(
+        Shape::HeightField {
+            heights: vec![0.0, f64::NAN, 0.0, 0.0],
+            rows: 2,
+            columns: 2,
+            spacing: 1.0,
+        },
+        Placement::default(),
+    );
+    bad.label = "hill".into();
+    let hill = sim.add_obstacle(bad);
+    let errors = sim.advance(10).errors.clone();
+    assert_eq!(errors.len(), 1, "{errors:?}");
+    assert_eq!(errors[0].kind, ErrorKind::InvalidObstacle);
+    assert_eq!(errors[0].element, ElementId::Obstacle(hill));
+    assert!(errors[0].message.contains("hill") && errors[0].message.contains("heights"));
+    // Once, not every advance; the kite falls on.
+    let again = sim.advance(10).errors.clone();
+    assert!(again.is_empty(), "{again:?}");
+    assert!(
+        sim.particles()
+            .all(|(_, p)| p.position.iter().all(|v| v.is_finite()))
+    );
+    // Fixed, it comes back.
+    sim.obstacle_mut(hill).unwrap().shape = Shape::Sphere { radius: 1.0 };
+    assert!(sim.advance(1).errors.is_empty());
+    assert!(sim.advance(1).errors.is_empty());
+}

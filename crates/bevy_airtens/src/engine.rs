@@ -10,6 +10,7 @@ use crate::convert::to_core;
 use crate::foil::Foil;
 use crate::kite::{Kite, KiteSteering};
 use crate::messages::SimulationError;
+use crate::obstacle::{Obstacle, ObstacleMotion};
 use crate::particle::Particle;
 use crate::registry::Registry;
 use crate::rod::Rod;
@@ -20,7 +21,7 @@ use airtens_physics::analysis::{KiteStability, StabilityError, TrimOptions};
 use airtens_physics::motor::MotorLimits;
 use airtens_physics::sim::{
     self, CableId, CableMotor, ErrorKind, FoilId, ForceLaw, ForceLawId, KiteId, KiteParts,
-    ParticleId, Point, RodId, Simulation, SteeredCable, TetherId,
+    ObstacleId, ParticleId, Point, RodId, Simulation, SteeredCable, TetherId,
 };
 use airtens_physics::spring::SpringParams;
 use airtens_physics::wind::{Shear, TurbulenceField, TurbulenceSpec, WindState};
@@ -68,6 +69,7 @@ pub(crate) struct EntityMaps {
     pub foils: Vec<(Entity, FoilId)>,
     pub tethers: Vec<(Entity, TetherId, Entity)>,
     pub kites: Vec<(Entity, KiteId)>,
+    pub obstacles: Vec<(Entity, ObstacleId)>,
 }
 
 impl PhysicsEngine {
@@ -326,6 +328,20 @@ impl PhysicsEngine {
                 ),
             }
         }
+        for &e in &registry.obstacles {
+            let (Some(o), Some(motion)) =
+                (world.get::<Obstacle>(e), world.get::<ObstacleMotion>(e))
+            else {
+                continue;
+            };
+            let mut obstacle = sim::Obstacle::new(o.shape.to_core(), motion.placement());
+            obstacle.material.restitution = o.restitution;
+            obstacle.material.friction = o.friction;
+            obstacle.label = label(world, e);
+            obstacle.user_data = e.to_bits();
+            let id = self.sim.add_obstacle(obstacle);
+            self.maps.obstacles.push((e, id));
+        }
         for &e in &registry.kites {
             let Some(kite) = world.get::<Kite>(e) else {
                 continue;
@@ -445,8 +461,19 @@ pub(crate) fn sync_in(
     tethers: Query<&Tether>,
     anchors: Query<&GroundAnchor>,
     kites: Query<(&KiteSteering, &FlightState)>,
+    obstacles: Query<(Ref<Obstacle>, &ObstacleMotion)>,
 ) {
     let PhysicsEngine { sim, maps, .. } = &mut *engine;
+    for &(e, id) in &maps.obstacles {
+        if let (Ok((o, motion)), Some(r)) = (obstacles.get(e), sim.obstacle_mut(id)) {
+            r.placement = motion.placement();
+            r.material.restitution = o.restitution;
+            r.material.friction = o.friction;
+            if o.is_changed() {
+                r.shape = o.shape.to_core();
+            }
+        }
+    }
     for &(e, id) in &maps.particles {
         if let (Ok(p), Some(r)) = (particles.get(e), sim.particle_mut(id)) {
             r.mass = p.mass;

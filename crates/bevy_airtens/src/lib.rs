@@ -42,6 +42,7 @@ mod engine;
 mod foil;
 mod kite;
 mod messages;
+mod obstacle;
 mod particle;
 mod plugin;
 mod reflect_remote;
@@ -68,6 +69,7 @@ pub use engine::{KiteAnalysis, PhysicsEngine};
 pub use foil::{Foil, FoilState};
 pub use kite::{Kite, KiteSteering, SteeredCable, spawn_kite, spawn_kite_design};
 pub use messages::{GroundContact, RodContact, SimulationError};
+pub use obstacle::{Obstacle, ObstacleContact, ObstacleMotion, ObstacleShape};
 pub use particle::Particle;
 pub use plugin::{AirtensAppExt, AirtensPlugin, AirtensPlugins, PhysicsSystems};
 pub use reflect_remote::{
@@ -96,6 +98,8 @@ fn register_types(app: &mut bevy::prelude::App) {
         .register_type::<GroundAnchor>()
         .register_type::<AnchorPull>()
         .register_type::<AnchorFollows>()
+        .register_type::<Obstacle>()
+        .register_type::<ObstacleMotion>()
         .register_type::<Structure>()
         .register_type::<Kite>()
         .register_type::<KiteSteering>()
@@ -116,9 +120,9 @@ pub mod prelude {
         AnchorFollows, AnchorPull, Attachment, Cable, CableActuator, ErrorKind, FlightState, Foil,
         FoilState, ForceContext, ForceLaw, GroundAnchor, GroundContact, Integrator, Kite,
         KiteAssetPlugin, KiteCrashed, KiteDesignAsset, KiteSample, KiteSteering, KiteTelemetry,
-        Particle, PhysicsEngine, PhysicsSettings, PhysicsSystems, Rod, RodContact, SimulationClock,
-        SimulationError, SpawnKite, Structure, Tether, Wind, spawn_blueprint, spawn_kite,
-        spawn_kite_design,
+        Obstacle, ObstacleContact, ObstacleShape, Particle, PhysicsEngine, PhysicsSettings,
+        PhysicsSystems, Rod, RodContact, SimulationClock, SimulationError, SpawnKite, Structure,
+        Tether, Wind, spawn_blueprint, spawn_kite, spawn_kite_design,
     };
     #[cfg(feature = "keyboard")]
     pub use crate::{KeyBindings, KeyboardSteered, KiteKeyboardPlugin};

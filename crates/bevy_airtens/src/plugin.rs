@@ -73,6 +73,7 @@ impl Plugin for AirtensPlugin {
             .add_message::<SimulationError>()
             .add_message::<GroundContact>()
             .add_message::<RodContact>()
+            .add_message::<crate::obstacle::ObstacleContact>()
             .add_message::<KiteSample>()
             .add_message::<KiteCrashed>();
         crate::register_types(app);
@@ -89,7 +90,12 @@ impl Plugin for AirtensPlugin {
         .add_systems(
             self.schedule,
             (
-                (crate::tether::follow_targets, rebuild, sync_in)
+                (
+                    crate::tether::follow_targets,
+                    crate::obstacle::track_obstacles,
+                    rebuild,
+                    sync_in,
+                )
                     .chain()
                     .in_set(PhysicsSystems::Prepare),
                 step.in_set(PhysicsSystems::Step),

@@ -16,6 +16,7 @@ pub(crate) enum Kind {
     Foil,
     Tether,
     Kite,
+    Obstacle,
     /// Anchors have no list; a change only marks the rebuild.
     Anchor,
 }
@@ -30,6 +31,7 @@ pub(crate) struct Registry {
     pub foils: Vec<Entity>,
     pub tethers: Vec<Entity>,
     pub kites: Vec<Entity>,
+    pub obstacles: Vec<Entity>,
     /// Set when anything was added, replaced or removed.
     pub dirty: bool,
 }
@@ -43,6 +45,7 @@ impl Registry {
             Kind::Foil => Some(&mut self.foils),
             Kind::Tether => Some(&mut self.tethers),
             Kind::Kite => Some(&mut self.kites),
+            Kind::Obstacle => Some(&mut self.obstacles),
             Kind::Anchor => None,
         }
     }

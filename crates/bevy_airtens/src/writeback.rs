@@ -104,6 +104,7 @@ fn entity_of(sim: &Simulation, element: ElementId) -> Entity {
         ElementId::Foil(id) => sim.foil(id).map(|e| e.user_data),
         ElementId::Tether(id) => sim.tether(id).map(|e| e.user_data),
         ElementId::Kite(id) => sim.kite(id).map(|e| e.user_data),
+        ElementId::Obstacle(id) => sim.obstacle(id).map(|e| e.user_data),
         ElementId::World => None,
     };
     bits.and_then(Entity::try_from_bits)
@@ -117,6 +118,7 @@ pub(crate) fn publish(
     mut errors: MessageWriter<SimulationError>,
     mut ground: MessageWriter<GroundContact>,
     mut rods: MessageWriter<RodContact>,
+    mut obstacles: MessageWriter<crate::obstacle::ObstacleContact>,
     mut samples: MessageWriter<KiteSample>,
     mut crashes: MessageWriter<KiteCrashed>,
     mut telemetry: ResMut<KiteTelemetry>,
@@ -151,6 +153,16 @@ pub(crate) fn publish(
         node: entity_of(sim, ElementId::Particle(c.node)),
         rod: entity_of(sim, ElementId::Rod(c.rod)),
         depth: c.depth,
+    }));
+    obstacles.write_batch(events.obstacle_contacts.iter().map(|c| {
+        crate::obstacle::ObstacleContact {
+            particle: entity_of(sim, ElementId::Particle(c.particle)),
+            obstacle: entity_of(sim, ElementId::Obstacle(c.obstacle)),
+            point: to_bevy(&c.point),
+            normal: to_bevy(&c.normal),
+            impulse: c.impulse,
+            peak_force: c.peak_force,
+        }
     }));
     telemetry.samples.clear();
     for &(e, id) in &engine.maps.kites {

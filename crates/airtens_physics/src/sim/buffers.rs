@@ -62,6 +62,17 @@ pub(crate) struct TetherRuntime {
     pub pull: Vector3,
 }
 
+/// An obstacle that passed its checks.
+#[derive(Clone, Debug)]
+pub(crate) struct ObstacleRuntime {
+    pub id: super::elements::ObstacleId,
+    pub shape: crate::obstacle::Shape,
+    pub placement: crate::obstacle::Placement,
+    pub material: crate::ground::GroundMaterial,
+    /// A world box around it over the whole advance (`None`: unbounded).
+    pub bounds: Option<(Vector3, Vector3)>,
+}
+
 /// The arrays.
 #[derive(Default, Debug)]
 pub(crate) struct Buffers {
@@ -91,6 +102,7 @@ pub(crate) struct Buffers {
     pub cables: Vec<CableRuntime>,
     pub foils: Vec<FoilRuntime>,
     pub tethers: Vec<TetherRuntime>,
+    pub obstacles: Vec<ObstacleRuntime>,
     pub dt: f64,
     pub wind: Vector3,
     pub gravity: Vector3,

@@ -6,10 +6,24 @@
 
 use super::buffers::Buffers;
 use super::events::Events;
+use super::events::ObstacleContact;
 use super::settings::Settings;
 use crate::Vector3;
 use crate::collide::{ContactBodies, resolve_segment_contact, sphere_segment};
 use crate::ground::{GroundMaterial, resolve_ground};
+use crate::obstacle::{deepest_on_segment, resolve_particle};
+
+/// Most path samples per contact test (a node moving this many radii in a
+/// step is still caught).
+const MAX_PATH_SAMPLES: usize = 32;
+
+/// The first of `samples` evenly spaced fractions along a step's path at
+/// which `touches` holds (1 if it holds only at the end, `None` if never).
+fn first_touch(samples: usize, mut touches: impl FnMut(f64) -> bool) -> Option<f64> {
+    (1..=samples)
+        .map(|k| k as f64 / samples as f64)
+        .find(|&f| touches(f))
+}
 
 impl Buffers {
     /// Keeps every free particle above the ground.
@@ -27,6 +41,142 @@ impl Buffers {
                 events.ground(self.ids[i], hit);
             }
         }
+    }
+
+    /// Keeps every free particle and every rod segment out of the
+    /// obstacles, looking along the step's path (each particle came from
+    /// `x - v dt`) so that nothing passes through a thin obstacle; a moving
+    /// obstacle moves on by its velocity.
+    pub(crate) fn resolve_obstacle_contacts(&mut self, events: &mut Events) {
+        let dt = self.dt;
+        // Broad phase: the box the particles swept this step.
+        let (mut lo, mut hi) = (Vector3::repeat(f64::MAX), Vector3::repeat(f64::MIN));
+        let mut reach: f64 = 0.0;
+        for i in 0..self.position.len() {
+            if self.pinned[i] {
+                continue;
+            }
+            let (x, from) = (self.position[i], self.position[i] - self.velocity[i] * dt);
+            lo = lo.inf(&x).inf(&from);
+            hi = hi.sup(&x).sup(&from);
+            reach = reach.max(self.radius[i]);
+        }
+        let mut obstacles = std::mem::take(&mut self.obstacles);
+        for o in &mut obstacles {
+            o.placement.position += o.placement.velocity * dt;
+            let bounds = o.bounds;
+            if let Some((olo, ohi)) = &bounds
+                && (0..3).any(|k| olo[k] > hi[k] + reach || ohi[k] < lo[k] - reach)
+            {
+                continue;
+            }
+            let near = |x: &Vector3, reach: f64| match &bounds {
+                None => true,
+                Some((lo, hi)) => (0..3).all(|k| x[k] >= lo[k] - reach && x[k] <= hi[k] + reach),
+            };
+            for i in 0..self.position.len() {
+                if self.pinned[i] {
+                    continue;
+                }
+                let (x, v, r) = (self.position[i], self.velocity[i], self.radius[i]);
+                let from = x - v * dt;
+                let travel = (x - from).norm();
+                if !(travel.is_finite() && near(&x, r + travel)) {
+                    continue;
+                }
+                let samples = ((travel / r.max(1e-3)).ceil() as usize).clamp(1, MAX_PATH_SAMPLES);
+                let Some(f) = first_touch(samples, |f| {
+                    o.placement.distance(&o.shape, &(from + (x - from) * f)).0 < r
+                }) else {
+                    continue;
+                };
+                self.position[i] = from + (x - from) * f;
+                if let Some(hit) = resolve_particle(
+                    &mut self.position[i],
+                    &mut self.velocity[i],
+                    r,
+                    &o.shape,
+                    &o.placement,
+                    &o.material,
+                ) {
+                    let impulse = hit.normal_speed_change * self.mass[i];
+                    events.obstacle(ObstacleContact {
+                        particle: self.ids[i],
+                        obstacle: o.id,
+                        point: hit.point,
+                        normal: hit.normal,
+                        impulse,
+                        peak_force: impulse / dt,
+                    });
+                }
+            }
+            if !o.shape.is_convex_solid() {
+                continue;
+            }
+            // Rod segments whose middle touches (a pole between two nodes).
+            for r in 0..self.rods.len() {
+                let (first, count) = (self.rods[r].first, self.rods[r].count);
+                for a in first..first + count - 1 {
+                    let b = a + 1;
+                    if self.pinned[a] && self.pinned[b] {
+                        continue;
+                    }
+                    let (xa, xb) = (self.position[a], self.position[b]);
+                    let (fa, fb) = (xa - self.velocity[a] * dt, xb - self.velocity[b] * dt);
+                    let radius = self.radius[a].max(self.radius[b]);
+                    let travel = (xa - fa).norm().max((xb - fb).norm());
+                    let mid = (xa + xb) * 0.5;
+                    if !(travel.is_finite() && near(&mid, radius + travel + 0.5 * (xb - xa).norm()))
+                    {
+                        continue;
+                    }
+                    let samples =
+                        ((travel / radius.max(1e-3)).ceil() as usize).clamp(1, MAX_PATH_SAMPLES);
+                    let mut found = None;
+                    first_touch(samples, |f| {
+                        let (sa, sb) = (fa + (xa - fa) * f, fb + (xb - fb) * f);
+                        let (t, d, n) = deepest_on_segment(&sa, &sb, &o.shape, &o.placement);
+                        let inside = d < radius && t > 0.02 && t < 0.98;
+                        if inside {
+                            found = Some((f, t, d, n));
+                        }
+                        inside
+                    });
+                    let Some((f, t, d, n)) = found else { continue };
+                    self.position[a] = fa + (xa - fa) * f;
+                    self.position[b] = fb + (xb - fb) * f;
+                    let c = self.position[a] + (self.position[b] - self.position[a]) * t;
+                    let mut surface = c - n * d;
+                    let mut surface_velocity = o.placement.velocity_at(&surface);
+                    let contact = crate::collide::SegmentContact {
+                        t,
+                        normal: -n,
+                        depth: radius - d,
+                    };
+                    let (left, right) = self.position.split_at_mut(b);
+                    let (vl, vr) = self.velocity.split_at_mut(b);
+                    let jn = resolve_segment_contact(
+                        ContactBodies {
+                            x: [&mut surface, &mut left[a], &mut right[0]],
+                            v: [&mut surface_velocity, &mut vl[a], &mut vr[0]],
+                            inv_mass: [0.0, self.inv_mass[a], self.inv_mass[b]],
+                        },
+                        &contact,
+                        &o.material,
+                    );
+                    let node = if t < 0.5 { a } else { b };
+                    events.obstacle(ObstacleContact {
+                        particle: self.ids[node],
+                        obstacle: o.id,
+                        point: surface,
+                        normal: n,
+                        impulse: jn,
+                        peak_force: jn / dt,
+                    });
+                }
+            }
+        }
+        self.obstacles = obstacles;
     }
 
     /// Pushes every rod node out of every other rod's segments.

@@ -23,6 +23,8 @@ pub type CableId = Id<Cable>;
 pub type FoilId = Id<Foil>;
 /// A handle to a [`Tether`].
 pub type TetherId = Id<Tether>;
+/// A handle to an [`Obstacle`].
+pub type ObstacleId = Id<Obstacle>;
 
 /// Where a cable end, a foil corner or a tether attaches: a particle, or a
 /// point along a rod at a fraction of its rest length from node 0,
@@ -269,5 +271,35 @@ impl Tether {
     /// The point it holds.
     pub fn end(&self) -> Point {
         self.end
+    }
+}
+
+/// Something in the world every structure collides with (see
+/// [`crate::obstacle`]): a shape, where it is and how it moves, and its
+/// surface. Move it between advances with `Simulation::obstacle_mut`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Obstacle {
+    /// Its shape in its own frame.
+    pub shape: crate::obstacle::Shape,
+    /// Where it is and how it moves.
+    pub placement: crate::obstacle::Placement,
+    /// Restitution and friction of its surface.
+    pub material: crate::ground::GroundMaterial,
+    /// How messages name it.
+    pub label: String,
+    /// Free for the user.
+    pub user_data: u64,
+}
+
+impl Obstacle {
+    /// `shape` placed at `placement`, with the ground's default surface.
+    pub fn new(shape: crate::obstacle::Shape, placement: crate::obstacle::Placement) -> Self {
+        Obstacle {
+            shape,
+            placement,
+            material: crate::ground::GroundMaterial::default(),
+            label: String::new(),
+            user_data: 0,
+        }
     }
 }

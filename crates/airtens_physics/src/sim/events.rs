@@ -42,8 +42,28 @@ pub enum ElementId {
     Tether(TetherId),
     /// A kite.
     Kite(KiteId),
+    /// An obstacle.
+    Obstacle(super::elements::ObstacleId),
     /// Nothing in particular: the world (its wind).
     World,
+}
+
+/// A particle (or a rod segment, through its nearer node) touched an
+/// obstacle during an advance: the strongest contact of the advance.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ObstacleContact {
+    /// The particle.
+    pub particle: ParticleId,
+    /// The obstacle.
+    pub obstacle: super::elements::ObstacleId,
+    /// Where, m.
+    pub point: crate::Vector3,
+    /// The obstacle's outward normal there.
+    pub normal: crate::Vector3,
+    /// The normal impulse on the particle, N s.
+    pub impulse: f64,
+    /// The impulse over the step: the contact force's peak, N.
+    pub peak_force: f64,
 }
 
 /// What kind of problem a [`SimulationError`] reports.
@@ -72,6 +92,10 @@ pub enum ErrorKind {
     /// turbulence grid too small for a structure): the wind is uniform until
     /// it is fixed.
     InvalidWind,
+    /// An obstacle cannot be used (a size that is not positive and finite,
+    /// a height field with a NaN or fewer than 2 x 2 samples): it is left
+    /// out until it is fixed.
+    InvalidObstacle,
 }
 
 /// Something went wrong with an element; the rest of the simulation goes on.
@@ -117,6 +141,8 @@ pub struct Events {
     pub ground_contacts: Vec<GroundContact>,
     /// Rod-rod contacts, one per node and rod.
     pub rod_contacts: Vec<RodContact>,
+    /// Obstacle contacts, the strongest per particle and obstacle.
+    pub obstacle_contacts: Vec<ObstacleContact>,
     /// Errors, in the order they happened.
     pub errors: Vec<SimulationError>,
     /// Kites that crashed.
@@ -130,9 +156,24 @@ impl Events {
     pub fn clear(&mut self) {
         self.ground_contacts.clear();
         self.rod_contacts.clear();
+        self.obstacle_contacts.clear();
         self.errors.clear();
         self.crashes.clear();
         self.warnings.clear();
+    }
+
+    /// Records an obstacle contact, keeping the strongest per particle and
+    /// obstacle.
+    pub(crate) fn obstacle(&mut self, contact: ObstacleContact) {
+        match self
+            .obstacle_contacts
+            .iter_mut()
+            .find(|c| c.particle == contact.particle && c.obstacle == contact.obstacle)
+        {
+            Some(c) if c.impulse < contact.impulse => *c = contact,
+            Some(_) => {}
+            None => self.obstacle_contacts.push(contact),
+        }
     }
 
     /// Records a ground contact, keeping the deepest per particle.

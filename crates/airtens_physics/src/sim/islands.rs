@@ -131,6 +131,9 @@ impl Islands {
                 .ground_contacts
                 .append(&mut island.events.ground_contacts);
             events.rod_contacts.append(&mut island.events.rod_contacts);
+            for c in island.events.obstacle_contacts.drain(..) {
+                events.obstacle(c);
+            }
             frozen.extend(island.frozen.drain(..).map(|(mut f, time)| {
                 f.group += island.first_group;
                 (f, time)
@@ -283,6 +286,7 @@ fn split(b: &mut Buffers, cuts: &[usize], islands: &mut [Island]) {
         b.cable_links
             .move_front_into(g1, p0, g0, &mut d.cable_links);
 
+        d.obstacles.clone_from(&b.obstacles);
         d.dt = b.dt;
         d.wind = b.wind;
         d.gravity = b.gravity;

@@ -22,6 +22,7 @@ pub(crate) struct Elements {
     pub cables: Slots<Cable>,
     pub foils: Slots<Foil>,
     pub tethers: Slots<Tether>,
+    pub obstacles: Slots<super::elements::Obstacle>,
 }
 
 /// An element that cannot be simulated: why, as an error at `time`.
@@ -356,6 +357,28 @@ pub(crate) fn compile(e: &Elements, time: f64, errors: &mut Vec<SimulationError>
     for (k, r) in rods.iter().enumerate() {
         rod_of[r.first..r.first + r.count].fill(k);
     }
+    let mut obstacles = Vec::new();
+    for (id, o) in e.obstacles.iter() {
+        match obstacle_problem(o) {
+            None => obstacles.push(super::buffers::ObstacleRuntime {
+                id,
+                shape: o.shape.clone(),
+                placement: o.placement.clone(),
+                material: o.material,
+                bounds: None,
+            }),
+            Some(why) => refuse(
+                errors,
+                time,
+                ErrorKind::InvalidObstacle,
+                ElementId::Obstacle(id),
+                format!(
+                    "obstacle {}: {why}; it is left out until it is fixed",
+                    o.label
+                ),
+            ),
+        }
+    }
     let zeros = vec![Vector3::zeros(); n];
     Buffers {
         user_data: ids
@@ -385,8 +408,28 @@ pub(crate) fn compile(e: &Elements, time: f64, errors: &mut Vec<SimulationError>
         cables,
         foils,
         tethers,
+        obstacles,
         ..Default::default()
     }
+}
+
+/// What is wrong with an obstacle, if anything: its shape's sizes, or a
+/// placement or material that is not finite.
+pub(crate) fn obstacle_problem(o: &super::elements::Obstacle) -> Option<String> {
+    if let Err(e) = o.shape.validate() {
+        return Some(format!("shape {e}"));
+    }
+    let p = &o.placement;
+    let q = p.rotation.coords;
+    let sum = p.position.sum() + p.velocity.sum() + p.angular_velocity.sum() + q.sum();
+    if !sum.is_finite() {
+        return Some("its placement (position, rotation or velocity) is not finite".into());
+    }
+    let m = &o.material;
+    if !(m.restitution.is_finite() && m.friction.is_finite() && m.rest_speed.is_finite()) {
+        return Some("its material is not finite".into());
+    }
+    None
 }
 
 impl Buffers {

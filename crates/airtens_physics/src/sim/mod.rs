@@ -48,12 +48,13 @@ mod substep;
 mod validate;
 
 pub use elements::{
-    Cable, CableId, CableMotor, Foil, FoilId, Particle, ParticleId, Point, Rod, RodId, Tether,
-    TetherId,
+    Cable, CableId, CableMotor, Foil, FoilId, Obstacle, ObstacleId, Particle, ParticleId, Point,
+    Rod, RodId, Tether, TetherId,
 };
 pub use equations::{Equations, ForceTerm, JACOBIAN_STEP};
 pub use events::{
-    ElementId, ErrorKind, Events, GroundContact, KiteCrash, RodContact, SimulationError, Warning,
+    ElementId, ErrorKind, Events, GroundContact, KiteCrash, ObstacleContact, RodContact,
+    SimulationError, Warning,
 };
 pub use force_law::{ForceContext, ForceLaw, ForceLawId};
 pub use ids::{Id, Slots};
@@ -105,6 +106,8 @@ pub struct Simulation {
     time: f64,
     stable_dt: f64,
     islands_used: usize,
+    /// Obstacles left out, as they were then.
+    refused_obstacles: Vec<(ObstacleId, Obstacle)>,
 }
 
 impl std::fmt::Debug for Simulation {
@@ -294,6 +297,16 @@ impl Simulation {
         tether_mut,
         tethers
     );
+    element_access!(
+        Obstacle,
+        obstacles,
+        ObstacleId,
+        add_obstacle,
+        remove_obstacle,
+        obstacle,
+        obstacle_mut,
+        obstacles
+    );
 
     /// Removes every element and kite (the wind, settings, clock and force
     /// laws stay).
@@ -304,6 +317,7 @@ impl Simulation {
         e.cables.clear();
         e.foils.clear();
         e.tethers.clear();
+        e.obstacles.clear();
         self.kites.clear();
         self.dirty = true;
     }
@@ -526,6 +540,18 @@ impl Simulation {
             );
         }
         self.buffers.load_elements(&self.elements, &self.settings);
+        self.refresh_obstacles();
+        let sweep = self.settings.dt * steps as f64;
+        for o in &mut self.buffers.obstacles {
+            let p = &o.placement;
+            // Its box over the advance: grown by how far it moves, and by
+            // its spin's reach for a rotating one (no box then).
+            o.bounds = if p.angular_velocity == crate::Vector3::zeros() {
+                p.world_bounds(&o.shape, p.velocity.norm() * sweep)
+            } else {
+                None
+            };
+        }
         if !self.wind.is_uniform() {
             self.check_wind();
         }
@@ -604,6 +630,70 @@ impl Simulation {
             steps: self.steps,
             time: self.time,
             ..Default::default()
+        }
+    }
+
+    /// Takes each obstacle's placement, material and shape for this advance;
+    /// one that became unusable is left out with an error (once: it is
+    /// taken back when it is fixed).
+    fn refresh_obstacles(&mut self) {
+        let (b, e) = (&mut self.buffers, &self.elements);
+        let mut refused = Vec::new();
+        b.obstacles.retain_mut(|o| match e.obstacles.get(o.id) {
+            None => false,
+            Some(from) => match layout::obstacle_problem(from) {
+                None => {
+                    o.placement.clone_from(&from.placement);
+                    o.material = from.material;
+                    if o.shape != from.shape {
+                        o.shape.clone_from(&from.shape);
+                    }
+                    true
+                }
+                Some(why) => {
+                    refused.push((
+                        o.id,
+                        format!(
+                            "obstacle {}: {why}; it is left out until it is fixed",
+                            from.label
+                        ),
+                    ));
+                    false
+                }
+            },
+        });
+        for (id, message) in refused {
+            self.events.errors.push(SimulationError {
+                kind: ErrorKind::InvalidObstacle,
+                element: ElementId::Obstacle(id),
+                time: self.time,
+                message,
+            });
+        }
+        // Remember what was refused (now or by the layout), to take it back
+        // at the next layout once it has changed.
+        for error in &self.events.errors {
+            if let (ErrorKind::InvalidObstacle, ElementId::Obstacle(id)) =
+                (error.kind, error.element)
+                && let Some(o) = self.elements.obstacles.get(id)
+                && !self.refused_obstacles.iter().any(|(r, _)| *r == id)
+            {
+                self.refused_obstacles.push((id, o.clone()));
+            }
+        }
+        let elements = &self.elements;
+        // Compared by their Debug text, so that a NaN matches itself.
+        let changed = self.refused_obstacles.iter().any(|(id, was)| {
+            elements
+                .obstacles
+                .get(*id)
+                .is_some_and(|now| format!("{now:?}") != format!("{was:?}"))
+        });
+        self.refused_obstacles
+            .retain(|(id, _)| elements.obstacles.get(*id).is_some());
+        if changed {
+            self.refused_obstacles.clear();
+            self.dirty = true;
         }
     }
 

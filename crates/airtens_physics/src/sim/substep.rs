@@ -61,6 +61,9 @@ impl Buffers {
         if settings.rod_collisions {
             self.resolve_rod_contacts(&settings.rod_material(), events);
         }
+        if !self.obstacles.is_empty() {
+            self.resolve_obstacle_contacts(events);
+        }
     }
 
     /// Runs `work` on every rod with its own nodes' slices of the arrays.

@@ -1,0 +1,224 @@
+//! Obstacles for the kites in the game's world: put [`Obstacle`] on any
+//! entity with a `Transform` (a tree, a pole, a building, the terrain) and
+//! every kite collides with it. The engine reads where it is before each
+//! tick; a moving obstacle's velocity (from its motion over the tick) enters
+//! the contact. Contacts come out as [`ObstacleContact`] messages.
+
+use crate::convert::to_core;
+use crate::registry::{Change, Kind, track};
+use airtens_physics::obstacle::{Placement, Shape};
+use bevy::math::{DQuat, DVec3};
+use bevy::prelude::*;
+
+/// An obstacle's shape, in the entity's frame (scale is not applied: give
+/// the sizes here).
+#[derive(Reflect, Clone, Debug, PartialEq)]
+pub enum ObstacleShape {
+    /// Everything below the plane through the origin with this upward
+    /// normal (sloped ground).
+    HalfSpace {
+        /// Outward normal.
+        normal: DVec3,
+    },
+    /// A box centred on the origin.
+    Cuboid {
+        /// Half its size along each axis, m.
+        half_extents: DVec3,
+    },
+    /// A ball.
+    Sphere {
+        /// Radius, m.
+        radius: f64,
+    },
+    /// A capsule along the local Y axis.
+    Capsule {
+        /// Radius, m.
+        radius: f64,
+        /// Half the length of its axis, m.
+        half_length: f64,
+    },
+    /// A cylinder along the local Y axis (a pole, a trunk).
+    Cylinder {
+        /// Radius, m.
+        radius: f64,
+        /// Half its height, m.
+        half_length: f64,
+    },
+    /// Terrain: heights on a grid in X and Z centred on the origin, `rows`
+    /// along Z by `columns` along X, `spacing` apart.
+    HeightField {
+        /// Heights, row by row, m.
+        heights: Vec<f64>,
+        /// Samples along Z.
+        rows: usize,
+        /// Samples along X.
+        columns: usize,
+        /// Distance between samples, m.
+        spacing: f64,
+    },
+}
+
+impl ObstacleShape {
+    /// The core's shape.
+    pub fn to_core(&self) -> Shape {
+        match self {
+            ObstacleShape::HalfSpace { normal } => Shape::HalfSpace {
+                normal: to_core(*normal),
+            },
+            ObstacleShape::Cuboid { half_extents } => Shape::Cuboid {
+                half_extents: to_core(*half_extents),
+            },
+            ObstacleShape::Sphere { radius } => Shape::Sphere { radius: *radius },
+            ObstacleShape::Capsule {
+                radius,
+                half_length,
+            } => Shape::Capsule {
+                radius: *radius,
+                half_length: *half_length,
+            },
+            ObstacleShape::Cylinder {
+                radius,
+                half_length,
+            } => Shape::Cylinder {
+                radius: *radius,
+                half_length: *half_length,
+            },
+            ObstacleShape::HeightField {
+                heights,
+                rows,
+                columns,
+                spacing,
+            } => Shape::HeightField {
+                heights: heights.clone(),
+                rows: *rows,
+                columns: *columns,
+                spacing: *spacing,
+            },
+        }
+    }
+}
+
+/// Makes the entity an obstacle for every kite: its shape, placed by the
+/// entity's `Transform` (its `GlobalTransform` when it has a parent), and
+/// its surface. A shape with a size that is not positive and finite is
+/// refused with a [`crate::SimulationError`] naming the entity and field;
+/// the rest simulates on.
+#[derive(Component, Reflect, Clone, Debug, PartialEq)]
+#[reflect(Component)]
+#[require(Transform, ObstacleMotion)]
+#[component(
+    on_add = track(Kind::Obstacle, Change::Added),
+    on_insert = track(Kind::Obstacle, Change::Inserted),
+    on_remove = track(Kind::Obstacle, Change::Removed)
+)]
+pub struct Obstacle {
+    /// Its shape.
+    pub shape: ObstacleShape,
+    /// Fraction of the approach speed returned, in `[0, 1]`.
+    pub restitution: f64,
+    /// Coulomb friction coefficient.
+    pub friction: f64,
+}
+
+impl Obstacle {
+    /// An obstacle of `shape` with a bark-like surface (restitution 0.2,
+    /// friction 0.6).
+    pub fn new(shape: ObstacleShape) -> Self {
+        Obstacle {
+            shape,
+            restitution: 0.2,
+            friction: 0.6,
+        }
+    }
+}
+
+/// Where an obstacle was at the last tick and how fast it moved (written
+/// before each tick from its transform).
+#[derive(Component, Reflect, Clone, Copy, Debug, Default, PartialEq)]
+#[reflect(Component)]
+pub struct ObstacleMotion {
+    /// Position, m.
+    pub position: DVec3,
+    /// Orientation.
+    pub rotation: DQuat,
+    /// Velocity over the last tick, m/s.
+    pub velocity: DVec3,
+    /// Angular velocity over the last tick, rad/s.
+    pub angular_velocity: DVec3,
+    /// Set once it has a position.
+    pub ready: bool,
+}
+
+impl ObstacleMotion {
+    /// The core's placement.
+    pub fn placement(&self) -> Placement {
+        let q = self.rotation;
+        Placement::from_quaternion(
+            to_core(self.position),
+            [q.w, q.x, q.y, q.z],
+            to_core(self.velocity),
+            to_core(self.angular_velocity),
+        )
+    }
+}
+
+/// A particle touched an obstacle during a fixed tick: the strongest
+/// contact per particle and obstacle.
+#[derive(Message, Clone, Copy, Debug, PartialEq)]
+pub struct ObstacleContact {
+    /// The particle (for a rod segment, its node nearer the contact).
+    pub particle: Entity,
+    /// The obstacle's entity.
+    pub obstacle: Entity,
+    /// Where, m.
+    pub point: DVec3,
+    /// The obstacle's outward normal there.
+    pub normal: DVec3,
+    /// Normal impulse, N s.
+    pub impulse: f64,
+    /// The peak contact force (the impulse over the step), N.
+    pub peak_force: f64,
+}
+
+/// Reads every obstacle's transform before a tick: where it is, and its
+/// velocity from where it was.
+pub(crate) fn track_obstacles(
+    time: Res<Time>,
+    mut obstacles: Query<(
+        &Transform,
+        Option<&GlobalTransform>,
+        Has<ChildOf>,
+        &mut ObstacleMotion,
+    )>,
+) {
+    let dt = time.delta_secs_f64();
+    for (local, global, child, mut motion) in &mut obstacles {
+        let (translation, rotation) = match (child, global) {
+            (true, Some(g)) => {
+                let (_, r, t) = g.to_scale_rotation_translation();
+                (t, r)
+            }
+            _ => (local.translation, local.rotation),
+        };
+        let (position, rotation) = (translation.as_dvec3(), rotation.as_dquat());
+        if !(position.is_finite() && rotation.is_finite()) {
+            continue;
+        }
+        if motion.ready && dt > 0.0 {
+            motion.velocity = (position - motion.position) / dt;
+            let (axis, angle) = (rotation * motion.rotation.inverse()).to_axis_angle();
+            let angle = if angle > std::f64::consts::PI {
+                angle - std::f64::consts::TAU
+            } else {
+                angle
+            };
+            motion.angular_velocity = axis * (angle / dt);
+        } else {
+            motion.velocity = DVec3::ZERO;
+            motion.angular_velocity = DVec3::ZERO;
+        }
+        motion.position = position;
+        motion.rotation = rotation;
+        motion.ready = true;
+    }
+}
