@@ -394,6 +394,11 @@ impl Placement {
     }
 }
 
+/// The most a contact pushes a particle out in one step, m: a deep overlap
+/// (a kite launched inside a tree) is resolved over several steps instead
+/// of in one jump that would tear the structure.
+pub const MAX_PUSH_PER_STEP: f64 = 0.02;
+
 /// What one contact did.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ObstacleHit {
@@ -425,7 +430,7 @@ pub fn resolve_particle(
     if depth.is_nan() || depth <= 0.0 {
         return None;
     }
-    *x += n * depth;
+    *x += n * depth.min(MAX_PUSH_PER_STEP);
     let surface = at.velocity_at(x);
     let rel = *v - surface;
     let approach = -rel.dot(&n);
@@ -620,11 +625,15 @@ mod tests {
             friction: 0.0,
             rest_speed: 0.1,
         };
-        let (mut x, mut v) = (Vector3::new(0.05, 0.0, 0.0), Vector3::zeros());
+        let (mut x, mut v) = (Vector3::new(0.085, 0.0, 0.0), Vector3::zeros());
         let hit = resolve_particle(&mut x, &mut v, 0.1, &wall, &at, &m).unwrap();
-        assert!(close(x.x, 0.1) && close(hit.depth, 0.05));
+        assert!(close(x.x, 0.1) && close(hit.depth, 0.015));
         assert!(close(v.x, 2.0 + 0.5 * 2.0), "{v:?}");
         assert!(close(hit.normal_speed_change, 3.0));
+        // A deep overlap comes out by at most MAX_PUSH_PER_STEP a step.
+        let (mut x, mut v) = (Vector3::new(-0.3, 0.0, 0.0), Vector3::zeros());
+        resolve_particle(&mut x, &mut v, 0.1, &wall, &at, &m).unwrap();
+        assert!(close(x.x, -0.3 + MAX_PUSH_PER_STEP), "{x:?}");
     }
 
     #[test]

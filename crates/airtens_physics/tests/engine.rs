@@ -508,3 +508,45 @@ fn a_bad_obstacle_is_named_and_left_out_and_the_rest_simulates() {
     assert!(sim.advance(1).errors.is_empty());
     assert!(sim.advance(1).errors.is_empty());
 }
+
+#[test]
+fn a_kite_launched_inside_an_obstacle_is_pushed_out_and_stays_finite() {
+    use airtens_physics::obstacle::{Placement, Shape};
+    use airtens_physics::sim::Obstacle;
+    let (mut sim, id) = thrown_kite(Vector3::zeros(), 10.0);
+    let parts: Vec<_> = sim.particles().map(|(p, _)| p).collect();
+    let spar = sim.kite(id).unwrap().parts().spar;
+    let tip = sim.rod(spar).unwrap().nodes()[0];
+    // A ball of 0.6 m around the right wing tip: the tip and its
+    // neighbour start inside.
+    let centre = sim.particle(tip).unwrap().position;
+    let radius = 0.6;
+    let ball = sim.add_obstacle(Obstacle::new(
+        Shape::Sphere { radius },
+        Placement::at(centre),
+    ));
+    let inside = |sim: &Simulation| {
+        parts
+            .iter()
+            .filter(|p| (sim.particle(**p).unwrap().position - centre).norm() < radius)
+            .count()
+    };
+    assert!(inside(&sim) > 0, "the test needs a kite that starts inside");
+    for _ in 0..200 {
+        let events = sim.advance(1);
+        assert!(events.errors.is_empty(), "{:?}", events.errors);
+    }
+    assert_eq!(inside(&sim), 0, "still inside the ball");
+    let tip_at = sim.particle(tip).unwrap().position;
+    assert!((tip_at - centre).norm() >= radius, "{tip_at:?}");
+    assert!(sim.obstacle(ball).is_some());
+    for p in &parts {
+        let p = sim.particle(*p).unwrap();
+        assert!(
+            p.position
+                .iter()
+                .chain(p.velocity.iter())
+                .all(|v| v.is_finite())
+        );
+    }
+}

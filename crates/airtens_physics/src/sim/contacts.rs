@@ -151,7 +151,7 @@ impl Buffers {
                     let contact = crate::collide::SegmentContact {
                         t,
                         normal: -n,
-                        depth: radius - d,
+                        depth: (radius - d).min(crate::obstacle::MAX_PUSH_PER_STEP),
                     };
                     let (left, right) = self.position.split_at_mut(b);
                     let (vl, vr) = self.velocity.split_at_mut(b);
