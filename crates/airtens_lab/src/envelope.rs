@@ -294,9 +294,11 @@ pub fn sweep(
             if let Some((previous, _, _)) = &last {
                 let previous = *previous;
                 let legs = ((speed - previous).abs() / CONTINUATION_STEP).ceil() as usize;
+                // Only the trims: the modes between are not wanted.
                 for k in 1..legs {
-                    let between = previous + (speed - previous) * k as f64 / legs as f64;
-                    analyse(&mut sim, id, between).ok();
+                    sim.wind_mut().spec.speed =
+                        previous + (speed - previous) * k as f64 / legs as f64;
+                    sim.trim(&TrimOptions::default()).ok();
                 }
             }
             let mut result = analyse(&mut sim, id, speed);

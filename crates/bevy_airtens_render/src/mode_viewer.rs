@@ -135,7 +135,10 @@ pub(crate) fn open_or_close(
     };
     let s = &analysis.stability;
     let Some(mode) = s.least_damped_flight_mode() else {
-        viewer.message = Some("no flight mode below 20 Hz".into());
+        viewer.message = Some(format!(
+            "no flight mode below {} Hz",
+            bevy_airtens::airtens_physics::analysis::FLIGHT_MODE_MAX_HZ
+        ));
         return;
     };
     let shape = &mode.mode.shape;

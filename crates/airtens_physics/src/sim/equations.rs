@@ -6,12 +6,11 @@
 
 use super::buffers::Buffers;
 use super::events::SimulationError;
-use super::force_law::{ForceContext, ForceLaw};
+use super::force_law::ForceLaw;
 use super::layout::compile;
 use super::{ParticleId, Simulation};
 use crate::Vector3;
 use crate::foil::foil_aero_with;
-use crate::rod_forces::{add_bending_forces, add_segment_forces};
 use crate::wind::WindState;
 use nalgebra::{DMatrix, DVector};
 
@@ -179,36 +178,12 @@ impl Equations<'_> {
                     }
                 }
                 ForceTerm::Gravity => b.apply_gravity(),
-                ForceTerm::RodStretch | ForceTerm::RodBending => {
-                    for r in &b.rods {
-                        let range = r.first..r.first + r.count;
-                        let (x, v) = (&b.position[range.clone()], &b.velocity[range.clone()]);
-                        let f = &mut b.force[range];
-                        if *term == ForceTerm::RodStretch {
-                            add_segment_forces(&r.constants, x, v, f);
-                        } else {
-                            add_bending_forces(&r.constants, x, v, f);
-                        }
-                    }
-                }
+                ForceTerm::RodStretch => b.rod_stretch_forces(),
+                ForceTerm::RodBending => b.rod_bending_forces(),
                 ForceTerm::Cables => b.cable_forces(),
                 ForceTerm::Foils => b.aero_forces(&air),
                 ForceTerm::Tethers => b.tether_forces(),
-                ForceTerm::ForceLaws => {
-                    for law in self.laws {
-                        law.add_forces(&mut ForceContext {
-                            time: air.time,
-                            dt: b.dt,
-                            air,
-                            ids: &b.ids,
-                            user_data: &b.user_data,
-                            position: &b.position,
-                            velocity: &b.velocity,
-                            mass: &b.mass,
-                            force: &mut b.force,
-                        });
-                    }
-                }
+                ForceTerm::ForceLaws => b.force_law_forces(&air, self.laws),
             }
         }
         b.wind_failures.clear();

@@ -38,22 +38,10 @@ impl Buffers {
         self.force.copy_from_slice(&self.external);
         self.apply_gravity();
         self.spring_forces();
-        self.each_rod(|r, p| add_bending_forces(&r.constants, p.x, p.v, p.f));
+        self.rod_bending_forces();
         self.aero_forces(air);
         self.tether_forces();
-        for law in laws {
-            law.add_forces(&mut ForceContext {
-                time: air.time,
-                dt: self.dt,
-                air: *air,
-                ids: &self.ids,
-                user_data: &self.user_data,
-                position: &self.position,
-                velocity: &self.velocity,
-                mass: &self.mass,
-                force: &mut self.force,
-            });
-        }
+        self.force_law_forces(air, laws);
         self.integrate();
         if settings.ground {
             self.resolve_ground_contacts(settings, events);
@@ -174,8 +162,35 @@ impl Buffers {
 
     /// Rod segments (spring-dampers), end-to-end dampers and cables.
     fn spring_forces(&mut self) {
-        self.each_rod(|r, p| add_segment_forces(&r.constants, p.x, p.v, p.f));
+        self.rod_stretch_forces();
         self.cable_forces();
+    }
+
+    /// Rod segments (spring-dampers) and end-to-end dampers.
+    pub(super) fn rod_stretch_forces(&mut self) {
+        self.each_rod(|r, p| add_segment_forces(&r.constants, p.x, p.v, p.f));
+    }
+
+    /// The rods' torsion (bending) springs.
+    pub(super) fn rod_bending_forces(&mut self) {
+        self.each_rod(|r, p| add_bending_forces(&r.constants, p.x, p.v, p.f));
+    }
+
+    /// The user's force laws, in order, on every particle.
+    pub(super) fn force_law_forces(&mut self, air: &Air<'_>, laws: &[Box<dyn ForceLaw>]) {
+        for law in laws {
+            law.add_forces(&mut ForceContext {
+                time: air.time,
+                dt: self.dt,
+                air: *air,
+                ids: &self.ids,
+                user_data: &self.user_data,
+                position: &self.position,
+                velocity: &self.velocity,
+                mass: &self.mass,
+                force: &mut self.force,
+            });
+        }
     }
 
     /// Cables (tension-only spring-dampers between attachment points).
