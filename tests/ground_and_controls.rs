@@ -110,6 +110,9 @@ fn tether_reels_in_and_out_and_never_pushes() {
         .spawn(Tether {
             anchor,
             end: Attachment::Particle(kite),
+            via: Vec::new(),
+            diameter: 0.0,
+            drag_coefficient: 1.2,
             rest_length: 12.0,
             stiffness: 1000.0,
             damping: 5.0,

@@ -607,8 +607,73 @@ pub fn obstacle_table(
             app
         })
         .collect();
-    let mut times = vec![Vec::new(); counts.len()];
-    let mut fine = vec![true; counts.len()];
+    compare_apps(
+        &mut apps,
+        &counts,
+        steps,
+        repeats,
+        ("static obstacles", "none"),
+    )
+}
+
+/// Times the reference kite at `nodes` per rod and step `dt` (full right
+/// input, implicit rods, steady wind) on its massless one-segment tether
+/// and on a line of 10 and 30 segments that sags and drags (the `line`
+/// study's line). Medians of `repeats` runs of `steps` steps, taking turns;
+/// markdown against the single segment.
+pub fn line_table(
+    lab: &crate::experiments::Lab,
+    nodes: usize,
+    dt: f64,
+    steps: usize,
+    repeats: usize,
+) -> String {
+    let segments = [1usize, 10, 30];
+    let mut apps: Vec<App> = segments
+        .iter()
+        .map(|&n| {
+            let mut lab = crate::experiments::Lab {
+                nodes,
+                dt,
+                integrator: Integrator::ImplicitRods,
+                ..lab.clone()
+            };
+            if n > 1 {
+                let t = &mut lab.design.tether;
+                t.segments = n;
+                t.line_density = crate::line::LINE_DENSITY;
+                t.diameter = crate::line::LINE_DIAMETER;
+                t.drag_coefficient = crate::line::LINE_DRAG_COEFFICIENT;
+            }
+            let mut f = lab.flight(lab.design.size, crate::experiments::WindCase::Steady, 0.0);
+            f.substeps = SUBSTEPS;
+            let (mut app, kite) = f.app();
+            app.world_mut().get_mut::<KiteSteering>(kite).unwrap().input = 1.0;
+            app.update();
+            app
+        })
+        .collect();
+    compare_apps(
+        &mut apps,
+        &segments,
+        steps,
+        repeats,
+        ("tether segments", "one segment"),
+    )
+}
+
+/// Times each app (labelled by `labels`) `repeats` times for `steps` steps,
+/// taking turns, and writes the medians as markdown against the first
+/// (`names`: the label column's header and what the first row is).
+fn compare_apps(
+    apps: &mut [App],
+    labels: &[usize],
+    steps: usize,
+    repeats: usize,
+    (header, first): (&str, &str),
+) -> String {
+    let mut times = vec![Vec::new(); apps.len()];
+    let mut fine = vec![true; apps.len()];
     for _ in 0..repeats {
         for (k, app) in apps.iter_mut().enumerate() {
             times[k].push(plugin_step_cost(app, steps));
@@ -616,10 +681,10 @@ pub fn obstacle_table(
         }
     }
     let medians: Vec<f64> = times.into_iter().map(median).collect();
-    let mut md = String::from("| static obstacles | us/step, plugin | vs none |\n|---|---|---|\n");
-    for ((count, us), ok) in counts.iter().zip(&medians).zip(fine) {
+    let mut md = format!("| {header} | us/step, plugin | vs {first} |\n|---|---|---|\n");
+    for ((label, us), ok) in labels.iter().zip(&medians).zip(fine) {
         md += &format!(
-            "| {count}{} | {us:.2} | {:+.0} % |\n",
+            "| {label}{} | {us:.2} | {:+.0} % |\n",
             if ok { "" } else { " (FAILED)" },
             100.0 * (us / medians[0] - 1.0)
         );

@@ -11,6 +11,8 @@ pub mod bench;
 pub mod envelope;
 pub mod experiments;
 pub mod foil_curves;
+pub mod impact;
+pub mod line;
 pub mod parallel;
 pub mod plot;
 pub mod stats;

@@ -9,6 +9,8 @@
 //! airtens_lab foils       # both foil models' lift and drag
 //! airtens_lab trim        # the trim and modes at --wind
 //! airtens_lab envelope    # trim, stability and flights from 2 to 14 m/s
+//! airtens_lab line        # the tether's weight and drag at 30 and 100 m
+//! airtens_lab impact      # tensegrity against rigid into a wall, a pole, the ground
 //! ```
 
 use airtens_lab::experiments::{
@@ -249,6 +251,27 @@ enum Command {
     /// The flight envelope: trim, least-damped mode and flights against
     /// wind speed (and size).
     Envelope(EnvelopeArgs),
+    /// The collision study: the reference kite and a rigid one into a wall,
+    /// a pole and the ground, over seeded orientations and speeds.
+    Impact {
+        /// Cases per kite (wall, pole and ground in turn).
+        #[arg(long, default_value_t = 210)]
+        cases: usize,
+        /// Cases flown again at half the step to show the figures converged
+        /// (the first ones; 0: all).
+        #[arg(long, default_value_t = 0)]
+        convergence_cases: usize,
+    },
+    /// The tether's weight and drag: the kite on a massless line, a
+    /// sagging chain and a chain in the wind, at each length.
+    Line {
+        /// Line lengths, m.
+        #[arg(long, value_delimiter = ',', default_values_t = [30.0, 100.0])]
+        lengths: Vec<f64>,
+        /// Segments of the chain.
+        #[arg(long, default_value_t = 30)]
+        segments: usize,
+    },
     /// All three, and summary.md beside the report's figures.
     Reproduce {
         #[command(flatten)]
@@ -570,6 +593,45 @@ fn run(cli: Cli) -> Result<(), String> {
             input,
         } => trim(&lab, *modes, *below_hz, *input)?,
         Command::Envelope(e) => envelope(&lab, e)?,
+        Command::Impact {
+            cases,
+            convergence_cases,
+        } => {
+            if *cases < 3 || convergence_cases > cases {
+                return Err(format!(
+                    "--cases must be at least 3 and --convergence-cases at most --cases, got \
+                     {cases} and {convergence_cases}"
+                ));
+            }
+            let again = if *convergence_cases == 0 {
+                *cases
+            } else {
+                *convergence_cases
+            };
+            let (md, converged) = airtens_lab::impact::impact_study(&lab, *cases, again)?;
+            print!("{md}");
+            std::fs::write(lab.out.join("impact.md"), &md).map_err(|e| e.to_string())?;
+            wrote(&["impact.csv", "impact.md", "impact.png"]);
+            if !converged {
+                return Err(
+                    "a median moved by 5 % or more when the step was halved: the figures have not \
+                     converged; try a smaller --dt"
+                        .into(),
+                );
+            }
+        }
+        Command::Line { lengths, segments } => {
+            if *segments < 2 {
+                return Err(format!(
+                    "--segments must be at least 2 (a chain), got {segments}"
+                ));
+            }
+            print!(
+                "{}",
+                airtens_lab::line::line_study(&lab, lengths, *segments)?
+            );
+            wrote(&["line.csv", "line.md", "line.png"]);
+        }
         Command::Wind => {
             print!("{}", airtens_lab::turbulence::turbulence_report(&lab)?);
             wrote(&[
@@ -907,6 +969,20 @@ fn bench(lab: &Lab, b: &BenchArgs) -> Result<(), String> {
         plan.steps,
         plan.repeats,
     );
+    eprintln!("timing segmented tethers");
+    // A chain's light segments need short steps (sim::MAX_LINE_STEP): all
+    // three rows at the plugin's default step.
+    let line_dt = 1.0 / 64.0 / 16.0;
+    md += &format!(
+        "\nThe tether as a chain ({}, N = {}, implicit, at the plugin's default {:.3} ms step \
+         (a chain is unstable above {:.0} ms), full right input, the `line` study's line: \
+         2.5 g/m, 2 mm, sagging and dragged), through the plugin:\n\n",
+        lab.design.name,
+        b.scaling_nodes,
+        line_dt * 1e3,
+        airtens_physics::sim::MAX_LINE_STEP * 1e3
+    );
+    md += &airtens_lab::bench::line_table(lab, b.scaling_nodes, line_dt, plan.steps, plan.repeats);
     eprintln!("timing the trim and stability analysis");
     md += &format!(
         "\nTrim from launch and stability analysis ({}, steady 6 m/s, medians of {} runs, one core):\n\n",

@@ -49,3 +49,46 @@ pub fn run_flights(flights: &[Flight], threads: usize, label: &str) -> Vec<Fligh
         .map(|r| r.expect("every flight ran"))
         .collect()
 }
+
+/// Runs `work` on every item, `threads` at a time (0: one per core), and
+/// returns the results in the order of `items`. The bar counts items.
+pub fn map<T: Sync, R: Send>(
+    threads: usize,
+    items: &[T],
+    label: &str,
+    work: impl Fn(&T) -> R + Sync,
+) -> Vec<R> {
+    let threads = match threads {
+        0 => std::thread::available_parallelism().map_or(1, |n| n.get()),
+        n => n,
+    }
+    .min(items.len().max(1));
+    let bar = ProgressBar::new(items.len() as u64);
+    bar.set_style(
+        ProgressStyle::with_template("{prefix} [{bar:40}] {pos}/{len}, {elapsed} ({eta} left)")
+            .expect("valid template")
+            .progress_chars("=> "),
+    );
+    bar.set_prefix(label.to_owned());
+    let next = AtomicUsize::new(0);
+    let done: Mutex<Vec<Option<R>>> = Mutex::new((0..items.len()).map(|_| None).collect());
+    std::thread::scope(|scope| {
+        for _ in 0..threads {
+            scope.spawn(|| {
+                loop {
+                    let i = next.fetch_add(1, Ordering::Relaxed);
+                    let Some(item) = items.get(i) else { break };
+                    let result = work(item);
+                    done.lock().expect("no worker panicked")[i] = Some(result);
+                    bar.inc(1);
+                }
+            });
+        }
+    });
+    bar.finish();
+    done.into_inner()
+        .expect("no worker panicked")
+        .into_iter()
+        .map(|r| r.expect("every item ran"))
+        .collect()
+}

@@ -85,6 +85,12 @@ fn draw_panel(
         (x0, x1, y0, y1) = (0.0, 1.0, 0.0, 1.0);
     }
     let pad = ((y1 - y0) * 0.08).max(1e-6);
+    // One decimal for ranges of 1 or more; enough for ticks to differ below.
+    let decimals = if y1 - y0 >= 1.0 {
+        1
+    } else {
+        (-(y1 - y0).log10()).ceil() as usize + 1
+    };
     let mut chart = ChartBuilder::on(area)
         .caption(&panel.title, ("sans-serif", 22))
         .margin(12)
@@ -96,7 +102,7 @@ fn draw_panel(
         .x_desc(panel.x_label.as_str())
         .y_desc(panel.y_label.as_str())
         .label_style(("sans-serif", 15))
-        .y_label_formatter(&|y| format!("{y:.1}"))
+        .y_label_formatter(&|y| format!("{y:.decimals$}"))
         .x_label_formatter(&|x| format!("{x:.0}"))
         .draw()?;
     for (i, s) in panel.series.iter().enumerate() {

@@ -134,6 +134,50 @@ pub struct TetherEntry {
     pub spring: SpringParams,
     /// Reel speed and length limits.
     pub reel: MotorLimits,
+    /// The line itself: segments, mass and drag.
+    pub line: LineSpec,
+}
+
+/// A tether's line: one massless straight segment (the default), or a chain
+/// of `segments` whose `segments - 1` inner points carry the line's mass
+/// (so it sags), with cross-flow drag on every segment.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LineSpec {
+    /// Straight segments, at least 1.
+    pub segments: usize,
+    /// Mass per metre of line, kg/m (needed when `segments > 1`).
+    pub density: f64,
+    /// Diameter and drag coefficient (the inner points' contact radius is
+    /// half the diameter).
+    pub drag: crate::line::LineDrag,
+}
+
+impl LineSpec {
+    /// One massless, dragless segment: the line as a spring.
+    pub const STRAIGHT: LineSpec = LineSpec {
+        segments: 1,
+        density: 0.0,
+        drag: crate::line::LineDrag::NONE,
+    };
+}
+
+impl Default for LineSpec {
+    fn default() -> Self {
+        LineSpec::STRAIGHT
+    }
+}
+
+/// A tether of a blueprint: its entry, its resolved end and the particles
+/// its line runs through (indices into [`Blueprint::particles`], from the
+/// anchor's side).
+#[derive(Clone, Debug, PartialEq)]
+pub struct BlueprintTether {
+    /// As given.
+    pub entry: TetherEntry,
+    /// The point it holds.
+    pub end: BlueprintPoint,
+    /// The inner points of its line (empty for a single segment).
+    pub via: Vec<usize>,
 }
 
 /// A resolved point: a particle index, or a rod index and fraction.
@@ -165,7 +209,7 @@ pub struct Blueprint {
     /// Foils with resolved corners.
     pub foils: Vec<(FoilEntry, [BlueprintPoint; 3])>,
     /// Tethers with resolved ends.
-    pub tethers: Vec<(TetherEntry, BlueprintPoint)>,
+    pub tethers: Vec<BlueprintTether>,
 }
 
 impl Blueprint {
@@ -210,6 +254,76 @@ impl Blueprint {
             + self.rods.iter().map(|(r, _)| r.spec.mass).sum::<f64>()
             + self.foils.iter().map(|(f, _)| f.mass).sum::<f64>()
     }
+}
+
+/// The most segments a tether's line may have.
+pub const MAX_LINE_SEGMENTS: usize = 1000;
+
+/// Checks a tether's line and adds its inner points to `bp`, evenly on the
+/// straight line from the anchor to the end, named `<tether>.1`, `<tether>.2`...
+fn add_line_points(
+    bp: &mut Blueprint,
+    label: &str,
+    t: &TetherEntry,
+    end: &BlueprintPoint,
+) -> Result<Vec<usize>, BuildError> {
+    let line = &t.line;
+    if !(1..=MAX_LINE_SEGMENTS).contains(&line.segments) {
+        return Err(BuildError::invalid(
+            label.to_owned(),
+            "segments",
+            "between 1 and 1000",
+            line.segments as f64,
+        ));
+    }
+    let checks = [
+        ("line density", line.density),
+        ("diameter", line.drag.diameter),
+        ("drag coefficient", line.drag.drag_coefficient),
+    ];
+    for (field, value) in checks {
+        if !(value >= 0.0 && value.is_finite()) {
+            return Err(BuildError::invalid(
+                label.to_owned(),
+                field,
+                "zero or positive",
+                value,
+            ));
+        }
+    }
+    if line.segments == 1 {
+        return Ok(Vec::new());
+    }
+    let n = line.segments as f64;
+    let mass = line.density * t.spring.rest_length / n;
+    if !(mass > 0.0 && mass.is_finite()) {
+        return Err(BuildError::invalid(
+            label.to_owned(),
+            "line density",
+            "positive when the line has more than one segment (its points carry its mass)",
+            line.density,
+        ));
+    }
+    let to = bp.position(end);
+    let mut via = Vec::with_capacity(line.segments - 1);
+    for k in 1..line.segments {
+        let name = format!("{}.{k}", t.name);
+        if bp.particles.iter().any(|p| p.name == name) {
+            return Err(BuildError::DuplicateName {
+                name,
+                first: "particle",
+                second: "tether point",
+            });
+        }
+        via.push(bp.particles.len());
+        bp.particles.push(ParticleEntry {
+            name,
+            position: t.anchor + (to - t.anchor) * (k as f64 / n),
+            mass,
+            radius: line.drag.diameter / 2.0,
+        });
+    }
+    Ok(via)
 }
 
 /// Collects the elements of a structure by name.
@@ -532,7 +646,12 @@ impl StructureBuilder {
             if !t.anchor.iter().all(|c| c.is_finite()) {
                 return Err(BuildError::NonFinitePosition { element: label });
             }
-            bp.tethers.push((t.clone(), end));
+            let via = add_line_points(&mut bp, &label, t, &end)?;
+            bp.tethers.push(BlueprintTether {
+                entry: t.clone(),
+                end,
+                via,
+            });
         }
         if bp.total_mass() <= 0.0 {
             return Err(BuildError::NoMass {

@@ -255,13 +255,31 @@ impl BlockBand {
     }
 }
 
+/// Where a dense factor's non-zeros are: each row's first non-zero column,
+/// and for each column the rows below the diagonal that reach it (in
+/// order), for the back substitution.
+#[derive(Clone, Debug, Default)]
+pub struct Envelope {
+    first: Vec<usize>,
+    below_start: Vec<usize>,
+    below: Vec<usize>,
+}
+
 /// Factorises the dense symmetric `m x m` matrix `a` (row-major) in place
 /// as `L L^T` (lower triangle); `false` if it is not positive definite.
-pub fn dense_cholesky(a: &mut [f64], m: usize) -> bool {
+/// Only each row's envelope is worked on (from its first non-zero column;
+/// the factor fills no entry outside it), so a banded matrix, such as a
+/// tether chain's links, costs its band and not `m^3`. The skipped terms are
+/// exact zeros: the factor is the dense one, bit for bit.
+pub fn dense_cholesky(a: &mut [f64], m: usize, envelope: &mut Envelope) -> bool {
+    let first = &mut envelope.first;
+    first.clear();
+    first.extend((0..m).map(|i| (0..i).find(|&k| a[i * m + k] != 0.0).unwrap_or(i)));
     for j in 0..m {
+        let row_j = &a[j * m..j * m + j];
         let mut d = a[j * m + j];
-        for k in 0..j {
-            d -= a[j * m + k] * a[j * m + k];
+        for x in &row_j[first[j]..] {
+            d -= x * x;
         }
         if d.is_nan() || d <= 0.0 {
             return false;
@@ -269,28 +287,44 @@ pub fn dense_cholesky(a: &mut [f64], m: usize) -> bool {
         let d = d.sqrt();
         a[j * m + j] = d;
         for i in j + 1..m {
+            if first[i] > j {
+                continue;
+            }
+            let from = first[i].max(first[j]);
             let mut t = a[i * m + j];
-            for k in 0..j {
+            for k in from..j {
                 t -= a[i * m + k] * a[j * m + k];
             }
             a[i * m + j] = t / d;
         }
     }
+    envelope.below_start.clear();
+    envelope.below.clear();
+    for i in 0..m {
+        envelope.below_start.push(envelope.below.len());
+        envelope
+            .below
+            .extend((i + 1..m).filter(|&k| envelope.first[k] <= i));
+    }
+    envelope.below_start.push(envelope.below.len());
     true
 }
 
-/// Solves `L L^T x = b` in place with a factor from [`dense_cholesky`].
-pub fn dense_solve(l: &[f64], m: usize, b: &mut [f64]) {
+/// Solves `L L^T x = b` in place with a factor and envelope from
+/// [`dense_cholesky`].
+pub fn dense_solve(l: &[f64], m: usize, envelope: &Envelope, b: &mut [f64]) {
+    let first = &envelope.first;
     for i in 0..m {
         let mut t = b[i];
-        for k in 0..i {
+        for k in first[i]..i {
             t -= l[i * m + k] * b[k];
         }
         b[i] = t / l[i * m + i];
     }
     for i in (0..m).rev() {
         let mut t = b[i];
-        for k in i + 1..m {
+        let below = &envelope.below[envelope.below_start[i]..envelope.below_start[i + 1]];
+        for &k in below {
             t -= l[k * m + i] * b[k];
         }
         b[i] = t / l[i * m + i];
@@ -636,12 +670,61 @@ mod tests {
         let mut b: Vec<f64> = (0..3)
             .map(|i| (0..3).map(|j| full[i * 3 + j] * x[j]).sum())
             .collect();
-        assert!(dense_cholesky(&mut a, 3));
-        dense_solve(&a, 3, &mut b);
+        let mut envelope = Envelope::default();
+        assert!(dense_cholesky(&mut a, 3, &mut envelope));
+        dense_solve(&a, 3, &envelope, &mut b);
         for (got, want) in b.iter().zip(x) {
             assert!((got - want).abs() < 1e-12);
         }
-        assert!(!dense_cholesky(&mut [1.0, 2.0, 2.0, 1.0], 2));
+        assert!(!dense_cholesky(&mut [1.0, 2.0, 2.0, 1.0], 2, &mut envelope));
+    }
+
+    #[test]
+    fn the_envelope_factor_is_the_dense_one_and_solves_a_banded_system() {
+        // A tridiagonal block with two dense rows at the end (a chain whose
+        // last links touch the rest of a structure).
+        let m = 12;
+        let mut a = vec![0.0; m * m];
+        for i in 0..m {
+            a[i * m + i] = 4.0 + i as f64 * 0.1;
+            if i > 0 && i < m - 2 {
+                a[i * m + i - 1] = -1.0;
+                a[(i - 1) * m + i] = -1.0;
+            }
+        }
+        for i in m - 2..m {
+            for j in 0..i {
+                a[i * m + j] = 0.05 * (1 + i + j) as f64 / m as f64;
+                a[j * m + i] = a[i * m + j];
+            }
+        }
+        let x: Vec<f64> = (0..m).map(|i| (i as f64 * 0.7).sin()).collect();
+        let mut b: Vec<f64> = (0..m)
+            .map(|i| (0..m).map(|j| a[i * m + j] * x[j]).sum())
+            .collect();
+        let mut envelope = Envelope::default();
+        let mut factor = a.clone();
+        assert!(dense_cholesky(&mut factor, m, &mut envelope));
+        let first = envelope.first.clone();
+        assert_eq!(&first[..4], &[0, 0, 1, 2]);
+        assert_eq!(first[m - 1], 0);
+        // L L^T gives back the matrix.
+        for i in 0..m {
+            for j in 0..=i {
+                let lij: f64 = (0..=j)
+                    .map(|k| {
+                        let l =
+                            |r: usize, c: usize| if c < first[r] { 0.0 } else { factor[r * m + c] };
+                        l(i, k) * l(j, k)
+                    })
+                    .sum();
+                assert!((lij - a[i * m + j]).abs() < 1e-12, "({i}, {j})");
+            }
+        }
+        dense_solve(&factor, m, &envelope, &mut b);
+        for (got, want) in b.iter().zip(&x) {
+            assert!((got - want).abs() < 1e-12);
+        }
     }
 
     #[test]

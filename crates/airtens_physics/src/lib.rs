@@ -17,6 +17,7 @@
 //! - [`obstacle`]: shapes kites can touch (half-space, box, sphere, capsule,
 //!   cylinder, height field), their distances and contacts;
 //! - [`integrator`]: the symplectic Euler kernel and its stability limit;
+//! - [`line`]: a tether segment's cross-flow drag;
 //! - [`motor`]: a length actuator with a speed limit and end stops;
 //! - [`blueprint`]: a named, validated description of a structure;
 //! - [`design`]: kite designs as data (RON files), checked, placed and scaled;
@@ -43,6 +44,7 @@ pub mod foil;
 pub mod ground;
 pub mod implicit;
 pub mod integrator;
+pub mod line;
 pub mod motor;
 pub mod obstacle;
 pub mod parabola;

@@ -12,7 +12,7 @@
 use crate::Vector3;
 use crate::bending::{BendingLaw, TorsionScaling};
 use crate::blueprint::{
-    Blueprint, CableEntry, FoilEntry, PointRef, RestLength, StructureBuilder, TetherEntry,
+    Blueprint, CableEntry, FoilEntry, LineSpec, PointRef, RestLength, StructureBuilder, TetherEntry,
 };
 use crate::motor::MotorLimits;
 use crate::rod::{RodPlacement, RodSpec};
@@ -109,6 +109,7 @@ pub fn bench_kite(n: usize, variant: BenchVariant) -> Blueprint {
                 min_length: 30.0,
                 max_length: 30.0,
             },
+            line: LineSpec::STRAIGHT,
         })
         .build()
         .expect("the bench kite is a valid structure")
@@ -137,7 +138,7 @@ mod tests {
             // Spar 0.1 m to the lee, left end first (the bench's +y is our -z).
             assert!((spar[0].z + 2.5).abs() < 1e-9);
             let cross = ((n - 1) as f64 / 3.0).round() as usize;
-            assert_eq!(bp.position(&bp.tethers[0].1), spine[cross]);
+            assert_eq!(bp.position(&bp.tethers[0].end), spine[cross]);
             // Cables at 0.97 of their built length.
             let (_, ends, params) = &bp.cables[0];
             let built = (bp.position(&ends[0]) - bp.position(&ends[1])).norm();

@@ -464,6 +464,9 @@ fn a_kite_dropped_onto_a_box_rests_on_it() {
         last.iter().any(|c| c.obstacle == crate_),
         "resting on the box"
     );
+    // Held off the ground by the box: caught, not crashed.
+    let state = sim.kite(id).unwrap().sample().unwrap().state;
+    assert!(state.caught(), "{state:?}");
     for p in &parts {
         let p = sim.particle(*p).unwrap();
         assert!(p.position.y > 1.9, "sank into the box: {:?}", p.position);

@@ -307,14 +307,25 @@ impl PhysicsEngine {
                 );
                 continue;
             };
-            match point(&self.maps, e, "end", &t.end) {
-                Ok(end) => {
+            let via: Result<Vec<_>, _> = t
+                .via
+                .iter()
+                .enumerate()
+                .map(|(k, &p)| {
+                    let what = format!("point {} of the line", k + 1);
+                    point(&self.maps, e, &what, &Attachment::Particle(p))
+                })
+                .collect();
+            match point(&self.maps, e, "end", &t.end).and_then(|end| Ok((end, via?))) {
+                Ok((end, via)) => {
                     let mut tether = sim::Tether::new(
                         to_core(anchor.position),
                         end,
                         spring(t.rest_length, t.stiffness, t.damping),
                         reel(t),
-                    );
+                    )
+                    .through(via);
+                    tether.drag = line_drag(t);
                     tether.reel_rate = t.reel_rate;
                     tether.label = label(world, e);
                     tether.user_data = e.to_bits();
@@ -421,6 +432,13 @@ fn find<T: Copy>(list: &[(Entity, T)], e: Entity) -> Result<T, Entity> {
     list.iter().find(|(x, _)| *x == e).map(|p| p.1).ok_or(e)
 }
 
+fn line_drag(t: &Tether) -> airtens_physics::line::LineDrag {
+    airtens_physics::line::LineDrag {
+        diameter: t.diameter,
+        drag_coefficient: t.drag_coefficient,
+    }
+}
+
 fn spring(rest_length: f64, stiffness: f64, damping: f64) -> SpringParams {
     SpringParams {
         rest_length,
@@ -504,6 +522,7 @@ pub(crate) fn sync_in(
     for &(e, id, anchor) in &maps.tethers {
         if let (Ok(t), Some(r)) = (tethers.get(e), sim.tether_mut(id)) {
             r.spring = spring(t.rest_length, t.stiffness, t.damping);
+            r.drag = line_drag(t);
             r.reel_rate = t.reel_rate;
             r.reel = reel(t);
             if let Ok(a) = anchors.get(anchor) {

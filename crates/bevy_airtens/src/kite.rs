@@ -98,9 +98,13 @@ pub fn spawn_kite_design(
 pub(crate) fn spawn_kite_into(commands: &mut Commands, root: Entity, kite: &KiteBlueprint) {
     let bp = &kite.blueprint;
     let parts = spawn_parts(commands, root, bp);
+    // The kite without its line's points.
     let particles = parts
         .particles
         .iter()
+        .enumerate()
+        .filter(|(i, _)| !bp.tethers.iter().any(|t| t.via.contains(i)))
+        .map(|(_, p)| p)
         .chain(parts.rod_nodes.iter().flatten())
         .copied()
         .collect();

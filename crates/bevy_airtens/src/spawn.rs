@@ -144,7 +144,8 @@ pub(crate) fn spawn_parts(
         foils.push(foil.id());
     }
     let (mut tethers, mut anchors) = (Vec::new(), Vec::new());
-    for (entry, end) in &blueprint.tethers {
+    for t in &blueprint.tethers {
+        let (entry, end) = (&t.entry, &t.end);
         let anchor = commands
             .spawn((
                 Name::new(format!("{} anchor", entry.name)),
@@ -158,6 +159,9 @@ pub(crate) fn spawn_parts(
             Tether {
                 anchor,
                 end: point(end),
+                via: t.via.iter().map(|&i| particles[i]).collect(),
+                diameter: entry.line.drag.diameter,
+                drag_coefficient: entry.line.drag.drag_coefficient,
                 rest_length: entry.spring.rest_length,
                 stiffness: entry.spring.stiffness,
                 damping: entry.spring.damping,

@@ -10,10 +10,12 @@ use bevy::prelude::*;
 /// Seconds on the ground after which a kite that is not flipped counts as crashed.
 pub const CRASH_HOLD: f64 = sim::CRASH_HOLD;
 
-/// Whether a kite is flying, touching the ground, or has crashed (the
-/// engine's [`sim::FlightState`] on the kite entity). A kite that touches the
-/// ground and either lies flipped (windward side up) or stays down for
-/// [`CRASH_HOLD`] seconds has crashed; its flight is over.
+/// Whether a kite is flying, touching the ground, caught on an obstacle, or
+/// has crashed (the engine's [`sim::FlightState`] on the kite entity). A kite
+/// that touches the ground and either lies flipped (windward side up) or
+/// stays down for [`CRASH_HOLD`] seconds has crashed; its flight is over. A
+/// kite touching an obstacle (an [`crate::Obstacle`]) off the ground is
+/// snagged, and caught once held there for [`CRASH_HOLD`] seconds.
 #[derive(Component, Reflect, Clone, Copy, Debug, Default, PartialEq)]
 #[reflect(Component)]
 pub enum FlightState {
@@ -22,6 +24,17 @@ pub enum FlightState {
     Flying,
     /// Touching the ground since this simulated time, s.
     Touching {
+        /// When the touch began, s.
+        since: f64,
+    },
+    /// Touching an obstacle, off the ground, since this simulated time, s.
+    Snagged {
+        /// When the touch began, s.
+        since: f64,
+    },
+    /// Held off the ground by an obstacle (in a tree) since the touch that
+    /// began at this simulated time, s.
+    Caught {
         /// When the touch began, s.
         since: f64,
     },
@@ -37,6 +50,11 @@ impl FlightState {
     pub fn crashed(&self) -> bool {
         matches!(self, FlightState::Crashed { .. })
     }
+
+    /// Whether an obstacle holds it.
+    pub fn caught(&self) -> bool {
+        matches!(self, FlightState::Caught { .. })
+    }
 }
 
 impl From<sim::FlightState> for FlightState {
@@ -44,6 +62,8 @@ impl From<sim::FlightState> for FlightState {
         match s {
             sim::FlightState::Flying => FlightState::Flying,
             sim::FlightState::Touching { since } => FlightState::Touching { since },
+            sim::FlightState::Snagged { since } => FlightState::Snagged { since },
+            sim::FlightState::Caught { since } => FlightState::Caught { since },
             sim::FlightState::Crashed { at } => FlightState::Crashed { at },
         }
     }
@@ -54,6 +74,8 @@ impl From<FlightState> for sim::FlightState {
         match s {
             FlightState::Flying => sim::FlightState::Flying,
             FlightState::Touching { since } => sim::FlightState::Touching { since },
+            FlightState::Snagged { since } => sim::FlightState::Snagged { since },
+            FlightState::Caught { since } => sim::FlightState::Caught { since },
             FlightState::Crashed { at } => sim::FlightState::Crashed { at },
         }
     }

@@ -90,7 +90,11 @@ pub(crate) fn follow_targets(
 
 /// A tension-only line from a [`GroundAnchor`] to a point of a structure.
 /// Its rest length is the paid-out line; `reel_rate` pays out (positive) or
-/// reels in (negative) between the limits.
+/// reels in (negative) between the limits. With `via` empty it is one
+/// massless straight segment; through `via` (particles carrying the line's
+/// mass, from the anchor's side) it is a chain of segments that sags, drags
+/// (`diameter`, `drag_coefficient`) and collides, each segment a share of
+/// the whole line's spring.
 #[derive(Component, Reflect, Clone, Debug, PartialEq)]
 #[reflect(Component)]
 #[component(
@@ -103,6 +107,12 @@ pub struct Tether {
     pub anchor: Entity,
     /// The point it holds.
     pub end: Attachment,
+    /// The particles the line runs through, from the anchor's side.
+    pub via: Vec<Entity>,
+    /// Line diameter for its drag, m (0: no drag).
+    pub diameter: f64,
+    /// Cross-flow drag coefficient of the line.
+    pub drag_coefficient: f64,
     /// Paid-out length, m.
     pub rest_length: f64,
     /// Stiffness, N/m.
@@ -117,8 +127,9 @@ pub struct Tether {
     pub min_length: f64,
     /// Longest length, m.
     pub max_length: f64,
-    /// Tension in the last substep, N (an output).
+    /// Tension at the held end in the last substep, N (an output; the
+    /// anchor's is in its [`AnchorPull`]).
     pub tension: f64,
-    /// Length anchor to end in the last substep, m (an output).
+    /// Length along the line in the last substep, m (an output).
     pub length: f64,
 }

@@ -186,9 +186,6 @@ pub(crate) fn publish(
         flipped: c.flipped,
     }));
     for w in &events.warnings {
-        warn!(
-            "{w:?}: structures stepped in parallel came within contact range of each other \
-             during a tick; contacts between them were not resolved in that tick"
-        );
+        warn!("{w}");
     }
 }

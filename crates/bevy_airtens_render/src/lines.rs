@@ -44,9 +44,19 @@ pub(crate) fn draw_tethers(
         let Ok(anchor) = anchors.get(tether.anchor) else {
             continue;
         };
-        if let Some(end) = drawn_point(&tether.end, &positions, &rods) {
-            let colour = tension_colour(tether.tension, settings.tether_scale);
-            gizmos.line(anchor.position.as_vec3(), end, colour);
-        }
+        let Some(end) = drawn_point(&tether.end, &positions, &rods) else {
+            continue;
+        };
+        let colour = tension_colour(tether.tension, settings.tether_scale);
+        // Through its points when it is a chain (a point not drawn yet is
+        // skipped).
+        let via = tether.via.iter().filter_map(|&p| {
+            let point = bevy_airtens::Attachment::Particle(p);
+            drawn_point(&point, &positions, &rods)
+        });
+        let line = std::iter::once(anchor.position.as_vec3())
+            .chain(via)
+            .chain(std::iter::once(end));
+        gizmos.linestrip(line, colour);
     }
 }

@@ -553,6 +553,15 @@ fn draw_panel(
                         FlightState::Touching { .. } => {
                             ui.colored_label(egui::Color32::YELLOW, "touching the ground");
                         }
+                        FlightState::Snagged { .. } => {
+                            ui.colored_label(egui::Color32::YELLOW, "touching an obstacle");
+                        }
+                        FlightState::Caught { since } => {
+                            ui.colored_label(
+                                egui::Color32::ORANGE,
+                                format!("CAUGHT since {since:.1} s"),
+                            );
+                        }
                         FlightState::Crashed { at } => {
                             ui.colored_label(egui::Color32::RED, format!("CRASHED at {at:.1} s"));
                         }

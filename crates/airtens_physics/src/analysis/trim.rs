@@ -252,6 +252,7 @@ impl Simulation {
             }
         }
         let tethers = eq.tether_tensions();
+        let pulls = eq.tether_pulls();
         let cables = eq.cable_tensions();
         if tethers.iter().any(|&(_, tension, _)| tension <= 0.0) {
             return Err(TrimError::SlackTether { speed });
@@ -272,10 +273,11 @@ impl Simulation {
                 particle.velocity = Vector3::zeros();
             }
         }
-        for &(id, tension, length) in &tethers {
+        for (&(id, tension, length), &(_, pull)) in tethers.iter().zip(&pulls) {
             if let Some(t) = self.tether_mut(id) {
                 t.tension = tension;
                 t.length = length;
+                t.pull = pull;
             }
         }
         for &(id, tension, length) in &cables {

@@ -4,10 +4,11 @@
 use super::{At, DesignError, KiteDesign, KitePose, Rest};
 use crate::Vector3;
 use crate::blueprint::{
-    Blueprint, BuildError, CableEntry, FoilEntry, PointRef, RestLength, StructureBuilder,
+    Blueprint, BuildError, CableEntry, FoilEntry, LineSpec, PointRef, RestLength, StructureBuilder,
     TetherEntry,
 };
 use crate::foil::triangle_area;
+use crate::line::LineDrag;
 use crate::motor::MotorLimits;
 use crate::rod::{RodPlacement, RodSpec};
 use crate::spring::SpringParams;
@@ -175,6 +176,14 @@ impl KiteDesign {
                 max_speed: t.reel_speed,
                 min_length: t.min_length,
                 max_length: t.max_length,
+            },
+            line: LineSpec {
+                segments: t.segments,
+                density: t.line_density,
+                drag: LineDrag {
+                    diameter: t.diameter,
+                    drag_coefficient: t.drag_coefficient,
+                },
             },
         });
         let mut blueprint = b.build().map_err(|e| build_error(self, e))?;

@@ -165,6 +165,38 @@ impl KiteDesign {
         within("tether", "damping", t.damping, DAMP, "N s/m")?;
         within(
             "tether",
+            "segments",
+            t.segments as f64,
+            (1.0, crate::blueprint::MAX_LINE_SEGMENTS as f64),
+            "",
+        )?;
+        within(
+            "tether",
+            "line_density",
+            t.line_density,
+            (0.0, 10.0),
+            "kg/m",
+        )?;
+        within("tether", "diameter", t.diameter, (0.0, 1.0), "m")?;
+        within(
+            "tether",
+            "drag_coefficient",
+            t.drag_coefficient,
+            (0.0, 10.0),
+            "",
+        )?;
+        if t.segments > 1 && t.line_density <= 0.0 {
+            return Err(DesignError::in_field(
+                "tether",
+                "line_density",
+                format!(
+                    "must be positive when the line has {} segments (its points carry its mass), got {}",
+                    t.segments, t.line_density
+                ),
+            ));
+        }
+        within(
+            "tether",
             "reel_speed",
             t.reel_speed,
             (0.0, MAX_SPEED),

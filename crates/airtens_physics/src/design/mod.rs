@@ -199,6 +199,27 @@ pub struct TetherDesign {
     pub min_length: f64,
     /// Longest length the reel allows, m.
     pub max_length: f64,
+    /// Straight segments of the line (1: a massless spring; more: a chain
+    /// whose points carry the line's mass, sag, drag and collide).
+    #[serde(default = "one_segment")]
+    pub segments: usize,
+    /// Mass per metre of line, kg/m (needed with more than one segment).
+    #[serde(default)]
+    pub line_density: f64,
+    /// Line diameter for its drag, m (0: no drag).
+    #[serde(default)]
+    pub diameter: f64,
+    /// Cross-flow drag coefficient of the line.
+    #[serde(default = "line_drag_coefficient")]
+    pub drag_coefficient: f64,
+}
+
+fn one_segment() -> usize {
+    1
+}
+
+fn line_drag_coefficient() -> f64 {
+    crate::line::LineDrag::NONE.drag_coefficient
 }
 
 /// The steering actuator: a steering input `u` in `[-1, 1]` sets each driven

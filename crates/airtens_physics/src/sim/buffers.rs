@@ -53,13 +53,49 @@ pub(crate) struct TetherRuntime {
     pub anchor: Vector3,
     pub anchor_velocity: Vector3,
     pub end: AttachPoint,
+    /// The points the line runs through, from the anchor's side.
+    pub via: Vec<AttachPoint>,
+    /// Which of the segments between `via` points were taut when the
+    /// implicit step last took them in.
+    pub linked_taut: Vec<bool>,
     pub params: SpringParams,
+    pub drag: crate::line::LineDrag,
     pub reel_rate: f64,
     pub limits: MotorLimits,
     pub tension: f64,
     pub length: f64,
     /// The pull on the anchor, N.
     pub pull: Vector3,
+}
+
+impl TetherRuntime {
+    /// How many straight segments it has.
+    pub fn segments(&self) -> usize {
+        self.via.len() + 1
+    }
+
+    /// One segment's spring (a share of the whole line's).
+    pub fn segment_params(&self) -> SpringParams {
+        let n = self.segments() as f64;
+        SpringParams {
+            rest_length: self.params.rest_length / n,
+            stiffness: self.params.stiffness * n,
+            damping: self.params.damping * n,
+        }
+    }
+
+    /// Its points after the anchor: `via`, then the end.
+    pub fn points(&self) -> impl Iterator<Item = &AttachPoint> {
+        self.via.iter().chain(std::iter::once(&self.end))
+    }
+
+    /// Every attachment point moved by `f` (islands re-index them).
+    pub fn shift_points(&mut self, f: impl Fn(AttachPoint) -> AttachPoint) {
+        self.end = f(self.end);
+        for p in &mut self.via {
+            *p = f(*p);
+        }
+    }
 }
 
 /// An obstacle that passed its checks.
@@ -118,6 +154,10 @@ pub(crate) struct Buffers {
     pub coupling_dt: f64,
     /// The cables' implicit terms.
     pub cable_links: CableLinks,
+    /// A segment of a segmented tether went taut or slack since its terms
+    /// were built: rebuild them in this substep (a stiff line segment left
+    /// out of the implicit step would be unstable).
+    pub links_stale: bool,
     /// Scratch: this step's velocity change of every particle.
     pub dv: Vec<Vector3>,
     /// The rod each particle is a node of (`usize::MAX` for none).
@@ -127,6 +167,8 @@ pub(crate) struct Buffers {
     /// Scratch: rods sorted along the sweep axis, and the candidate pairs.
     pub rod_order: Vec<usize>,
     pub rod_pairs: Vec<(usize, usize)>,
+    /// Scratch: the rod and line segments checked against obstacles.
+    pub segment_scratch: Vec<(usize, usize)>,
     /// Foils that felt a non-finite wind: the foil, where, what, and when.
     pub wind_failures: Vec<(FoilId, Vector3, Vector3, f64)>,
 }

@@ -11,7 +11,7 @@
 use super::buffers::Buffers;
 use crate::Vector3;
 use crate::attachment::AttachPoint;
-use crate::implicit::{dense_cholesky, dense_solve, free_particle_matrix};
+use crate::implicit::{Envelope, dense_cholesky, dense_solve, free_particle_matrix};
 
 /// One taut cable's term.
 #[derive(Clone, Debug)]
@@ -37,6 +37,8 @@ pub(crate) struct LinkGroup {
     first: usize,
     count: usize,
     factor: Vec<f64>,
+    /// Where the factor's non-zeros are.
+    envelope: Envelope,
     wty: Vec<f64>,
 }
 
@@ -46,6 +48,10 @@ pub(crate) struct CableLinks {
     links: Vec<CableLink>,
     groups: Vec<LinkGroup>,
     scatter: Vec<Vector3>,
+    /// Scratch: `(particle, link)` for every link end, sorted.
+    touch: Vec<(usize, usize)>,
+    /// Scratch: the column each row's entry was last computed for.
+    seen: Vec<usize>,
     rhs: Vec<Vector3>,
     q: Vec<f64>,
     k: Vec<f64>,
@@ -60,6 +66,33 @@ impl CableLink {
     }
 }
 
+/// A line's vector and length between `ends` when it is taut (longer than
+/// its rest length), the condition for its implicit term.
+pub(crate) fn taut_axis(
+    ends: &[AttachPoint; 2],
+    params: &crate::spring::SpringParams,
+    position: &[Vector3],
+) -> Option<(Vector3, f64)> {
+    let d = ends[1].sample(position) - ends[0].sample(position);
+    let len = d.norm();
+    (len.is_finite() && len > params.rest_length && len > 0.0).then_some((d, len))
+}
+
+/// Above this many links in a structure, `W^T Y` is built from the links
+/// that touch each column's particles rather than row by row.
+const SPARSE_LINKS: usize = 32;
+
+/// Two unit vectors perpendicular to the unit vector `u` and to each other.
+fn perpendiculars(u: &Vector3) -> (Vector3, Vector3) {
+    let helper = if u.x.abs() < 0.6 {
+        Vector3::x()
+    } else {
+        Vector3::y()
+    };
+    let e1 = u.cross(&helper).normalize();
+    (e1, u.cross(&e1))
+}
+
 impl Buffers {
     /// Rebuilds the cable terms from the current positions and the rods'
     /// current factorisations.
@@ -68,33 +101,75 @@ impl Buffers {
         let n = self.position.len();
         links.scatter.resize(n, Vector3::zeros());
         let mut count = 0;
-        for c in &self.cables {
-            let [a, b] = c.ends;
-            let d = b.sample(&self.position) - a.sample(&self.position);
-            let len = d.norm();
-            if !len.is_finite() || len <= c.params.rest_length || len <= 0.0 {
+        // The cables, then the segments between the points of segmented
+        // tethers (their first segment, from the anchor, is a coupling). A
+        // line segment also takes its tension's transverse stiffness `T / l`
+        // in, across it in two directions: a light line under a kite's pull
+        // would otherwise whip (its waves are far faster than a step).
+        let chains = self.tethers.iter().flat_map(|t| {
+            let params = t.segment_params();
+            t.via
+                .iter()
+                .zip(t.points().skip(1))
+                .map(move |(a, b)| ([*a, *b], params, true))
+        });
+        let segments = self
+            .cables
+            .iter()
+            .map(|c| (c.ends, c.params, false))
+            .chain(chains);
+        for (ends, params, line) in segments {
+            let a = ends[0];
+            let Some((d, len)) = taut_axis(&ends, &params, &self.position) else {
                 continue;
+            };
+            let u = d / len;
+            let axial = dt * dt * params.stiffness;
+            let mut terms = [(u, dt * params.damping + axial, axial); 3];
+            let mut used = 1;
+            let across = dt * dt * params.stiffness * (len - params.rest_length) / len;
+            // (Left out when barely taut: a vanishing term would make the
+            // capacitance matrix singular.)
+            if line && across > 1e-6 * axial {
+                let (e1, e2) = perpendiculars(&u);
+                terms[1] = (e1, across, across);
+                terms[2] = (e2, across, across);
+                used = 3;
             }
-            if links.links.len() <= count {
-                links.links.push(CableLink {
-                    ends: c.ends,
-                    u: Vector3::zeros(),
-                    s: 0.0,
-                    k_dt2: 0.0,
-                    group: 0,
-                    y: Vec::new(),
-                });
+            for &(u, s, k_dt2) in &terms[..used] {
+                if links.links.len() <= count {
+                    links.links.push(CableLink {
+                        ends,
+                        u: Vector3::zeros(),
+                        s: 0.0,
+                        k_dt2: 0.0,
+                        group: 0,
+                        y: Vec::new(),
+                    });
+                }
+                let link = &mut links.links[count];
+                count += 1;
+                link.ends = ends;
+                link.u = u;
+                link.s = s;
+                link.k_dt2 = k_dt2;
+                link.group = self.group[a.i];
+                link.y.clear();
             }
-            let link = &mut links.links[count];
-            count += 1;
-            link.ends = c.ends;
-            link.u = d / len;
-            link.s = dt * c.params.damping + dt * dt * c.params.stiffness;
-            link.k_dt2 = dt * dt * c.params.stiffness;
-            link.group = self.group[a.i];
-            link.y.clear();
         }
         links.links.truncate(count);
+        for t in &mut self.tethers {
+            let params = t.segment_params();
+            for k in 0..t.via.len() {
+                let b = if k + 1 < t.via.len() {
+                    t.via[k + 1]
+                } else {
+                    t.end
+                };
+                t.linked_taut[k] = taut_axis(&[t.via[k], b], &params, &self.position).is_some();
+            }
+        }
+        self.links_stale = false;
         links.links.sort_by_key(|l| l.group);
         // Y = A0^-1 w, block by block (a rod, or a free particle).
         for li in 0..links.links.len() {
@@ -168,27 +243,58 @@ impl Buffers {
             used += 1;
             g.wty.clear();
             g.wty.resize(m * m, 0.0);
+            // A column's entries are non-zero only in the rows of links that
+            // touch its `y`: with many links (a tether chain's touch their
+            // neighbours' only) only those are computed, found by particle.
+            let sparse = m > SPARSE_LINKS;
+            let touch = &mut links.touch;
+            touch.clear();
+            if sparse {
+                for arow in 0..m {
+                    let [a, b] = links.links[start + arow].ends;
+                    touch.extend([a.i, a.j, b.i, b.j].map(|p| (p, arow)));
+                }
+                touch.sort_unstable();
+                touch.dedup();
+            }
+            links.seen.clear();
+            links.seen.resize(m, usize::MAX);
             for bcol in 0..m {
-                for &(p, v) in &links.links[start + bcol].y {
+                let column = &links.links[start + bcol].y;
+                for &(p, v) in column {
                     links.scatter[p] = v;
                 }
-                for arow in 0..m {
-                    g.wty[arow * m + bcol] = links.links[start + arow].dot(&links.scatter);
+                if sparse {
+                    for &(p, _) in column {
+                        let from = touch.partition_point(|t| t.0 < p);
+                        for &(_, arow) in touch[from..].iter().take_while(|t| t.0 == p) {
+                            if links.seen[arow] != bcol {
+                                links.seen[arow] = bcol;
+                                g.wty[arow * m + bcol] =
+                                    links.links[start + arow].dot(&links.scatter);
+                            }
+                        }
+                    }
+                } else {
+                    for arow in 0..m {
+                        g.wty[arow * m + bcol] = links.links[start + arow].dot(&links.scatter);
+                    }
                 }
-                for &(p, _) in &links.links[start + bcol].y {
+                for &(p, _) in column {
                     links.scatter[p] = Vector3::zeros();
                 }
             }
             // Symmetrise (W^T A0^-1 W is symmetric up to rounding).
             g.factor.clear();
-            g.factor.extend((0..m * m).map(|k| {
-                let (i, j) = (k / m, k % m);
-                0.5 * (g.wty[i * m + j] + g.wty[j * m + i])
-            }));
+            for i in 0..m {
+                let wty = &g.wty;
+                g.factor
+                    .extend((0..m).map(|j| 0.5 * (wty[i * m + j] + wty[j * m + i])));
+            }
             for i in 0..m {
                 g.factor[i * m + i] += 1.0 / links.links[start + i].s;
             }
-            let ok = dense_cholesky(&mut g.factor, m);
+            let ok = dense_cholesky(&mut g.factor, m, &mut g.envelope);
             g.first = start;
             g.count = if ok { m } else { 0 };
             start = end;
@@ -226,7 +332,7 @@ impl Buffers {
                 let row = &g.wty[a * m..(a + 1) * m];
                 *qa -= row.iter().zip(k.iter()).map(|(w, k)| w * k).sum::<f64>();
             }
-            dense_solve(&g.factor, m, q);
+            dense_solve(&g.factor, m, &g.envelope, q);
             for (a, l) in group.iter().enumerate() {
                 let alpha = k[a] + q[a];
                 for &(p, v) in &l.y {

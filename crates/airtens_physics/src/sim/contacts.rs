@@ -61,6 +61,22 @@ impl Buffers {
             hi = hi.sup(&x).sup(&from);
             reach = reach.max(self.radius[i]);
         }
+        // The segments: every rod's, and every line segment between two
+        // particles (a line's end on a rod point is held by the rod's).
+        let mut segments = std::mem::take(&mut self.segment_scratch);
+        segments.clear();
+        for r in &self.rods {
+            segments.extend((r.first..r.first + r.count - 1).map(|a| (a, a + 1)));
+        }
+        for t in &self.tethers {
+            segments.extend(
+                t.via
+                    .iter()
+                    .zip(t.points().skip(1))
+                    .filter(|(a, b)| a.w == 0.0 && b.w == 0.0 && a.i != b.i)
+                    .map(|(a, b)| (a.i, b.i)),
+            );
+        }
         let mut obstacles = std::mem::take(&mut self.obstacles);
         for o in &mut obstacles {
             o.placement.position += o.placement.velocity * dt;
@@ -113,70 +129,69 @@ impl Buffers {
             if !o.shape.is_convex_solid() {
                 continue;
             }
-            // Rod segments whose middle touches (a pole between two nodes).
-            for r in 0..self.rods.len() {
-                let (first, count) = (self.rods[r].first, self.rods[r].count);
-                for a in first..first + count - 1 {
-                    let b = a + 1;
-                    if self.pinned[a] && self.pinned[b] {
-                        continue;
-                    }
-                    let (xa, xb) = (self.position[a], self.position[b]);
-                    let (fa, fb) = (xa - self.velocity[a] * dt, xb - self.velocity[b] * dt);
-                    let radius = self.radius[a].max(self.radius[b]);
-                    let travel = (xa - fa).norm().max((xb - fb).norm());
-                    let mid = (xa + xb) * 0.5;
-                    if !(travel.is_finite() && near(&mid, radius + travel + 0.5 * (xb - xa).norm()))
-                    {
-                        continue;
-                    }
-                    let samples =
-                        ((travel / radius.max(1e-3)).ceil() as usize).clamp(1, MAX_PATH_SAMPLES);
-                    let mut found = None;
-                    first_touch(samples, |f| {
-                        let (sa, sb) = (fa + (xa - fa) * f, fb + (xb - fb) * f);
-                        let (t, d, n) = deepest_on_segment(&sa, &sb, &o.shape, &o.placement);
-                        let inside = d < radius && t > 0.02 && t < 0.98;
-                        if inside {
-                            found = Some((f, t, d, n));
-                        }
-                        inside
-                    });
-                    let Some((f, t, d, n)) = found else { continue };
-                    self.position[a] = fa + (xa - fa) * f;
-                    self.position[b] = fb + (xb - fb) * f;
-                    let c = self.position[a] + (self.position[b] - self.position[a]) * t;
-                    let mut surface = c - n * d;
-                    let mut surface_velocity = o.placement.velocity_at(&surface);
-                    let contact = crate::collide::SegmentContact {
-                        t,
-                        normal: -n,
-                        depth: (radius - d).min(crate::obstacle::MAX_PUSH_PER_STEP),
-                    };
-                    let (left, right) = self.position.split_at_mut(b);
-                    let (vl, vr) = self.velocity.split_at_mut(b);
-                    let jn = resolve_segment_contact(
-                        ContactBodies {
-                            x: [&mut surface, &mut left[a], &mut right[0]],
-                            v: [&mut surface_velocity, &mut vl[a], &mut vr[0]],
-                            inv_mass: [0.0, self.inv_mass[a], self.inv_mass[b]],
-                        },
-                        &contact,
-                        &o.material,
-                    );
-                    let node = if t < 0.5 { a } else { b };
-                    events.obstacle(ObstacleContact {
-                        particle: self.ids[node],
-                        obstacle: o.id,
-                        point: surface,
-                        normal: n,
-                        impulse: jn,
-                        peak_force: jn / dt,
-                    });
+            // Rod and line segments whose middle touches (a pole between
+            // two nodes).
+            for &(a, b) in &segments {
+                if self.pinned[a] && self.pinned[b] {
+                    continue;
                 }
+                let (xa, xb) = (self.position[a], self.position[b]);
+                let (fa, fb) = (xa - self.velocity[a] * dt, xb - self.velocity[b] * dt);
+                let radius = self.radius[a].max(self.radius[b]);
+                let travel = (xa - fa).norm().max((xb - fb).norm());
+                let mid = (xa + xb) * 0.5;
+                if !(travel.is_finite() && near(&mid, radius + travel + 0.5 * (xb - xa).norm())) {
+                    continue;
+                }
+                let samples =
+                    ((travel / radius.max(1e-3)).ceil() as usize).clamp(1, MAX_PATH_SAMPLES);
+                let mut found = None;
+                // Touches within a node's sphere of the ends are the nodes'.
+                let edge = (radius / (xb - xa).norm()).min(0.02);
+                first_touch(samples, |f| {
+                    let (sa, sb) = (fa + (xa - fa) * f, fb + (xb - fb) * f);
+                    let (t, d, n) = deepest_on_segment(&sa, &sb, &o.shape, &o.placement);
+                    let inside = d < radius && t > edge && t < 1.0 - edge;
+                    if inside {
+                        found = Some((f, t, d, n));
+                    }
+                    inside
+                });
+                let Some((f, t, d, n)) = found else { continue };
+                self.position[a] = fa + (xa - fa) * f;
+                self.position[b] = fb + (xb - fb) * f;
+                let c = self.position[a] + (self.position[b] - self.position[a]) * t;
+                let mut surface = c - n * d;
+                let mut surface_velocity = o.placement.velocity_at(&surface);
+                let contact = crate::collide::SegmentContact {
+                    t,
+                    normal: -n,
+                    depth: (radius - d).min(crate::obstacle::MAX_PUSH_PER_STEP),
+                };
+                let (xa, xb) = two_mut(&mut self.position, a, b);
+                let (va, vb) = two_mut(&mut self.velocity, a, b);
+                let jn = resolve_segment_contact(
+                    ContactBodies {
+                        x: [&mut surface, xa, xb],
+                        v: [&mut surface_velocity, va, vb],
+                        inv_mass: [0.0, self.inv_mass[a], self.inv_mass[b]],
+                    },
+                    &contact,
+                    &o.material,
+                );
+                let node = if t < 0.5 { a } else { b };
+                events.obstacle(ObstacleContact {
+                    particle: self.ids[node],
+                    obstacle: o.id,
+                    point: surface,
+                    normal: n,
+                    impulse: jn,
+                    peak_force: jn / dt,
+                });
             }
         }
         self.obstacles = obstacles;
+        self.segment_scratch = segments;
     }
 
     /// Pushes every rod node out of every other rod's segments.
@@ -320,4 +335,16 @@ pub(crate) fn boxes_overlap(
     margin: f64,
 ) -> bool {
     (0..3).all(|k| !(alo[k] - margin > bhi[k] || blo[k] - margin > ahi[k]))
+}
+
+/// Two distinct elements of a slice, both mutable.
+fn two_mut<T>(items: &mut [T], a: usize, b: usize) -> (&mut T, &mut T) {
+    assert_ne!(a, b, "a segment joins two different particles");
+    if a < b {
+        let (left, right) = items.split_at_mut(b);
+        (&mut left[a], &mut right[0])
+    } else {
+        let (left, right) = items.split_at_mut(a);
+        (&mut right[0], &mut left[b])
+    }
 }

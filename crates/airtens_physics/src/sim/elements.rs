@@ -222,10 +222,15 @@ impl Foil {
     }
 }
 
-/// A tension-only line from a fixed anchor to a point of a structure.
+/// A tension-only line from a fixed anchor to a point of a structure:
+/// one straight segment, or a chain of segments through the points `via`
+/// (usually free particles carrying the line's mass, which then sags, drags
+/// and collides). The spring is the whole line's: each of the `n` segments
+/// has a rest length `rest_length / n`, stiffness `n k` and damping `n c`.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Tether {
     end: Point,
+    via: Vec<Point>,
     /// The anchor, m (may be moved between steps).
     pub anchor: Vector3,
     /// The anchor's velocity, m/s (an anchor a player carries): the
@@ -237,9 +242,13 @@ pub struct Tether {
     pub reel_rate: f64,
     /// Reel speed limit and length limits.
     pub reel: MotorLimits,
-    /// Tension in the last substep, N (written by the step).
+    /// The line's cross-flow drag (each segment in the wind at its middle).
+    pub drag: crate::line::LineDrag,
+    /// Tension at the held end in the last substep, N (written by the
+    /// step; the pull on the anchor is [`Tether::pull`]).
     pub tension: f64,
-    /// Length anchor to end in the last substep, m (written by the step).
+    /// Length along the line, anchor to end, in the last substep, m
+    /// (written by the step).
     pub length: f64,
     /// The tether's pull on its anchor in the last substep, N (written by
     /// the step; zero when slack).
@@ -255,11 +264,13 @@ impl Tether {
     pub fn new(anchor: Vector3, end: Point, spring: SpringParams, reel: MotorLimits) -> Self {
         Tether {
             end,
+            via: Vec::new(),
             anchor,
             anchor_velocity: Vector3::zeros(),
             spring,
             reel_rate: 0.0,
             reel,
+            drag: crate::line::LineDrag::NONE,
             tension: 0.0,
             length: 0.0,
             pull: Vector3::zeros(),
@@ -268,9 +279,25 @@ impl Tether {
         }
     }
 
+    /// The same line through the points `via`, from the anchor's side.
+    pub fn through(mut self, via: Vec<Point>) -> Self {
+        self.via = via;
+        self
+    }
+
     /// The point it holds.
     pub fn end(&self) -> Point {
         self.end
+    }
+
+    /// The points the line runs through between the anchor and its end.
+    pub fn via(&self) -> &[Point] {
+        &self.via
+    }
+
+    /// How many straight segments it has.
+    pub fn segments(&self) -> usize {
+        self.via.len() + 1
     }
 }
 

@@ -182,7 +182,7 @@ impl Equations<'_> {
                 ForceTerm::RodBending => b.rod_bending_forces(),
                 ForceTerm::Cables => b.cable_forces(),
                 ForceTerm::Foils => b.aero_forces(&air),
-                ForceTerm::Tethers => b.tether_forces(),
+                ForceTerm::Tethers => b.tether_forces(&air),
                 ForceTerm::ForceLaws => b.force_law_forces(&air, self.laws),
             }
         }
@@ -236,6 +236,16 @@ impl Equations<'_> {
         b.tethers
             .iter()
             .map(|t| (t.id, t.tension, t.length))
+            .collect()
+    }
+
+    /// Each tether's pull on its anchor (N) at the last evaluation that
+    /// included [`ForceTerm::Tethers`].
+    pub fn tether_pulls(&self) -> Vec<(super::TetherId, Vector3)> {
+        self.buffers
+            .tethers
+            .iter()
+            .map(|t| (t.id, t.pull))
             .collect()
     }
 

@@ -280,7 +280,7 @@ fn split(b: &mut Buffers, cuts: &[usize], islands: &mut [Island]) {
         let tethers = b.tethers.partition_point(|t| group[t.end.i] < g1);
         d.tethers.clear();
         d.tethers.extend(b.tethers.drain(..tethers).map(|mut t| {
-            t.end = t.end.shifted(down);
+            t.shift_points(|p| p.shifted(down));
             t
         }));
         b.cable_links
@@ -329,7 +329,7 @@ fn merge(b: &mut Buffers, islands: &mut [Island]) {
             f
         }));
         b.tethers.extend(d.tethers.drain(..).map(|mut t| {
-            t.end = t.end.shifted(up);
+            t.shift_points(|p| p.shifted(up));
             t
         }));
         b.cable_links.append_from(&mut d.cable_links, p0, g0);

@@ -4,7 +4,7 @@
 //! crashed ([`FlightState`]).
 
 use super::elements::{CableId, FoilId, ParticleId, Point, RodId, TetherId};
-use super::events::{GroundContact, KiteCrash};
+use super::events::{GroundContact, KiteCrash, ObstacleContact};
 use super::ids::Id;
 use super::layout::Elements;
 use crate::Vector3;
@@ -16,13 +16,17 @@ pub type KiteId = Id<Kite>;
 /// Seconds on the ground after which a kite that is not flipped counts as crashed.
 pub const CRASH_HOLD: f64 = 1.0;
 
-/// Whether a kite is flying, touching the ground, or has crashed.
+/// Whether a kite is flying, touching the ground, caught on an obstacle, or
+/// has crashed.
 ///
 /// A kite that touches the ground (any of its particles in contact) and
 /// either lies flipped (its windward normal pointing up) or stays on the
 /// ground for [`CRASH_HOLD`] seconds has crashed: its flight is over (the
 /// report's Figure 3 ends such flights). A touch that it flies away from is
-/// only a touch.
+/// only a touch. A kite that touches an obstacle (and not the ground) is
+/// snagged; held there for [`CRASH_HOLD`] seconds it is caught (in a tree,
+/// on a roof): not flying, but not crashed either, since the wind or the
+/// line may still free it.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub enum FlightState {
     /// Nothing touches the ground.
@@ -33,11 +37,33 @@ pub enum FlightState {
         /// When the touch began, s.
         since: f64,
     },
+    /// Touching an obstacle, off the ground, since this simulated time, s.
+    Snagged {
+        /// When the touch began, s.
+        since: f64,
+    },
+    /// Held off the ground by an obstacle for [`CRASH_HOLD`] seconds or
+    /// more, since the touch that began at this simulated time, s.
+    Caught {
+        /// When the touch began, s.
+        since: f64,
+    },
     /// Crashed at this simulated time, s (final).
     Crashed {
         /// When it crashed, s.
         at: f64,
     },
+}
+
+/// What a kite touched during an advance.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Touch {
+    /// Nothing.
+    Nothing,
+    /// An obstacle, not the ground.
+    Obstacle,
+    /// The ground (with or without an obstacle).
+    Ground,
 }
 
 impl FlightState {
@@ -46,18 +72,35 @@ impl FlightState {
         matches!(self, FlightState::Crashed { .. })
     }
 
-    /// The next state after an advance to `time` with the kite touching the
-    /// ground or not, and its windward normal `normal`.
-    pub fn next(self, time: f64, touching: bool, normal: Vector3) -> FlightState {
-        match self {
-            FlightState::Crashed { .. } => self,
-            _ if !touching => FlightState::Flying,
-            FlightState::Flying if normal.y > 0.0 => FlightState::Crashed { at: time },
-            FlightState::Flying => FlightState::Touching { since: time },
-            FlightState::Touching { since } if normal.y > 0.0 || time - since >= CRASH_HOLD => {
-                FlightState::Crashed { at: time }
+    /// Whether an obstacle holds it (see [`FlightState::Caught`]).
+    pub fn caught(&self) -> bool {
+        matches!(self, FlightState::Caught { .. })
+    }
+
+    /// The next state after an advance to `time` in which the kite touched
+    /// `touch`, with its windward normal `normal`.
+    pub fn next(self, time: f64, touch: Touch, normal: Vector3) -> FlightState {
+        use FlightState::*;
+        match (self, touch) {
+            (Crashed { .. }, _) => self,
+            (_, Touch::Nothing) => Flying,
+            (Touching { since }, Touch::Ground) => {
+                if normal.y > 0.0 || time - since >= CRASH_HOLD {
+                    Crashed { at: time }
+                } else {
+                    self
+                }
             }
-            touching @ FlightState::Touching { .. } => touching,
+            (_, Touch::Ground) if normal.y > 0.0 => Crashed { at: time },
+            (_, Touch::Ground) => Touching { since: time },
+            (Snagged { since } | Caught { since }, Touch::Obstacle) => {
+                if time - since >= CRASH_HOLD {
+                    Caught { since }
+                } else {
+                    Snagged { since }
+                }
+            }
+            (_, Touch::Obstacle) => Snagged { since: time },
         }
     }
 }
@@ -237,6 +280,7 @@ impl Kite {
         time: f64,
         mean_wind: &Vector3,
         contacts: &[GroundContact],
+        obstacle_contacts: &[ObstacleContact],
     ) -> Option<KiteCrash> {
         let parts = &self.parts;
         let (mut mass, mut moment, mut momentum) = (0.0, Vector3::zeros(), Vector3::zeros());
@@ -279,11 +323,16 @@ impl Kite {
         } else {
             Vector3::zeros()
         };
-        let touching = contacts
-            .iter()
-            .any(|c| parts.particles.contains(&c.particle));
+        let ours = |p: &ParticleId| parts.particles.contains(p);
+        let touch = if contacts.iter().any(|c| ours(&c.particle)) {
+            Touch::Ground
+        } else if obstacle_contacts.iter().any(|c| ours(&c.particle)) {
+            Touch::Obstacle
+        } else {
+            Touch::Nothing
+        };
         let before = self.state;
-        self.state = before.next(time, touching, normal);
+        self.state = before.next(time, touch, normal);
         self.sample = Some(KiteSample {
             time,
             centre_of_mass: com,
@@ -320,19 +369,45 @@ mod tests {
     fn a_touch_is_not_a_crash_but_flipped_or_staying_down_is() {
         let down = Vector3::new(-0.2, -1.0, 0.0);
         let up = Vector3::new(0.0, 1.0, 0.0);
-        let s = FlightState::Flying.next(1.0, true, down);
+        let s = FlightState::Flying.next(1.0, Touch::Ground, down);
         assert_eq!(s, FlightState::Touching { since: 1.0 });
-        assert_eq!(s.next(1.5, false, down), FlightState::Flying);
-        assert_eq!(s.next(1.5, true, down), s);
+        assert_eq!(s.next(1.5, Touch::Nothing, down), FlightState::Flying);
+        assert_eq!(s.next(1.5, Touch::Ground, down), s);
         assert_eq!(
-            s.next(1.0 + CRASH_HOLD, true, down),
+            s.next(1.0 + CRASH_HOLD, Touch::Ground, down),
             FlightState::Crashed {
                 at: 1.0 + CRASH_HOLD
             }
         );
-        assert_eq!(s.next(1.2, true, up), FlightState::Crashed { at: 1.2 });
-        let crashed = FlightState::Flying.next(3.0, true, up);
+        assert_eq!(
+            s.next(1.2, Touch::Ground, up),
+            FlightState::Crashed { at: 1.2 }
+        );
+        let crashed = FlightState::Flying.next(3.0, Touch::Ground, up);
         assert!(crashed.crashed());
-        assert_eq!(crashed.next(9.0, false, down), crashed);
+        assert_eq!(crashed.next(9.0, Touch::Nothing, down), crashed);
+    }
+
+    #[test]
+    fn held_by_an_obstacle_is_snagged_then_caught_and_the_ground_still_crashes() {
+        let down = Vector3::new(-0.2, -1.0, 0.0);
+        let up = Vector3::new(0.0, 1.0, 0.0);
+        // Flipped against a branch is not a crash: only the ground ends a flight.
+        let s = FlightState::Flying.next(2.0, Touch::Obstacle, up);
+        assert_eq!(s, FlightState::Snagged { since: 2.0 });
+        assert_eq!(s.next(2.5, Touch::Obstacle, down), s);
+        let caught = s.next(2.0 + CRASH_HOLD, Touch::Obstacle, down);
+        assert_eq!(caught, FlightState::Caught { since: 2.0 });
+        assert!(caught.caught() && !caught.crashed());
+        assert_eq!(caught.next(9.0, Touch::Obstacle, down), caught);
+        // Freed by the wind, it flies; dropped from the tree, it touches down.
+        assert_eq!(caught.next(9.0, Touch::Nothing, down), FlightState::Flying);
+        assert_eq!(
+            caught.next(9.0, Touch::Ground, down),
+            FlightState::Touching { since: 9.0 }
+        );
+        // Caught on a fence while lying on the ground is the ground's case.
+        let lying = FlightState::Touching { since: 1.0 };
+        assert!(lying.next(1.0 + CRASH_HOLD, Touch::Ground, down).crashed());
     }
 }

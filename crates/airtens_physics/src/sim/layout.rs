@@ -235,13 +235,22 @@ pub(crate) fn compile(e: &Elements, time: f64, errors: &mut Vec<SimulationError>
     }
     let mut tethers = Vec::new();
     for (id, t) in e.tethers.iter() {
-        match resolve(&t.label, "end", &t.end()) {
-            Ok(end) => tethers.push(TetherRuntime {
+        let via: Result<Vec<_>, _> = t
+            .via()
+            .iter()
+            .enumerate()
+            .map(|(k, p)| resolve(&t.label, &format!("point {} of the line", k + 1), p))
+            .collect();
+        match resolve(&t.label, "end", &t.end()).and_then(|end| Ok((end, via?))) {
+            Ok((end, via)) => tethers.push(TetherRuntime {
                 id,
                 anchor: t.anchor,
                 anchor_velocity: t.anchor_velocity,
                 end,
+                linked_taut: vec![false; via.len()],
+                via,
                 params: t.spring,
+                drag: t.drag,
                 reel_rate: 0.0,
                 limits: t.reel,
                 tension: 0.0,
@@ -283,7 +292,7 @@ pub(crate) fn compile(e: &Elements, time: f64, errors: &mut Vec<SimulationError>
         .iter()
         .map(|c| c.ends.to_vec())
         .chain(foils.iter().map(|f| f.corners.to_vec()));
-    for points in linked.chain(tethers.iter().map(|t| vec![t.end])) {
+    for points in linked.chain(tethers.iter().map(|t| t.points().copied().collect())) {
         for p in &points {
             join(p.i, p.j);
             join(points[0].i, p.i);
@@ -344,6 +353,7 @@ pub(crate) fn compile(e: &Elements, time: f64, errors: &mut Vec<SimulationError>
     foils.sort_by_key(|f| group[f.corners[0].i]);
     for t in &mut tethers {
         moved(&mut t.end);
+        t.via.iter_mut().for_each(moved);
     }
     tethers.sort_by_key(|t| group[t.end.i]);
     let mut group_start = vec![0; groups + 1];
@@ -481,6 +491,7 @@ impl Buffers {
         for t in &mut b.tethers {
             if let Some(tether) = e.tethers.get(t.id) {
                 t.params = tether.spring;
+                t.drag = tether.drag;
                 t.reel_rate = tether.reel_rate;
                 t.limits = tether.reel;
                 t.anchor = tether.anchor;
@@ -573,13 +584,16 @@ impl Buffers {
             }
         }
         for t in &b.tethers {
-            spring(
-                &mut bound,
-                &t.end,
-                t.params.stiffness,
-                t.params.damping,
-                1.0,
-            );
+            let params = t.segment_params();
+            // The first segment holds one point to the anchor; the others
+            // join two points.
+            for (k, p) in t.points().enumerate() {
+                let share = if k == 0 { 1.0 } else { 2.0 };
+                spring(&mut bound, p, params.stiffness, params.damping, share);
+                if let Some(a) = k.checked_sub(1).map(|j| &t.via[j]) {
+                    spring(&mut bound, a, params.stiffness, params.damping, 2.0);
+                }
+            }
         }
         bound.max_dt(&b.inv_mass)
     }

@@ -53,13 +53,13 @@ pub use elements::{
 };
 pub use equations::{Equations, ForceTerm, JACOBIAN_STEP};
 pub use events::{
-    ElementId, ErrorKind, Events, GroundContact, KiteCrash, ObstacleContact, RodContact,
-    SimulationError, Warning,
+    ElementId, ErrorKind, Events, GroundContact, KiteCrash, MAX_LINE_STEP, ObstacleContact,
+    RodContact, SimulationError, Warning,
 };
 pub use force_law::{ForceContext, ForceLaw, ForceLawId};
 pub use ids::{Id, Slots};
 pub use islands::{ISLAND_GAP, PARALLEL_MIN_WORK};
-pub use kite::{CRASH_HOLD, FlightState, Kite, KiteId, KiteParts, KiteSample, SteeredCable};
+pub use kite::{CRASH_HOLD, FlightState, Kite, KiteId, KiteParts, KiteSample, SteeredCable, Touch};
 pub use parallel::{Parallel, ScopedThreads, Serial};
 pub use settings::{Integrator, Settings};
 
@@ -108,6 +108,8 @@ pub struct Simulation {
     islands_used: usize,
     /// Obstacles left out, as they were then.
     refused_obstacles: Vec<(ObstacleId, Obstacle)>,
+    /// Segmented tethers warned of a long step, and the step's bits.
+    line_step_warned: Vec<(TetherId, u64)>,
 }
 
 impl std::fmt::Debug for Simulation {
@@ -379,8 +381,13 @@ impl Simulation {
             let id = self.add_foil(foil);
             ids.foils.push(id);
         }
-        for (entry, end) in &blueprint.tethers {
-            let mut tether = Tether::new(entry.anchor, point(&ids, end), entry.spring, entry.reel);
+        for t in &blueprint.tethers {
+            let entry = &t.entry;
+            let via = t.via.iter().map(|&i| Point::Particle(ids.particles[i]));
+            let mut tether =
+                Tether::new(entry.anchor, point(&ids, &t.end), entry.spring, entry.reel)
+                    .through(via.collect());
+            tether.drag = entry.line.drag;
             tether.label = format!("'{}'", entry.name);
             let id = self.add_tether(tether);
             ids.tethers.push(id);
@@ -417,9 +424,13 @@ impl Simulation {
             spine: ids.rods[kite.spine],
             spar: ids.rods[kite.spar],
             rods: ids.rods.clone(),
+            // The kite without its line's points.
             particles: ids
                 .particles
                 .iter()
+                .enumerate()
+                .filter(|(i, _)| !kite.blueprint.tethers.iter().any(|t| t.via.contains(i)))
+                .map(|(_, p)| p)
                 .chain(ids.rod_nodes.iter().flatten())
                 .copied()
                 .collect(),
@@ -557,6 +568,18 @@ impl Simulation {
         }
         self.stable_dt = self.buffers.stability_limit();
         let dt = self.settings.dt;
+        if dt > MAX_LINE_STEP && self.settings.integrator == Integrator::ImplicitRods {
+            for t in self.buffers.tethers.iter().filter(|t| !t.via.is_empty()) {
+                let key = (t.id, dt.to_bits());
+                if !self.line_step_warned.contains(&key) {
+                    self.line_step_warned.push(key);
+                    self.events.warnings.push(Warning::LineStepTooLong {
+                        tether: t.id,
+                        step: dt,
+                    });
+                }
+            }
+        }
         let mut frozen = Vec::new();
         self.islands_used = if steps > 0 {
             self.islands.run(
@@ -607,11 +630,20 @@ impl Simulation {
         let (elements, time) = (&self.elements, self.time);
         let Events {
             ground_contacts,
+            obstacle_contacts,
             crashes,
             ..
         } = &mut self.events;
         self.kites.for_each_mut(|id, kite| {
-            crashes.extend(kite.measure(id, elements, time, &mean_wind, ground_contacts));
+            let crash = kite.measure(
+                id,
+                elements,
+                time,
+                &mean_wind,
+                ground_contacts,
+                obstacle_contacts,
+            );
+            crashes.extend(crash);
         });
         &self.events
     }
@@ -703,7 +735,7 @@ impl Simulation {
         let mean_wind = self.wind.spec.mean();
         let (elements, time) = (&self.elements, self.time);
         self.kites.for_each_mut(|id, kite| {
-            kite.measure(id, elements, time, &mean_wind, &[]);
+            kite.measure(id, elements, time, &mean_wind, &[], &[]);
         });
     }
 

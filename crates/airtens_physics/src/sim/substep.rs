@@ -9,6 +9,7 @@ use crate::Vector3;
 use crate::attachment::AttachPoint;
 use crate::foil::{foil_aero_with, split_onto_anchors};
 use crate::implicit::NodeCoupling;
+use crate::line::segment_drag;
 use crate::rod_forces::{add_bending_forces, add_segment_forces};
 use crate::spring::cable_force;
 use crate::wind::Air;
@@ -40,7 +41,7 @@ impl Buffers {
         self.spring_forces();
         self.rod_bending_forces();
         self.aero_forces(air);
-        self.tether_forces();
+        self.tether_forces(air);
         self.force_law_forces(air, laws);
         self.integrate();
         if settings.ground {
@@ -98,19 +99,21 @@ impl Buffers {
             }
         };
         for t in &b.tethers {
-            let x = t.end.sample(&b.position);
-            let d = x - t.anchor;
+            // The first segment, from the anchor (the others are cable terms).
+            let first = t.via.first().unwrap_or(&t.end);
+            let params = t.segment_params();
+            let d = first.sample(&b.position) - t.anchor;
             let len = d.norm();
-            if !len.is_finite() || len <= t.params.rest_length {
+            if !len.is_finite() || len <= params.rest_length {
                 continue;
             }
             let u = d / len;
-            let k = axial_stiffness(&u, len, t.params.rest_length, t.params.stiffness);
+            let k = axial_stiffness(&u, len, params.rest_length, params.stiffness);
             add(
                 &mut b.coupling,
-                &t.end,
+                first,
                 &k,
-                &(u * u.transpose() * t.params.damping),
+                &(u * u.transpose() * params.damping),
             );
         }
         const EPS: f64 = 1e-2;
@@ -250,17 +253,51 @@ impl Buffers {
     }
 
     /// Tethers pull their end toward the anchor when taut (their damping on
-    /// the end's speed relative to the anchor's), and the anchor back.
-    pub(super) fn tether_forces(&mut self) {
+    /// the end's speed relative to the anchor's), and the anchor back. A
+    /// segmented tether does so segment by segment, each also dragged by the
+    /// wind at its middle (half onto each of its ends; the anchor's half is
+    /// in its pull).
+    pub(super) fn tether_forces(&mut self, air: &Air<'_>) {
         let b = self;
+        let rho = b.air_density;
         for t in &mut b.tethers {
-            let x = t.end.sample(&b.position);
-            let v = t.end.sample(&b.velocity);
-            let s = cable_force(&x, &t.anchor, &v, &t.anchor_velocity, &t.params);
-            t.tension = s.tension;
-            t.length = s.length;
-            t.pull = -s.on_a;
-            t.end.apply(&mut b.force, s.on_a);
+            let params = t.segment_params();
+            let (mut from_x, mut from_v) = (t.anchor, t.anchor_velocity);
+            let mut length = 0.0;
+            for k in 0..t.segments() {
+                let p = t.via.get(k).copied().unwrap_or(t.end);
+                let from = k.checked_sub(1).map(|j| t.via[j]);
+                let x = p.sample(&b.position);
+                let v = p.sample(&b.velocity);
+                let s = cable_force(&x, &from_x, &v, &from_v, &params);
+                let mut on_p = s.on_a;
+                let mut on_from = -s.on_a;
+                if !t.drag.is_none() {
+                    let middle = (x + from_x) * 0.5;
+                    let wind = if air.is_uniform() {
+                        air.velocity()
+                    } else {
+                        air.at(&middle)
+                    };
+                    let drag = segment_drag(&from_x, &x, &from_v, &v, &wind, rho, &t.drag);
+                    on_p += drag * 0.5;
+                    on_from += drag * 0.5;
+                }
+                p.apply(&mut b.force, on_p);
+                match from {
+                    None => t.pull = on_from,
+                    Some(a) => {
+                        a.apply(&mut b.force, on_from);
+                        if (s.length > params.rest_length) != t.linked_taut[k - 1] {
+                            b.links_stale = true;
+                        }
+                    }
+                }
+                length += s.length;
+                t.tension = s.tension;
+                (from_x, from_v) = (x, v);
+            }
+            t.length = length;
         }
     }
 
@@ -277,7 +314,8 @@ impl Buffers {
             ),
             Integrator::ImplicitRods => {
                 use crate::implicit::{REFACTOR_EVERY, apply_velocity_change, free_particle_dv};
-                let refresh = b.coupling_age >= REFACTOR_EVERY || b.coupling_dt != dt;
+                let refresh =
+                    b.coupling_age >= REFACTOR_EVERY || b.coupling_dt != dt || b.links_stale;
                 if refresh {
                     b.refresh_couplings();
                     b.coupling_age = 0;

@@ -1,0 +1,98 @@
+//! The collision study's pieces: seeded cases, the rigid kite, and one wall
+//! impact of each kite measured (the study itself is `airtens_lab impact`).
+
+use airtens_lab::impact::{Case, RIGID_FACTOR, Target, cases, relax, rigid, run_case};
+use airtens_physics::design::KiteDesign;
+
+fn reference() -> KiteDesign {
+    KiteDesign::load(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../assets/kites/reference.kite.ron"
+    ))
+    .expect("the reference design loads")
+}
+
+#[test]
+fn cases_are_seeded_turned_uniformly_and_in_range() {
+    let a = cases(300, 7);
+    let b = cases(300, 7);
+    assert_eq!(
+        a.iter().map(|c| c.rotation).collect::<Vec<_>>(),
+        b.iter().map(|c| c.rotation).collect::<Vec<_>>()
+    );
+    assert_ne!(cases(3, 8)[0].rotation, a[0].rotation);
+    for (i, c) in a.iter().enumerate() {
+        let norm: f64 = c.rotation.iter().map(|x| x * x).sum();
+        assert!((norm - 1.0).abs() < 1e-12);
+        assert_eq!(
+            c.target,
+            [Target::Wall, Target::Pole, Target::Ground][i % 3]
+        );
+        assert!((2.0..=12.0).contains(&c.speed) || c.target == Target::Ground);
+        assert!((-0.4..=0.4).contains(&c.offset));
+    }
+    // Uniform over rotations: the rotated X axis points up as often as down
+    // (its mean Y component is near zero, its mean square near a third).
+    let ys: Vec<f64> = a
+        .iter()
+        .map(|c| {
+            let [w, x, y, z] = c.rotation;
+            2.0 * (x * y + w * z)
+        })
+        .collect();
+    let mean = ys.iter().sum::<f64>() / ys.len() as f64;
+    let square = ys.iter().map(|y| y * y).sum::<f64>() / ys.len() as f64;
+    assert!(mean.abs() < 0.1, "{mean}");
+    assert!((square - 1.0 / 3.0).abs() < 0.06, "{square}");
+}
+
+#[test]
+fn the_rigid_kite_is_stiffer_by_the_factor_and_otherwise_the_same() {
+    let d = reference();
+    let r = rigid(&d);
+    for (a, b) in d.rods.iter().zip(&r.rods) {
+        assert_eq!(b.stiffness, a.stiffness * RIGID_FACTOR);
+        assert_eq!(b.bending, a.bending * RIGID_FACTOR);
+        assert_eq!((b.mass, b.length), (a.mass, a.length));
+    }
+    for (a, b) in d.cables.iter().zip(&r.cables) {
+        assert_eq!(b.stiffness, a.stiffness * RIGID_FACTOR);
+    }
+    assert_eq!(d.foils, r.foils);
+}
+
+#[test]
+fn into_a_wall_the_rigid_kite_pulls_harder_and_both_lose_most_energy() {
+    let d = reference();
+    let dt = 5e-5;
+    let case = Case {
+        index: 0,
+        target: Target::Wall,
+        speed: 6.0,
+        height: 0.0,
+        // Turned a quarter about Y.
+        rotation: [0.5f64.sqrt(), 0.0, 0.5f64.sqrt(), 0.0],
+        offset: 0.0,
+    };
+    let soft = relax(&d, 10, dt, "tensegrity").unwrap();
+    let hard = relax(&rigid(&d), 10, dt, "rigid").unwrap();
+    let a = run_case(&soft, &case, 9.81).unwrap();
+    let b = run_case(&hard, &case, 9.81).unwrap();
+    assert!(a.touched && b.touched);
+    assert!(
+        b.peak_force > 1.5 * a.peak_force,
+        "rigid {} N against tensegrity {} N",
+        b.peak_force,
+        a.peak_force
+    );
+    assert!(b.peak_deceleration > a.peak_deceleration);
+    for o in [&a, &b] {
+        assert!(o.peak_force.is_finite() && o.peak_force > 0.0);
+        assert!(
+            o.absorbed_share > 0.3 && o.absorbed_share < 1.05,
+            "{}: {}",
+            o.kite,
+            o.absorbed_share
+        );
+    }
+}
