@@ -32,6 +32,8 @@
 
 mod asset;
 mod attachment;
+#[cfg(feature = "avian")]
+pub mod avian;
 mod cable;
 mod clock;
 #[cfg(feature = "keyboard")]
