@@ -300,12 +300,7 @@ pub fn run_case(kite: &RelaxedKite, case: &Case, gravity: f64) -> Result<Outcome
         case.rotation[2],
         case.rotation[3],
     ));
-    let (mut mass, mut moment) = (0.0, Vector3::zeros());
-    for p in kite.particles.iter().filter_map(|&p| sim.particle(p)) {
-        mass += p.mass;
-        moment += p.position * p.mass;
-    }
-    let centre = moment / mass;
+    let (mass, centre, _) = centre_of_mass(&sim, &kite.particles);
     for &p in &kite.particles {
         let particle = sim.particle_mut(p).ok_or("a particle is gone")?;
         particle.position = centre + q * (particle.position - centre);
@@ -323,16 +318,12 @@ pub fn run_case(kite: &RelaxedKite, case: &Case, gravity: f64) -> Result<Outcome
     }
     let obstacle = sim.add_obstacle(obstacle);
     sim.settings_mut().gravity = Vector3::new(0.0, -gravity, 0.0);
+    // The centre of mass's kinetic and gravitational energy, and its height.
     let energy = |sim: &Simulation| {
-        let (mut m, mut x, mut p) = (0.0, Vector3::zeros(), Vector3::zeros());
-        for q in kite.particles.iter().filter_map(|&q| sim.particle(q)) {
-            m += q.mass;
-            x += q.position * q.mass;
-            p += q.velocity * q.mass;
-        }
-        0.5 * p.norm_squared() / m + gravity * x.y
+        let (m, x, v) = centre_of_mass(sim, &kite.particles);
+        (0.5 * m * v.norm_squared() + gravity * m * x.y, x.y)
     };
-    let start_energy = energy(&sim);
+    let (start_energy, start_height) = energy(&sim);
     let kinetic = 0.5 * mass * velocity.norm_squared();
     let window = ((WINDOW / dt).round() as usize).max(1);
     let (mut impulses, mut velocities) = (Vec::new(), Vec::new());
@@ -389,9 +380,10 @@ pub fn run_case(kite: &RelaxedKite, case: &Case, gravity: f64) -> Result<Outcome
         .windows(window + 1)
         .map(|w| (w[window] - w[0]).norm() / (window as f64 * dt) / gravity)
         .fold(0.0, f64::max);
-    let absorbed = start_energy - energy(&sim);
+    let (end_energy, end_height) = energy(&sim);
+    let absorbed = start_energy - end_energy;
     // The energy that came in: the impact's, and gravity's work since.
-    let fallen = start_energy - kinetic - gravity * mass * centre_height(&sim, &kite.particles);
+    let fallen = gravity * mass * (start_height - end_height);
     let energy_in = kinetic + fallen.max(0.0);
     Ok(Outcome {
         case: *case,
@@ -406,14 +398,15 @@ pub fn run_case(kite: &RelaxedKite, case: &Case, gravity: f64) -> Result<Outcome
     })
 }
 
-/// The height of the centre of mass of `particles`, m.
-fn centre_height(sim: &Simulation, particles: &[ParticleId]) -> f64 {
-    let (mut m, mut y) = (0.0, 0.0);
-    for p in particles.iter().filter_map(|&p| sim.particle(p)) {
-        m += p.mass;
-        y += p.position.y * p.mass;
+/// The mass (kg), centre of mass (m) and its velocity (m/s) of `particles`.
+fn centre_of_mass(sim: &Simulation, particles: &[ParticleId]) -> (f64, Vector3, Vector3) {
+    let (mut m, mut x, mut p) = (0.0, Vector3::zeros(), Vector3::zeros());
+    for q in particles.iter().filter_map(|&q| sim.particle(q)) {
+        m += q.mass;
+        x += q.position * q.mass;
+        p += q.velocity * q.mass;
     }
-    y / m
+    (m, x / m, p / m)
 }
 
 /// The obstacle of `case` in front of the turned kite and the kite's

@@ -89,6 +89,20 @@ impl TetherRuntime {
         self.via.iter().chain(std::iter::once(&self.end))
     }
 
+    /// The segments between its points (every one but the anchor's), from
+    /// the anchor's side.
+    pub fn inner_segments(&self) -> impl Iterator<Item = [AttachPoint; 2]> + '_ {
+        (0..self.via.len()).map(|k| self.inner_segment(k))
+    }
+
+    /// The `k`-th of [`Self::inner_segments`]: from `via[k]` to the next point.
+    pub fn inner_segment(&self, k: usize) -> [AttachPoint; 2] {
+        [
+            self.via[k],
+            self.via.get(k + 1).copied().unwrap_or(self.end),
+        ]
+    }
+
     /// Every attachment point moved by `f` (islands re-index them).
     pub fn shift_points(&mut self, f: impl Fn(AttachPoint) -> AttachPoint) {
         self.end = f(self.end);

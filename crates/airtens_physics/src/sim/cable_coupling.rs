@@ -108,10 +108,7 @@ impl Buffers {
         // would otherwise whip (its waves are far faster than a step).
         let chains = self.tethers.iter().flat_map(|t| {
             let params = t.segment_params();
-            t.via
-                .iter()
-                .zip(t.points().skip(1))
-                .map(move |(a, b)| ([*a, *b], params, true))
+            t.inner_segments().map(move |ends| (ends, params, true))
         });
         let segments = self
             .cables
@@ -161,12 +158,8 @@ impl Buffers {
         for t in &mut self.tethers {
             let params = t.segment_params();
             for k in 0..t.via.len() {
-                let b = if k + 1 < t.via.len() {
-                    t.via[k + 1]
-                } else {
-                    t.end
-                };
-                t.linked_taut[k] = taut_axis(&[t.via[k], b], &params, &self.position).is_some();
+                let ends = t.inner_segment(k);
+                t.linked_taut[k] = taut_axis(&ends, &params, &self.position).is_some();
             }
         }
         self.links_stale = false;

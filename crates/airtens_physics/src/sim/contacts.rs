@@ -70,11 +70,9 @@ impl Buffers {
         }
         for t in &self.tethers {
             segments.extend(
-                t.via
-                    .iter()
-                    .zip(t.points().skip(1))
-                    .filter(|(a, b)| a.w == 0.0 && b.w == 0.0 && a.i != b.i)
-                    .map(|(a, b)| (a.i, b.i)),
+                t.inner_segments()
+                    .filter(|[a, b]| a.w == 0.0 && b.w == 0.0 && a.i != b.i)
+                    .map(|[a, b]| (a.i, b.i)),
             );
         }
         let mut obstacles = std::mem::take(&mut self.obstacles);

@@ -273,12 +273,7 @@ impl Buffers {
                 let mut on_p = s.on_a;
                 let mut on_from = -s.on_a;
                 if !t.drag.is_none() {
-                    let middle = (x + from_x) * 0.5;
-                    let wind = if air.is_uniform() {
-                        air.velocity()
-                    } else {
-                        air.at(&middle)
-                    };
+                    let wind = air.at(&((x + from_x) * 0.5));
                     let drag = segment_drag(&from_x, &x, &from_v, &v, &wind, rho, &t.drag);
                     on_p += drag * 0.5;
                     on_from += drag * 0.5;
