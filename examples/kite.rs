@@ -39,7 +39,7 @@ fn main() {
             AirtensRenderPlugin::default(),
             KiteCameraPlugin,
             KitePanelPlugin,
-            support::ExampleKeysPlugin,
+            support::ExampleKeysPlugin::default(),
         ))
         .insert_resource(support::wind(&design, false))
         .insert_resource(KitePanel::new(

@@ -31,7 +31,7 @@ fn main() {
             AirtensPlugins,
             AirtensRenderPlugin::default(),
             KiteCameraPlugin,
-            support::ExampleKeysPlugin,
+            support::ExampleKeysPlugin::default(),
         ))
         .insert_resource(support::wind(&design, true))
         .insert_resource(Sizes {

@@ -1,9 +1,11 @@
 //! Shared by the examples, in the style of avian's `examples_common_3d`: the
 //! reference kite and its flight settings, the sky-and-ground scene, the
 //! example-level keys (restart, sizes, noise, camera, debug, wind field) and the
-//! screenshot mode (`--screenshot PATH --frames N`). Each example uses part
-//! of it.
+//! screenshot mode (`--screenshot PATH --frames N`), and the `park` example's
+//! world (`park`). Each example uses part of it.
 #![allow(dead_code)]
+
+pub mod park;
 
 use airtens::prelude::*;
 use bevy::prelude::*;
@@ -73,10 +75,15 @@ pub fn wind(design: &KiteDesign, noisy: bool) -> Wind {
 
 /// Sets the fixed tick and substeps the examples fly with.
 pub fn physics_timing(app: &mut App) {
+    timing(app, DT, SUBSTEPS);
+}
+
+/// Sets a fixed tick of `substeps` physics steps of `dt` seconds.
+pub fn timing(app: &mut App, dt: f64, substeps: u32) {
     app.insert_resource(Time::<Fixed>::from_duration(Duration::from_secs_f64(
-        DT * f64::from(SUBSTEPS),
+        dt * f64::from(substeps),
     )));
-    app.world_mut().resource_mut::<PhysicsSettings>().substeps = SUBSTEPS;
+    app.world_mut().resource_mut::<PhysicsSettings>().substeps = substeps;
 }
 
 /// Spawns `design` at `size` with its tether anchored at `anchor`, in the
@@ -114,44 +121,82 @@ pub enum ExampleAction {
     ToggleMode,
 }
 
-/// The example-level keys: R, 1-4, N, C, G, W, M as [`ExampleAction`]s, and the
-/// panel's buttons too when it is there.
-pub struct ExampleKeysPlugin;
+/// The example-level keys as [`ExampleAction`]s (by default R, 1-4, N, C,
+/// G, W, M), and the panel's buttons too when it is there.
+pub struct ExampleKeysPlugin {
+    /// Each key and what it asks for.
+    pub keys: Vec<(KeyCode, ExampleAction)>,
+}
+
+impl Default for ExampleKeysPlugin {
+    fn default() -> Self {
+        use KeyCode::*;
+        ExampleKeysPlugin {
+            keys: vec![
+                (KeyR, ExampleAction::Reset),
+                (Digit1, ExampleAction::Size(0)),
+                (Digit2, ExampleAction::Size(1)),
+                (Digit3, ExampleAction::Size(2)),
+                (Digit4, ExampleAction::Size(3)),
+                (KeyN, ExampleAction::ToggleNoise),
+                (KeyC, ExampleAction::ToggleCamera),
+                (KeyG, ExampleAction::ToggleDebug),
+                (KeyW, ExampleAction::ToggleWindField),
+                (KeyM, ExampleAction::ToggleMode),
+            ],
+        }
+    }
+}
+
+impl ExampleKeysPlugin {
+    /// Only these keys (an example that uses the others for itself).
+    pub fn only(keys: &[(KeyCode, ExampleAction)]) -> Self {
+        ExampleKeysPlugin {
+            keys: keys.to_vec(),
+        }
+    }
+}
+
+/// The keys the example binds, read every frame.
+#[derive(Resource, Clone)]
+struct ExampleKeys(Vec<(KeyCode, ExampleAction)>);
 
 impl Plugin for ExampleKeysPlugin {
     fn build(&self, app: &mut App) {
         app.add_message::<ExampleAction>()
             .add_message::<bevy_airtens_render::PanelRequest>()
+            .insert_resource(ExampleKeys(self.keys.clone()))
             .add_systems(Startup, name_keys_on_panel)
             .add_systems(Update, (read_example_keys, panel_requests));
     }
 }
 
 /// The panel (if the app has one) names the example's own keys.
-fn name_keys_on_panel(panel: Option<ResMut<bevy_airtens_render::KitePanel>>) {
-    if let Some(mut panel) = panel {
-        panel.restart_key = Some("R".into());
-        panel.noise_key = Some("N".into());
-        panel.wind_field_key = Some("W".into());
-        panel.mode_key = Some("M".into());
-    }
+fn name_keys_on_panel(
+    keys: Res<ExampleKeys>,
+    panel: Option<ResMut<bevy_airtens_render::KitePanel>>,
+) {
+    let Some(mut panel) = panel else {
+        return;
+    };
+    let key_of = |action: ExampleAction| {
+        keys.0
+            .iter()
+            .find(|(_, a)| *a == action)
+            .map(|(k, _)| format!("{k:?}").trim_start_matches("Key").to_string())
+    };
+    panel.restart_key = key_of(ExampleAction::Reset);
+    panel.noise_key = key_of(ExampleAction::ToggleNoise);
+    panel.wind_field_key = key_of(ExampleAction::ToggleWindField);
+    panel.mode_key = key_of(ExampleAction::ToggleMode);
 }
 
-fn read_example_keys(keys: Res<ButtonInput<KeyCode>>, mut actions: MessageWriter<ExampleAction>) {
-    use KeyCode::*;
-    let pressed = [
-        (KeyR, ExampleAction::Reset),
-        (Digit1, ExampleAction::Size(0)),
-        (Digit2, ExampleAction::Size(1)),
-        (Digit3, ExampleAction::Size(2)),
-        (Digit4, ExampleAction::Size(3)),
-        (KeyN, ExampleAction::ToggleNoise),
-        (KeyC, ExampleAction::ToggleCamera),
-        (KeyG, ExampleAction::ToggleDebug),
-        (KeyW, ExampleAction::ToggleWindField),
-        (KeyM, ExampleAction::ToggleMode),
-    ];
-    for (key, action) in pressed {
+fn read_example_keys(
+    keys: Res<ButtonInput<KeyCode>>,
+    bound: Res<ExampleKeys>,
+    mut actions: MessageWriter<ExampleAction>,
+) {
+    for &(key, action) in &bound.0 {
         if keys.just_pressed(key) {
             actions.write(action);
         }
@@ -188,6 +233,21 @@ pub fn spawn_scenery(
     meshes: &mut Assets<Mesh>,
     materials: &mut Assets<StandardMaterial>,
 ) {
+    spawn_sky(commands);
+    commands.spawn((
+        Name::new("field"),
+        Mesh3d(meshes.add(Plane3d::default().mesh().size(600.0, 600.0))),
+        MeshMaterial3d(materials.add(StandardMaterial {
+            base_color: Color::srgb(0.32, 0.55, 0.25),
+            perceptual_roughness: 1.0,
+            ..default()
+        })),
+        Transform::from_xyz(0.0, -0.01, 0.0),
+    ));
+}
+
+/// Sky colour, ambient light and the sun.
+pub fn spawn_sky(commands: &mut Commands) {
     commands.insert_resource(ClearColor(Color::srgb(0.55, 0.75, 0.95)));
     commands.insert_resource(GlobalAmbientLight {
         color: Color::WHITE,
@@ -201,16 +261,6 @@ pub fn spawn_scenery(
             ..default()
         },
         Transform::from_xyz(-30.0, 60.0, 20.0).looking_at(Vec3::ZERO, Vec3::Y),
-    ));
-    commands.spawn((
-        Name::new("field"),
-        Mesh3d(meshes.add(Plane3d::default().mesh().size(600.0, 600.0))),
-        MeshMaterial3d(materials.add(StandardMaterial {
-            base_color: Color::srgb(0.32, 0.55, 0.25),
-            perceptual_roughness: 1.0,
-            ..default()
-        })),
-        Transform::from_xyz(0.0, -0.01, 0.0),
     ));
 }
 
@@ -395,15 +445,22 @@ struct ScreenshotMode {
     frame: u32,
 }
 
+/// Something the screenshot check looks for: its name and where it is, in
+/// the points file (`landmark NAME X Y`), when it is on screen.
+#[derive(Component, Clone, Copy, Debug)]
+pub struct Landmark(pub &'static str);
+
 /// Renders `frames` frames (pausing the physics for the last few so the
 /// picture holds still), then saves the window, writes beside it where the
-/// kite's sails and tether are on screen (`PATH.points`), and exits.
+/// kite's sails and tether and the [`Landmark`]s are on screen
+/// (`PATH.points`), and exits.
 #[allow(clippy::too_many_arguments)]
 fn screenshot_mode(
     mut commands: Commands,
     mut mode: ResMut<ScreenshotMode>,
     mut settings: ResMut<PhysicsSettings>,
-    cameras: Query<(&Camera, &GlobalTransform), With<KiteCamera>>,
+    cameras: Query<(&Camera, &GlobalTransform), With<Camera3d>>,
+    landmarks: Query<(&Landmark, &GlobalTransform)>,
     windows: Query<&Window>,
     foils: Query<&Foil>,
     tethers: Query<&Tether>,
@@ -419,7 +476,7 @@ fn screenshot_mode(
         return;
     }
     let (Ok((camera, eye)), Ok(window)) = (cameras.single(), windows.single()) else {
-        eprintln!("screenshot: no kite camera or window");
+        eprintln!("screenshot: no single 3-D camera or window");
         std::process::exit(1)
     };
     let scale = window.scale_factor();
@@ -452,6 +509,11 @@ fn screenshot_mode(
             project(start.lerp(end, 0.99)),
         ) {
             lines.push(format!("tether {} {} {} {}", p.x, p.y, q.x, q.y));
+        }
+    }
+    for (landmark, at) in &landmarks {
+        if let Some(p) = project(at.translation()) {
+            lines.push(format!("landmark {} {} {}", landmark.0, p.x, p.y));
         }
     }
     let points = mode.path.with_extension("points");

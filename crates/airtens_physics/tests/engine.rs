@@ -7,8 +7,8 @@ use airtens_physics::Vector3;
 use airtens_physics::design::{KiteDesign, KitePose};
 use airtens_physics::presets::{BenchVariant, bench_kite};
 use airtens_physics::sim::{
-    ElementId, ErrorKind, ForceContext, Integrator, Particle, Point, Rod, ScopedThreads, Settings,
-    Simulation,
+    ElementId, ErrorKind, FlightState, ForceContext, Integrator, Particle, Point, Rod,
+    ScopedThreads, Settings, Simulation,
 };
 use airtens_physics::spring::SpringParams;
 use airtens_physics::wind::{WindModel, WindSpec, WindState};
@@ -212,6 +212,17 @@ fn a_force_law_that_writes_nan_freezes_its_structure_only() {
     assert!(sim.particle(target).unwrap().frozen);
     let others = sim.particles().filter(|(_, p)| !p.frozen).count();
     assert_eq!(others, sim.particles().count() / 2);
+    // The frozen kite says so; the other flies on.
+    let states: Vec<_> = sim
+        .kites()
+        .map(|(_, k)| k.sample().unwrap().state)
+        .collect();
+    assert_eq!(
+        states.iter().filter(|s| s.frozen()).count(),
+        1,
+        "{states:?}"
+    );
+    assert!(states.contains(&FlightState::Flying), "{states:?}");
     assert!(
         sim.particles()
             .all(|(_, p)| p.position.iter().all(|c| c.is_finite()))
@@ -552,4 +563,49 @@ fn a_kite_launched_inside_an_obstacle_is_pushed_out_and_stays_finite() {
                 .all(|v| v.is_finite())
         );
     }
+}
+
+#[test]
+fn a_particle_sliding_on_a_box_keeps_its_speed() {
+    use airtens_physics::obstacle::{Placement, Shape};
+    use airtens_physics::sim::Obstacle;
+    // A 5 mm ball sliding at 5 m/s on a frictionless 20 m box, 4 ms steps:
+    // it moves 4 radii a step, and gravity presses it in a little every
+    // step. The overlap is resolved where the step left it; going back to
+    // where its path first touched would take most of each step's slide.
+    let mut sim = Simulation::new(Settings {
+        dt: 4e-3,
+        air_density: 0.0,
+        ..Default::default()
+    });
+    let (radius, speed) = (0.005, 5.0);
+    let mut ball = Particle::new(0.1, Vector3::new(-5.0, 1.0 + radius, 0.0)).with_radius(radius);
+    ball.velocity = Vector3::new(speed, 0.0, 0.0);
+    let ball = sim.add_particle(ball);
+    let mut table = Obstacle::new(
+        Shape::Cuboid {
+            half_extents: Vector3::new(10.0, 0.5, 1.0),
+        },
+        Placement::at(Vector3::new(0.0, 0.5, 0.0)),
+    );
+    table.material.friction = 0.0;
+    sim.add_obstacle(table);
+    let steps = 250;
+    let mut touching = 0;
+    for _ in 0..steps {
+        let events = sim.advance(1);
+        touching += usize::from(!events.obstacle_contacts.is_empty());
+    }
+    let p = sim.particle(ball).unwrap();
+    let slid = p.position.x + 5.0;
+    assert!(touching > steps / 2, "on the box in {touching} steps");
+    assert!(
+        (slid - speed * 1.0).abs() < 0.02,
+        "slid {slid:.3} m in 1 s at {speed} m/s"
+    );
+    assert!(
+        (p.position.y - (1.0 + radius)).abs() < 1e-3,
+        "{:?}",
+        p.position
+    );
 }

@@ -43,6 +43,13 @@ pub enum FlightState {
         /// When it crashed, s.
         at: f64,
     },
+    /// Every particle held still since this simulated time, s: the engine
+    /// froze it when its state went non-finite (a [`crate::SimulationError`]
+    /// said so), or you froze its particles.
+    Frozen {
+        /// When it was first found frozen, s.
+        at: f64,
+    },
 }
 
 impl FlightState {
@@ -55,6 +62,11 @@ impl FlightState {
     pub fn caught(&self) -> bool {
         matches!(self, FlightState::Caught { .. })
     }
+
+    /// Whether it is held still.
+    pub fn frozen(&self) -> bool {
+        matches!(self, FlightState::Frozen { .. })
+    }
 }
 
 impl From<sim::FlightState> for FlightState {
@@ -65,6 +77,7 @@ impl From<sim::FlightState> for FlightState {
             sim::FlightState::Snagged { since } => FlightState::Snagged { since },
             sim::FlightState::Caught { since } => FlightState::Caught { since },
             sim::FlightState::Crashed { at } => FlightState::Crashed { at },
+            sim::FlightState::Frozen { at } => FlightState::Frozen { at },
         }
     }
 }
@@ -77,6 +90,7 @@ impl From<FlightState> for sim::FlightState {
             FlightState::Snagged { since } => sim::FlightState::Snagged { since },
             FlightState::Caught { since } => sim::FlightState::Caught { since },
             FlightState::Crashed { at } => sim::FlightState::Crashed { at },
+            FlightState::Frozen { at } => sim::FlightState::Frozen { at },
         }
     }
 }

@@ -40,7 +40,7 @@ mod visual;
 mod wind_field;
 
 pub use attach::drawn_point;
-pub use camera::{CameraMode, KiteCamera, KiteCameraPlugin};
+pub use camera::{CameraMode, KiteCamera, KiteCameraPlugin, kite_centre};
 pub use debug::toggle_debug_layer;
 pub use foils::{FoilVisual, triangle_mesh, triangle_normal};
 pub use interpolate::InterpolatedPosition;

@@ -12,8 +12,8 @@ use bevy_airtens::airtens_physics::wind::{
     Intensity, Shear, TurbulenceGrid, TurbulenceSpec, WindModel,
 };
 use bevy_airtens::{
-    FlightState, Foil, KeyBindings, KeyboardSteered, Kite, KiteSample, KiteSteering,
-    PhysicsSettings, SPEED_RANGE, SimulationClock, Wind,
+    AnchorPull, FlightState, Foil, KeyBindings, KeyboardSteered, Kite, KiteSample, KiteSteering,
+    PhysicsSettings, SPEED_RANGE, SimulationClock, Tether, Wind,
 };
 use bevy_egui::input::EguiWantsInput;
 use bevy_egui::{EguiContexts, EguiPrimaryContextPass, egui};
@@ -366,6 +366,7 @@ fn draw_panel(
     )>,
     mut requests: MessageWriter<PanelRequest>,
     mut viewer: Option<ResMut<crate::ModeViewer>>,
+    lines: (Query<&Tether>, Query<&AnchorPull>),
 ) -> Result {
     let Ok(ctx) = contexts.ctx_mut() else {
         return Ok(());
@@ -565,6 +566,12 @@ fn draw_panel(
                         FlightState::Crashed { at } => {
                             ui.colored_label(egui::Color32::RED, format!("CRASHED at {at:.1} s"));
                         }
+                        FlightState::Frozen { at } => {
+                            ui.colored_label(
+                                egui::Color32::RED,
+                                format!("FROZEN at {at:.1} s (see the log)"),
+                            );
+                        }
                     }
                     if ui
                         .button(with_keys("restart", panel.restart_key.clone()))
@@ -573,6 +580,13 @@ fn draw_panel(
                         requests.write(PanelRequest::Restart);
                     }
                 });
+                let (tethers, pulls) = &lines;
+                if let (Ok(tether), Ok(pull)) = (tethers.get(kite.tether), pulls.get(kite.anchor)) {
+                    ui.label(format!(
+                        "line {:.1} m, pull on the anchor {:.0} N",
+                        tether.length, pull.tension
+                    ));
+                }
             }
             if let Some(viewer) = viewer.as_mut() {
                 ui.separator();

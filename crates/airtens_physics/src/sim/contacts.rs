@@ -98,11 +98,24 @@ impl Buffers {
                 if !(travel.is_finite() && near(&x, r + travel)) {
                     continue;
                 }
-                let samples = ((travel / r.max(1e-3)).ceil() as usize).clamp(1, MAX_PATH_SAMPLES);
-                let Some(f) = first_touch(samples, |f| {
-                    o.placement.distance(&o.shape, &(from + (x - from) * f)).0 < r
-                }) else {
-                    continue;
+                // Overlapping at the end of the step with its centre outside:
+                // resolved where it is. Otherwise (centre inside, or clear at
+                // the end) it may have gone into or through the obstacle:
+                // back to where its path first touched. Going back only then
+                // keeps a resting or sliding contact from undoing the step's
+                // motion of some nodes and not of their neighbours.
+                let end = o.placement.distance(&o.shape, &x).0;
+                let f = if (0.0..r).contains(&end) {
+                    1.0
+                } else {
+                    let samples =
+                        ((travel / r.max(1e-3)).ceil() as usize).clamp(1, MAX_PATH_SAMPLES);
+                    let Some(f) = first_touch(samples, |f| {
+                        o.placement.distance(&o.shape, &(from + (x - from) * f)).0 < r
+                    }) else {
+                        continue;
+                    };
+                    f
                 };
                 self.position[i] = from + (x - from) * f;
                 if let Some(hit) = resolve_particle(
@@ -141,20 +154,27 @@ impl Buffers {
                 if !(travel.is_finite() && near(&mid, radius + travel + 0.5 * (xb - xa).norm())) {
                     continue;
                 }
-                let samples =
-                    ((travel / radius.max(1e-3)).ceil() as usize).clamp(1, MAX_PATH_SAMPLES);
-                let mut found = None;
                 // Touches within a node's sphere of the ends are the nodes'.
                 let edge = (radius / (xb - xa).norm()).min(0.02);
-                first_touch(samples, |f| {
-                    let (sa, sb) = (fa + (xa - fa) * f, fb + (xb - fb) * f);
-                    let (t, d, n) = deepest_on_segment(&sa, &sb, &o.shape, &o.placement);
-                    let inside = d < radius && t > edge && t < 1.0 - edge;
-                    if inside {
-                        found = Some((f, t, d, n));
-                    }
-                    inside
-                });
+                let within = |t: f64| t > edge && t < 1.0 - edge;
+                // As for particles: an overlap at the end of the step with the
+                // axis outside is resolved in place, anything else goes back
+                // along the path to its first touch.
+                let (t, d, n) = deepest_on_segment(&xa, &xb, &o.shape, &o.placement);
+                let mut found = (within(t) && (0.0..radius).contains(&d)).then_some((1.0, t, d, n));
+                if found.is_none() && !(d >= radius && travel <= radius) {
+                    let samples =
+                        ((travel / radius.max(1e-3)).ceil() as usize).clamp(1, MAX_PATH_SAMPLES);
+                    first_touch(samples, |f| {
+                        let (sa, sb) = (fa + (xa - fa) * f, fb + (xb - fb) * f);
+                        let (t, d, n) = deepest_on_segment(&sa, &sb, &o.shape, &o.placement);
+                        let inside = d < radius && within(t);
+                        if inside {
+                            found = Some((f, t, d, n));
+                        }
+                        inside
+                    });
+                }
                 let Some((f, t, d, n)) = found else { continue };
                 self.position[a] = fa + (xa - fa) * f;
                 self.position[b] = fb + (xb - fb) * f;

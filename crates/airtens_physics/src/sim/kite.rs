@@ -26,7 +26,9 @@ pub const CRASH_HOLD: f64 = 1.0;
 /// only a touch. A kite that touches an obstacle (and not the ground) is
 /// snagged; held there for [`CRASH_HOLD`] seconds it is caught (in a tree,
 /// on a roof): not flying, but not crashed either, since the wind or the
-/// line may still free it.
+/// line may still free it. A kite whose every particle is held still (the
+/// engine froze it when its state went non-finite, or you pinned it) is
+/// frozen, whatever it touches.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub enum FlightState {
     /// Nothing touches the ground.
@@ -53,6 +55,13 @@ pub enum FlightState {
         /// When it crashed, s.
         at: f64,
     },
+    /// Every particle held still since this simulated time, s: frozen by
+    /// the engine (its state went non-finite; a
+    /// [`super::SimulationError`] said so) or pinned by you.
+    Frozen {
+        /// When it was first found frozen, s.
+        at: f64,
+    },
 }
 
 /// What a kite touched during an advance.
@@ -75,6 +84,28 @@ impl FlightState {
     /// Whether an obstacle holds it (see [`FlightState::Caught`]).
     pub fn caught(&self) -> bool {
         matches!(self, FlightState::Caught { .. })
+    }
+
+    /// Whether it is held still (see [`FlightState::Frozen`]).
+    pub fn frozen(&self) -> bool {
+        matches!(self, FlightState::Frozen { .. })
+    }
+
+    /// The state after an advance to `time` in which every particle of the
+    /// kite was held still (`frozen`), or else [`FlightState::next`].
+    pub fn next_or_frozen(
+        self,
+        time: f64,
+        frozen: bool,
+        touch: Touch,
+        normal: Vector3,
+    ) -> FlightState {
+        match (self, frozen) {
+            (FlightState::Frozen { .. }, true) => self,
+            (_, true) => FlightState::Frozen { at: time },
+            (FlightState::Frozen { .. }, false) => FlightState::Flying.next(time, touch, normal),
+            (_, false) => self.next(time, touch, normal),
+        }
     }
 
     /// The next state after an advance to `time` in which the kite touched
@@ -331,8 +362,12 @@ impl Kite {
         } else {
             Touch::Nothing
         };
+        let frozen = parts
+            .particles
+            .iter()
+            .all(|&p| e.particles.get(p).is_some_and(|p| p.frozen));
         let before = self.state;
-        self.state = before.next(time, touch, normal);
+        self.state = before.next_or_frozen(time, frozen, touch, normal);
         self.sample = Some(KiteSample {
             time,
             centre_of_mass: com,
@@ -364,6 +399,34 @@ impl Kite {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_kite_held_still_is_frozen_until_it_moves_again() {
+        let down = Vector3::new(0.0, -1.0, 0.0);
+        let caught = FlightState::Caught { since: 2.0 };
+        let frozen = caught.next_or_frozen(5.0, true, Touch::Obstacle, down);
+        assert_eq!(frozen, FlightState::Frozen { at: 5.0 });
+        assert!(frozen.frozen() && !frozen.crashed() && !frozen.caught());
+        // It keeps the time it was first found frozen, whatever it touches.
+        assert_eq!(
+            frozen.next_or_frozen(6.0, true, Touch::Nothing, down),
+            frozen
+        );
+        let crashed = FlightState::Crashed { at: 1.0 };
+        assert_eq!(
+            crashed.next_or_frozen(7.0, true, Touch::Ground, down),
+            FlightState::Frozen { at: 7.0 }
+        );
+        // Released, it is judged afresh.
+        assert_eq!(
+            frozen.next_or_frozen(8.0, false, Touch::Nothing, down),
+            FlightState::Flying
+        );
+        assert_eq!(
+            frozen.next_or_frozen(8.0, false, Touch::Obstacle, down),
+            FlightState::Snagged { since: 8.0 }
+        );
+    }
 
     #[test]
     fn a_touch_is_not_a_crash_but_flipped_or_staying_down_is() {
