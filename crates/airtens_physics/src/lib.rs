@@ -45,6 +45,7 @@ pub mod ground;
 pub mod implicit;
 pub mod integrator;
 pub mod line;
+pub mod material;
 pub mod motor;
 pub mod obstacle;
 pub mod parabola;

@@ -105,16 +105,24 @@ pub struct RodDesign {
     /// Nodes, overriding the design's `nodes_per_rod`.
     #[serde(default)]
     pub nodes: Option<usize>,
-    /// Total mass `M`, kg.
+    /// Total mass `M`, kg (derived when `tube` is given).
+    #[serde(default)]
     pub mass: f64,
     /// Rest length `L`, m.
     pub length: f64,
-    /// Axial stiffness `C`, N/m.
+    /// Axial stiffness `C`, N/m (derived when `tube` is given).
+    #[serde(default)]
     pub stiffness: f64,
     /// Axial damping `D`, N s/m.
     pub damping: f64,
-    /// Bending stiffness `K`, N m/rad.
+    /// Bending stiffness `K`, N m/rad (derived when `tube` is given).
+    #[serde(default)]
     pub bending: f64,
+    /// The rod as a tube of a material, instead of `mass`, `stiffness` and
+    /// `bending`: loading the design derives them (`M = rho A L`,
+    /// `C = E A / L`, `K = E I / L`; see [`crate::material`]).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub tube: Option<crate::material::Tube>,
     /// The report's end-to-end damper, N s/m.
     #[serde(default)]
     pub end_damping: f64,

@@ -16,10 +16,16 @@ impl KiteDesign {
             field: None,
             message: e.code.to_string(),
         })?;
-        // A trial build catches what only shows once placed (collinear sails).
-        let pose = KitePose::launch(&design, Vector3::zeros(), Vector3::x());
+        let mut design = design;
         design
-            .build(&pose, Vector3::zeros())
+            .rods_given_twice()
+            .and_then(|()| design.derive_tube_rods())
+            .and_then(|()| {
+                // A trial build catches what only shows once placed
+                // (collinear sails).
+                let pose = KitePose::launch(&design, Vector3::zeros(), Vector3::x());
+                design.build(&pose, Vector3::zeros())
+            })
             .map(|_| design.clone())
             .map_err(|mut e| {
                 e.file = file.to_owned();
@@ -36,6 +42,63 @@ impl KiteDesign {
                 .or_else(|| locate(text, None, e.field.as_deref()));
                 e
             })
+    }
+
+    /// A rod given both as a tube and by a `mass`, `stiffness` or `bending`
+    /// other than the tube's is an error naming the rod and field (a design
+    /// written out by [`KiteDesign::to_ron`] has both, equal).
+    fn rods_given_twice(&self) -> Result<(), DesignError> {
+        for r in &self.rods {
+            let Some(tube) = r.tube else { continue };
+            if tube.check().is_err() {
+                continue;
+            }
+            let p = tube.rod_parameters(r.length);
+            let given = [
+                ("mass", r.mass, p.mass),
+                ("stiffness", r.stiffness, p.stiffness),
+                ("bending", r.bending, p.bending),
+            ];
+            if let Some((field, value, derived)) =
+                given.iter().find(|(_, v, d)| *v != 0.0 && v != d)
+            {
+                return Err(DesignError::in_field(
+                    format!("rod '{}'", r.name),
+                    field,
+                    format!(
+                        "the tube gives {derived}, not {value}: give the rod either as a tube \
+                         or by mass, stiffness and bending, not both"
+                    ),
+                ));
+            }
+        }
+        Ok(())
+    }
+
+    /// Derives (overwrites) `mass`, `stiffness` and `bending` of every rod
+    /// given as a tube (loading a design does this; call it after setting a
+    /// tube in code). A tube with a bad number, or a tube rod with the report's
+    /// torsion scaling, is an error naming the rod and field.
+    pub fn derive_tube_rods(&mut self) -> Result<(), DesignError> {
+        for r in &mut self.rods {
+            let Some(tube) = r.tube else { continue };
+            let el = format!("rod '{}'", r.name);
+            tube.check().map_err(|(field, message)| {
+                DesignError::in_field(el.clone(), &format!("tube.{field}"), message)
+            })?;
+            if r.torsion_scaling != crate::material::TUBE_TORSION_SCALING {
+                return Err(DesignError::in_field(
+                    el,
+                    "torsion_scaling",
+                    "a rod given as a tube uses the uniform torsion scaling (its E I = K L \
+                     at every N)"
+                        .into(),
+                ));
+            }
+            let p = tube.rod_parameters(r.length);
+            (r.mass, r.stiffness, r.bending) = (p.mass, p.stiffness, p.bending);
+        }
+        Ok(())
     }
 
     /// Reads and checks the design file at `path`.

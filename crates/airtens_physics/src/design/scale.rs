@@ -15,6 +15,11 @@ impl KiteDesign {
         let mut d = self.clone();
         d.size = size;
         for r in &mut d.rods {
+            // The report's scaling keeps the mass and multiplies K by the
+            // factor: no longer the same tube.
+            if f != 1.0 {
+                r.tube = None;
+            }
             r.length *= f;
             r.stiffness /= f;
             r.damping /= f;
