@@ -257,3 +257,43 @@ fn telemetry_follows_a_tether_tied_to_a_point_along_a_rod() {
     );
     assert!((sample.tether.length() - 30.0).abs() < 0.1);
 }
+
+#[test]
+fn the_carbon_kite_carries_its_members_margins() {
+    let design = airtens::physics::design::KiteDesign::load(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/assets/kites/carbon.kite.ron"
+    ))
+    .expect("carbon.kite.ron loads");
+    let mut f = Flight::new(design, 10.0);
+    f.record_every = 25;
+    let r = f.run();
+    assert!(r.errors.is_empty(), "{:?}", r.errors);
+    assert_eq!(r.crashed_at, None);
+    let last = r.samples.last().unwrap();
+    // Two tube rods, both built bowed (so bending only: a bowstring holds a
+    // bowed rod past its Euler load on purpose), and eight cables.
+    assert_eq!(last.margins.len(), 10, "{:?}", last.margins);
+    for m in &last.margins {
+        assert!(
+            m.load.is_finite() && m.load >= 0.0 && m.limit > 0.0,
+            "{m:?}"
+        );
+        assert!(m.margin() > 0.0 && m.margin() <= 1.0, "{m:?}");
+    }
+    let margin = |member: &str, kind: MarginKind| {
+        last.margins
+            .iter()
+            .find(|m| m.member == member && m.kind == kind)
+            .unwrap_or_else(|| panic!("{member} {kind:?}"))
+    };
+    // Both rods are built bowed: bent, within their strength.
+    for rod in ["spine", "spar"] {
+        let m = margin(rod, MarginKind::Bending);
+        assert!(m.load > 1.0 && m.margin() > 0.0, "{m:?}");
+    }
+    // The flight's smallest margin is at most the last sample's.
+    let smallest = r.smallest_margin.as_ref().expect("a smallest margin");
+    let now = last.smallest_margin().unwrap();
+    assert!(smallest.margin() <= now.margin());
+}

@@ -6,6 +6,7 @@ use airtens_physics::sim::Integrator;
 use airtens_physics::wind::iec::GustEvent;
 use airtens_physics::wind::{Shear, TurbulenceSpec, WindSpec};
 use bevy::prelude::*;
+use bevy_airtens::MemberMargin;
 use bevy_airtens::prelude::*;
 
 /// A steering input as a function of simulated time.
@@ -61,6 +62,9 @@ pub struct FlightRecord {
     pub errors: Vec<(f64, String)>,
     /// Wall-clock seconds the flight took.
     pub wall_seconds: f64,
+    /// The member nearest its limit over the whole flight, checked every
+    /// tick (`None` if no member states a limit).
+    pub smallest_margin: Option<MemberMargin>,
 }
 
 impl FlightRecord {
@@ -141,6 +145,14 @@ impl Flight {
             app.update();
             let sample = app.world().get::<KiteSample>(kite).cloned();
             if let Some(sample) = sample {
+                if let Some(m) = sample.smallest_margin()
+                    && record
+                        .smallest_margin
+                        .as_ref()
+                        .is_none_or(|s| m.margin() < s.margin())
+                {
+                    record.smallest_margin = Some(m.clone());
+                }
                 if record.crashed_at.is_none()
                     && let FlightState::Crashed { at } = sample.state
                 {

@@ -17,4 +17,5 @@ pub mod parallel;
 pub mod plot;
 pub mod stats;
 pub mod summary;
+pub mod track;
 pub mod turbulence;

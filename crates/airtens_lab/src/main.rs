@@ -11,6 +11,7 @@
 //! airtens_lab envelope    # trim, stability and flights from 2 to 14 m/s
 //! airtens_lab line        # the tether's weight and drag at 30 and 100 m
 //! airtens_lab impact      # tensegrity against rigid into a wall, a pole, the ground
+//! airtens_lab track       # the steering-angle hold's step response
 //! ```
 
 use airtens_lab::experiments::{
@@ -272,6 +273,22 @@ enum Command {
         #[arg(long, default_value_t = 30)]
         segments: usize,
     },
+    /// The steering-angle hold's step response against open-loop full
+    /// input, in steady wind and gusts.
+    Track {
+        /// The step, degrees.
+        #[arg(long, default_value_t = 15.0)]
+        target: f64,
+        /// The kite's steady angle at full input, degrees (for the tuning).
+        #[arg(long, default_value_t = 20.0)]
+        authority: f64,
+        /// Its dead time after a step of the input, s.
+        #[arg(long, default_value_t = 2.0)]
+        delay: f64,
+        /// Its time constant after the dead time, s.
+        #[arg(long, default_value_t = 2.0)]
+        lag: f64,
+    },
     /// All three, and summary.md beside the report's figures.
     Reproduce {
         #[command(flatten)]
@@ -527,14 +544,15 @@ fn run(cli: Cli) -> Result<(), String> {
             )?;
             for r in &runs {
                 println!(
-                    "{:>12} {:>4} m seed {}: {}, oscillation span {:.2} m",
+                    "{:>12} {:>4} m seed {}: {}, oscillation span {:.2} m{}",
                     r.wind.name(),
                     r.size,
                     r.seed,
                     r.record
                         .crashed_at
                         .map_or("no crash".into(), |t| format!("crashed at {t:.1} s")),
-                    r.oscillation_span(SETTLE)
+                    r.oscillation_span(SETTLE),
+                    airtens_lab::summary::margin_note(r.record.smallest_margin.as_ref())
                 );
             }
             wrote(&["stability.csv", "stability.png"]);
@@ -619,6 +637,34 @@ fn run(cli: Cli) -> Result<(), String> {
                         .into(),
                 );
             }
+        }
+        Command::Track {
+            target,
+            authority,
+            delay,
+            lag,
+        } => {
+            let positive = |name: &str, v: f64| {
+                if v.is_finite() && v > 0.0 {
+                    Ok(())
+                } else {
+                    Err(format!("--{name} must be positive and finite, got {v}"))
+                }
+            };
+            positive("authority", *authority)?;
+            positive("delay", *delay)?;
+            positive("lag", *lag)?;
+            if !target.is_finite() || *target == 0.0 {
+                return Err(format!("--target must be finite and not 0, got {target}"));
+            }
+            let tuning = airtens_lab::track::Tuning {
+                authority: *authority,
+                delay: *delay,
+                lag: *lag,
+            };
+            let md = airtens_lab::track::track_study(&lab, *target, tuning)?;
+            print!("{md}");
+            wrote(&["track.csv", "track.md", "track.png"]);
         }
         Command::Line { lengths, segments } => {
             if *segments < 2 {

@@ -118,3 +118,22 @@ pub fn summary(runs: &[SizeRun], turn: &TurnRuns, settle: f64, dt: f64) -> Resul
     }
     Ok(md)
 }
+
+/// `", smallest margin 62% (spar, bending)"` for a run whose members state
+/// limits, else nothing.
+pub fn margin_note(smallest: Option<&bevy_airtens::MemberMargin>) -> String {
+    smallest.map_or(String::new(), |m| {
+        let kind = match m.kind {
+            bevy_airtens::MarginKind::Buckling => "buckling",
+            bevy_airtens::MarginKind::Bending => "bending",
+            bevy_airtens::MarginKind::Breaking => "breaking",
+        };
+        format!(
+            ", smallest margin {:.0}% ({}, {kind}: {:.1} of {:.1})",
+            100.0 * m.margin(),
+            m.member,
+            m.load,
+            m.limit
+        )
+    })
+}

@@ -39,6 +39,7 @@ pub mod attachment;
 pub mod bending;
 pub mod blueprint;
 pub mod collide;
+pub mod control;
 pub mod design;
 pub mod foil;
 pub mod ground;

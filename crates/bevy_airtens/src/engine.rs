@@ -423,6 +423,7 @@ impl PhysicsEngine {
                 })
                 .collect::<Result<_, _>>()?,
             stroke: kite.stroke,
+            limits: kite.limits.clone(),
         })
     }
 }

@@ -6,6 +6,7 @@ use crate::registry::{Change, Kind, track};
 use crate::spawn::spawn_parts;
 use crate::telemetry::{FlightState, KiteSample};
 use airtens_physics::design::{DesignError, KiteBlueprint, KiteDesign, KitePose};
+use airtens_physics::sim::margins::MemberLimits;
 use bevy::math::DVec3;
 use bevy::prelude::*;
 
@@ -49,6 +50,10 @@ pub struct Kite {
     pub steering: Vec<SteeredCable>,
     /// Change of rest length at full input and gain 1, m.
     pub stroke: f64,
+    /// What the spine and spar (in that order) and the cables (in `cables`'
+    /// order) can take, from the design.
+    #[reflect(ignore)]
+    pub limits: MemberLimits,
 }
 
 /// A cable the steering actuator drives.
@@ -133,5 +138,11 @@ pub(crate) fn spawn_kite_into(commands: &mut Commands, root: Entity, kite: &Kite
         anchor: parts.anchors[0],
         steering,
         stroke: kite.steering.stroke,
+        limits: MemberLimits {
+            rods: [kite.spine, kite.spar]
+                .map(|r| kite.limits.rods.get(r).cloned().flatten())
+                .to_vec(),
+            cables: kite.limits.cables.clone(),
+        },
     });
 }

@@ -36,6 +36,7 @@ mod attachment;
 pub mod avian;
 mod cable;
 mod clock;
+mod controller;
 #[cfg(feature = "keyboard")]
 mod controls;
 mod convert;
@@ -62,6 +63,7 @@ pub use asset::{KiteAssetPlugin, KiteDesignAsset, KiteDesignLoader, SpawnKite};
 pub use attachment::Attachment;
 pub use cable::{Cable, CableActuator};
 pub use clock::SimulationClock;
+pub use controller::{ControlSystems, SteeringAngleHold};
 #[cfg(feature = "keyboard")]
 pub use controls::{KeyBindings, KeyboardSteered, KiteKeyboardPlugin, held_steering};
 pub use diagnostics::{
@@ -81,7 +83,9 @@ pub use rod::Rod;
 pub use settings::{PhysicsSettings, SPEED_RANGE, next_speed};
 pub use spawn::{AirtensWorldExt, Structure, spawn_blueprint};
 pub use step::PhysicsTimings;
-pub use telemetry::{CRASH_HOLD, FlightState, KiteCrashed, KiteSample, KiteTelemetry};
+pub use telemetry::{
+    CRASH_HOLD, FlightState, KiteCrashed, KiteSample, KiteTelemetry, MarginKind, MemberMargin,
+};
 pub use tether::{AnchorFollows, AnchorPull, GroundAnchor, Tether};
 pub use wind::Wind;
 
@@ -107,6 +111,9 @@ fn register_types(app: &mut bevy::prelude::App) {
         .register_type::<KiteSteering>()
         .register_type::<FlightState>()
         .register_type::<KiteSample>()
+        .register_type::<MemberMargin>()
+        .register_type::<MarginKind>()
+        .register_type::<SteeringAngleHold>()
         .register_type::<KiteTelemetry>()
         .register_type::<PhysicsSettings>()
         .register_type::<SimulationClock>()
@@ -119,12 +126,13 @@ fn register_types(app: &mut bevy::prelude::App) {
 pub mod prelude {
     pub use crate::{
         AirtensAppExt, AirtensDiagnosticsPlugin, AirtensPlugin, AirtensPlugins, AirtensWorldExt,
-        AnchorFollows, AnchorPull, Attachment, Cable, CableActuator, ErrorKind, FlightState, Foil,
-        FoilState, ForceContext, ForceLaw, GroundAnchor, GroundContact, Integrator, Kite,
-        KiteAssetPlugin, KiteCrashed, KiteDesignAsset, KiteSample, KiteSteering, KiteTelemetry,
-        Obstacle, ObstacleContact, ObstacleShape, Particle, PhysicsEngine, PhysicsSettings,
-        PhysicsSystems, Rod, RodContact, SimulationClock, SimulationError, SpawnKite, Structure,
-        Tether, Wind, spawn_blueprint, spawn_kite, spawn_kite_design,
+        AnchorFollows, AnchorPull, Attachment, Cable, CableActuator, ControlSystems, ErrorKind,
+        FlightState, Foil, FoilState, ForceContext, ForceLaw, GroundAnchor, GroundContact,
+        Integrator, Kite, KiteAssetPlugin, KiteCrashed, KiteDesignAsset, KiteSample, KiteSteering,
+        KiteTelemetry, MarginKind, MemberMargin, Obstacle, ObstacleContact, ObstacleShape,
+        Particle, PhysicsEngine, PhysicsSettings, PhysicsSystems, Rod, RodContact, SimulationClock,
+        SimulationError, SpawnKite, SteeringAngleHold, Structure, Tether, Wind, spawn_blueprint,
+        spawn_kite, spawn_kite_design,
     };
     #[cfg(feature = "keyboard")]
     pub use crate::{KeyBindings, KeyboardSteered, KiteKeyboardPlugin};

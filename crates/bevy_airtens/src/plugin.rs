@@ -87,6 +87,14 @@ impl Plugin for AirtensPlugin {
             )
                 .chain(),
         )
+        .configure_sets(
+            self.schedule,
+            crate::controller::ControlSystems.before(PhysicsSystems::Prepare),
+        )
+        .add_systems(
+            self.schedule,
+            crate::controller::hold_steering_angles.in_set(crate::controller::ControlSystems),
+        )
         .add_systems(
             self.schedule,
             (

@@ -127,8 +127,67 @@ pub struct KiteSample {
     pub cable_tensions: Vec<f64>,
     /// The kite's windward normal (unit).
     pub normal: DVec3,
+    /// Each member with a stated limit (a rod given as a tube, a cable with
+    /// a breaking strength): its load against it.
+    pub margins: Vec<MemberMargin>,
     /// Flight state.
     pub state: FlightState,
+}
+
+/// Which limit a [`MemberMargin`] is against.
+#[derive(Reflect, Clone, Copy, Debug, PartialEq, Eq)]
+pub enum MarginKind {
+    /// A rod's axial compression against its buckling load.
+    Buckling,
+    /// A rod's largest bending moment against its strength.
+    Bending,
+    /// A cable's tension against its breaking strength.
+    Breaking,
+}
+
+/// One member's load against its limit (the engine's
+/// [`sim::margins::Margin`]).
+#[derive(Reflect, Clone, Debug, PartialEq)]
+pub struct MemberMargin {
+    /// The member's name.
+    pub member: String,
+    /// Which limit.
+    pub kind: MarginKind,
+    /// The load, N or N m.
+    pub load: f64,
+    /// The limit, N or N m.
+    pub limit: f64,
+}
+
+impl MemberMargin {
+    /// `1 - load / limit`: 1 unloaded, 0 at the limit, negative beyond.
+    pub fn margin(&self) -> f64 {
+        1.0 - self.load / self.limit
+    }
+}
+
+impl From<&sim::margins::Margin> for MemberMargin {
+    fn from(m: &sim::margins::Margin) -> Self {
+        MemberMargin {
+            member: m.member.clone(),
+            kind: match m.kind {
+                sim::margins::MarginKind::Buckling => MarginKind::Buckling,
+                sim::margins::MarginKind::Bending => MarginKind::Bending,
+                sim::margins::MarginKind::Breaking => MarginKind::Breaking,
+            },
+            load: m.load,
+            limit: m.limit,
+        }
+    }
+}
+
+impl KiteSample {
+    /// The member nearest its limit (`None` if no member states one).
+    pub fn smallest_margin(&self) -> Option<&MemberMargin> {
+        self.margins
+            .iter()
+            .min_by(|a, b| a.margin().total_cmp(&b.margin()))
+    }
 }
 
 impl Default for KiteSample {
@@ -146,6 +205,7 @@ impl Default for KiteSample {
             steering_input: 0.0,
             cable_tensions: Vec::new(),
             normal: DVec3::ZERO,
+            margins: Vec::new(),
             state: FlightState::Flying,
         }
     }
@@ -167,6 +227,7 @@ impl KiteSample {
             steering_input: s.steering_input,
             cable_tensions: s.cable_tensions.clone(),
             normal: to_bevy(&s.normal),
+            margins: s.margins.iter().map(MemberMargin::from).collect(),
             state: s.state.into(),
         }
     }

@@ -13,7 +13,7 @@ use bevy_airtens::airtens_physics::wind::{
 };
 use bevy_airtens::{
     AnchorPull, FlightState, Foil, KeyBindings, KeyboardSteered, Kite, KiteSample, KiteSteering,
-    PhysicsSettings, SPEED_RANGE, SimulationClock, Tether, Wind,
+    MarginKind, PhysicsSettings, SPEED_RANGE, SimulationClock, Tether, Wind,
 };
 use bevy_egui::input::EguiWantsInput;
 use bevy_egui::{EguiContexts, EguiPrimaryContextPass, egui};
@@ -347,7 +347,7 @@ fn egui_colour(c: Color) -> egui::Color32 {
     )
 }
 
-#[allow(clippy::too_many_arguments)]
+#[allow(clippy::too_many_arguments, clippy::type_complexity)]
 fn draw_panel(
     mut contexts: EguiContexts,
     mut panel: ResMut<KitePanel>,
@@ -363,6 +363,7 @@ fn draw_panel(
         &mut KiteSteering,
         &FlightState,
         Has<KeyboardSteered>,
+        Option<&KiteSample>,
     )>,
     mut requests: MessageWriter<PanelRequest>,
     mut viewer: Option<ResMut<crate::ModeViewer>>,
@@ -371,8 +372,11 @@ fn draw_panel(
     let Ok(ctx) = contexts.ctx_mut() else {
         return Ok(());
     };
-    let shown =
-        shown_kite(panel.kite, kites.iter().map(|(e, k, _, _, kb)| (e, k, kb))).map(|(e, _)| e);
+    let shown = shown_kite(
+        panel.kite,
+        kites.iter().map(|(e, k, _, _, kb, _)| (e, k, kb)),
+    )
+    .map(|(e, _)| e);
     let all: Vec<(Entity, String)> = kites
         .iter()
         .map(|(e, k, ..)| (e, format!("{} {:.1} m ({e})", k.design, k.size)))
@@ -535,7 +539,7 @@ fn draw_panel(
                     });
             }
             if let Some(entity) = shown
-                && let Ok((_, kite, mut steering, state, _)) = kites.get_mut(entity)
+                && let Ok((_, kite, mut steering, state, _, sample)) = kites.get_mut(entity)
             {
                 ui.label(format!("kite {} ({:.1} m)", kite.design, kite.size));
                 let mut input = steering.input;
@@ -580,6 +584,30 @@ fn draw_panel(
                         requests.write(PanelRequest::Restart);
                     }
                 });
+                if let Some(m) = sample.and_then(|s| s.smallest_margin()) {
+                    let what = match m.kind {
+                        MarginKind::Buckling => "compression against its buckling load",
+                        MarginKind::Bending => "bending against its strength",
+                        MarginKind::Breaking => "tension against its breaking strength",
+                    };
+                    let colour = if m.margin() < 0.0 {
+                        egui::Color32::RED
+                    } else if m.margin() < 0.25 {
+                        egui::Color32::ORANGE
+                    } else {
+                        egui::Color32::LIGHT_GREEN
+                    };
+                    ui.colored_label(
+                        colour,
+                        format!(
+                            "smallest margin {:.0}%: {} ({what}, {:.0} of {:.0})",
+                            100.0 * m.margin(),
+                            m.member,
+                            m.load,
+                            m.limit
+                        ),
+                    );
+                }
                 let (tethers, pulls) = &lines;
                 if let (Ok(tether), Ok(pull)) = (tethers.get(kite.tether), pulls.get(kite.anchor)) {
                     ui.label(format!(

@@ -11,6 +11,7 @@ use crate::foil::triangle_area;
 use crate::line::LineDrag;
 use crate::motor::MotorLimits;
 use crate::rod::{RodPlacement, RodSpec};
+use crate::sim::margins::{MemberLimits, RodLimits};
 use crate::spring::SpringParams;
 
 /// How the steering input drives the cables.
@@ -46,6 +47,9 @@ pub struct KiteBlueprint {
     pub size: f64,
     /// Seconds over which the wind should rise at launch.
     pub wind_ramp: f64,
+    /// What the rods (from their tubes) and cables (their breaking
+    /// strengths) can take, in the blueprint's rod and cable order.
+    pub limits: MemberLimits,
 }
 
 fn point_ref(at: &At) -> PointRef {
@@ -224,12 +228,39 @@ impl KiteDesign {
                 .position(|(r, _)| r.name == name)
                 .expect("checked")
         };
+        let limits = MemberLimits {
+            rods: blueprint
+                .rods
+                .iter()
+                .map(|(r, _)| {
+                    let design = self.rods.iter().find(|d| d.name == r.name)?;
+                    let tube = design.tube?;
+                    Some(RodLimits {
+                        name: r.name.clone(),
+                        buckling_load: (design.sagitta == 0.0)
+                            .then(|| tube.euler_load(design.length)),
+                        strength_moment: tube.strength_moment(),
+                    })
+                })
+                .collect(),
+            cables: blueprint
+                .cables
+                .iter()
+                .map(|(c, _, _)| {
+                    self.cables
+                        .iter()
+                        .find(|d| d.name == c.name)
+                        .and_then(|d| d.breaking_strength)
+                })
+                .collect(),
+        };
         Ok(KiteBlueprint {
             spine: rod_index(&self.spine),
             spar: rod_index(&self.spar),
             steering: plan,
             size: self.size,
             wind_ramp: self.launch.wind_ramp,
+            limits,
             blueprint,
         })
     }

@@ -152,6 +152,15 @@ impl KiteDesign {
                 Rest::Metres(m) => within(&el, "rest", m, LENGTH, "m")?,
                 Rest::OfBuilt(f) => within(&el, "rest", f, (1e-3, 10.0), "of the built length")?,
             }
+            if let Some(b) = c.breaking_strength {
+                within(
+                    &el,
+                    "breaking_strength",
+                    b,
+                    (MIN_STIFFNESS, MAX_STIFFNESS),
+                    "N",
+                )?;
+            }
         }
         let t = &self.tether;
         for (field, v) in [

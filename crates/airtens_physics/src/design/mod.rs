@@ -176,6 +176,10 @@ pub struct CableDesign {
     pub stiffness: f64,
     /// Damping, N s/m.
     pub damping: f64,
+    /// The tension that breaks it, N (the telemetry's margins then carry
+    /// its tension against it).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub breaking_strength: Option<f64>,
 }
 
 /// A triangular sail.

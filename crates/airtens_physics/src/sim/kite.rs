@@ -7,6 +7,7 @@ use super::elements::{CableId, FoilId, ParticleId, Point, RodId, TetherId};
 use super::events::{GroundContact, KiteCrash, ObstacleContact};
 use super::ids::Id;
 use super::layout::Elements;
+use super::margins::{Margin, MarginKind, MemberLimits, rod_loads};
 use crate::Vector3;
 use crate::telemetry::{elevation, oscillation, steering_angle};
 
@@ -174,6 +175,8 @@ pub struct KiteParts {
     pub steering: Vec<SteeredCable>,
     /// Change of rest length at full input and gain 1, m.
     pub stroke: f64,
+    /// What its members can take, in the order of `rods` and `cables`.
+    pub limits: MemberLimits,
 }
 
 /// One kite's state after an advance.
@@ -204,6 +207,9 @@ pub struct KiteSample {
     pub cable_tensions: Vec<f64>,
     /// The kite's windward normal (unit, or zero if its rods are degenerate).
     pub normal: Vector3,
+    /// Each member with a stated limit: its load against it (see
+    /// [`super::margins`]).
+    pub margins: Vec<Margin>,
     /// Flight state.
     pub state: FlightState,
 }
@@ -385,6 +391,7 @@ impl Kite {
                 .map(|c| c.tension)
                 .collect(),
             normal,
+            margins: margins(e, parts),
             state: self.state,
         });
         (self.state.crashed() && !before.crashed()).then_some(KiteCrash {
@@ -394,6 +401,53 @@ impl Kite {
             flipped: normal.y > 0.0,
         })
     }
+}
+
+/// The margins of a kite's members with stated limits, in its state now.
+fn margins(e: &Elements, parts: &KiteParts) -> Vec<Margin> {
+    let mut out = Vec::new();
+    for (limits, &id) in parts.limits.rods.iter().zip(&parts.rods) {
+        let (Some(limits), Some(rod)) = (limits, e.rods.get(id)) else {
+            continue;
+        };
+        let x: Vec<Vector3> = rod
+            .nodes()
+            .iter()
+            .filter_map(|&p| e.particles.get(p).map(|p| p.position))
+            .collect();
+        let (compression, moment) = rod_loads(&rod.spec, &x);
+        if let Some(buckling_load) = limits.buckling_load {
+            out.push(Margin {
+                member: limits.name.clone(),
+                kind: MarginKind::Buckling,
+                load: compression,
+                limit: buckling_load,
+            });
+        }
+        out.push(Margin {
+            member: limits.name.clone(),
+            kind: MarginKind::Bending,
+            load: moment,
+            limit: limits.strength_moment,
+        });
+    }
+    for ((strength, &id), name) in parts
+        .limits
+        .cables
+        .iter()
+        .zip(&parts.cables)
+        .zip(&parts.cable_names)
+    {
+        if let (Some(strength), Some(cable)) = (strength, e.cables.get(id)) {
+            out.push(Margin {
+                member: name.clone(),
+                kind: MarginKind::Breaking,
+                load: cable.tension,
+                limit: *strength,
+            });
+        }
+    }
+    out
 }
 
 #[cfg(test)]

@@ -42,6 +42,7 @@ mod ids;
 mod islands;
 mod kite;
 mod layout;
+pub mod margins;
 mod parallel;
 mod settings;
 mod substep;
@@ -454,6 +455,7 @@ impl Simulation {
                 })
                 .collect(),
             stroke: kite.steering.stroke,
+            limits: kite.limits.clone(),
         };
         self.add_kite_parts(parts)
     }

@@ -1,0 +1,104 @@
+//! Controllers as components, headless: a steering-angle hold brings the
+//! all-round kite to the angle it is asked for and keeps it there, moves
+//! when the target moves, and a controller of one's own in
+//! `ControlSystems` steers the same way.
+
+use airtens::prelude::*;
+use bevy::prelude::*;
+
+const DT: f64 = 4e-3;
+const SUBSTEPS: u32 = 4;
+
+fn allround() -> (App, Entity) {
+    let design = airtens::physics::design::KiteDesign::load(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/assets/kites/allround.kite.ron"
+    ))
+    .expect("allround loads");
+    let mut app = airtens_harness::headless_app(DT * f64::from(SUBSTEPS), SUBSTEPS);
+    app.insert_resource(
+        Wind::steady(6.0)
+            .with_seed(1)
+            .with_ramp_up(design.launch.wind_ramp),
+    );
+    let kite = app
+        .world_mut()
+        .spawn_kite_design(&design, DVec3::ZERO, DVec3::X)
+        .expect("builds");
+    (app, kite)
+}
+
+fn fly(app: &mut App, seconds: f64) -> Vec<KiteSample> {
+    let ticks = (seconds / (DT * f64::from(SUBSTEPS))).round() as usize;
+    (0..ticks)
+        .map(|_| {
+            app.update();
+            app.world()
+                .resource::<KiteTelemetry>()
+                .samples
+                .first()
+                .cloned()
+                .expect("a sample")
+        })
+        .collect()
+}
+
+#[test]
+fn an_angle_hold_reaches_its_target_and_follows_it() {
+    let (mut app, kite) = allround();
+    // Full input moves this kite 20 degrees, after about 2 s and then with
+    // a time constant of about 2 s.
+    app.world_mut()
+        .entity_mut(kite)
+        .insert(SteeringAngleHold::tuned(8.0, 20.0, 2.0, 2.0));
+    let samples = fly(&mut app, 40.0);
+    let last = samples.last().unwrap();
+    assert_eq!(last.state, FlightState::Flying);
+    assert!(
+        (last.steering_angle - 8.0).abs() < 0.5,
+        "held {:.2} deg for 8",
+        last.steering_angle
+    );
+    assert!(samples.iter().all(|s| s.steering_input.abs() <= 1.0));
+    // The target moves to the other side.
+    app.world_mut()
+        .get_mut::<SteeringAngleHold>(kite)
+        .unwrap()
+        .0
+        .target = -5.0;
+    let samples = fly(&mut app, 40.0);
+    let last = samples.last().unwrap();
+    assert!(
+        (last.steering_angle + 5.0).abs() < 0.5,
+        "held {:.2} deg for -5",
+        last.steering_angle
+    );
+}
+
+/// A controller of one's own: proportional only, toward 6 degrees.
+fn toward_six(mut kites: Query<(&KiteSample, &mut KiteSteering)>) {
+    for (sample, mut steering) in &mut kites {
+        if sample.time > 0.0 {
+            steering.input = (GAIN * (6.0 - sample.steering_angle)).clamp(-1.0, 1.0);
+        }
+    }
+}
+
+/// Its gain, input per degree.
+const GAIN: f64 = 0.03;
+
+#[test]
+fn a_controller_of_ones_own_runs_in_control_systems() {
+    let (mut app, _) = allround();
+    app.add_systems(FixedUpdate, toward_six.in_set(ControlSystems));
+    let samples = fly(&mut app, 40.0);
+    let last = samples.last().unwrap();
+    // Proportional control leaves the textbook steady error: with full input
+    // worth 20 degrees, the angle settles where 20 GAIN (6 - a) = a.
+    let expected = 20.0 * GAIN * 6.0 / (1.0 + 20.0 * GAIN);
+    assert!(
+        (last.steering_angle - expected).abs() < 0.3 * expected,
+        "settled at {:.2} deg, proportional control predicts {expected:.2}",
+        last.steering_angle
+    );
+}
