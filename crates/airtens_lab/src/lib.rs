@@ -17,5 +17,6 @@ pub mod parallel;
 pub mod plot;
 pub mod stats;
 pub mod summary;
+pub mod sweep;
 pub mod track;
 pub mod turbulence;

@@ -12,6 +12,8 @@
 //! airtens_lab line        # the tether's weight and drag at 30 and 100 m
 //! airtens_lab impact      # tensegrity against rigid into a wall, a pole, the ground
 //! airtens_lab track       # the steering-angle hold's step response
+//! airtens_lab sweep       # every combination of parameter ranges (shardable)
+//! airtens_lab merge       # sweep shards into the unsharded run's output
 //! ```
 
 use airtens_lab::experiments::{
@@ -289,6 +291,39 @@ enum Command {
         #[arg(long, default_value_t = 2.0)]
         lag: f64,
     },
+    /// Every combination of parameter ranges and seeds, one CSV row per
+    /// run (sweep.csv, and sweep.png for two parameters), or one shard of
+    /// it (--shard I/N, or a Slurm array's or an indexed Job's index).
+    Sweep {
+        /// PATH=LO:HI:N (N values from LO to HI), repeated.
+        #[arg(long = "param", required = true)]
+        params: Vec<String>,
+        /// Wind seeds per combination.
+        #[arg(long, default_value_t = 1)]
+        seeds: u64,
+        /// Seconds flown.
+        #[arg(long, default_value_t = 60.0)]
+        duration: f64,
+        /// Steering input held from 10 s.
+        #[arg(long, default_value_t = 1.0)]
+        input: f64,
+        /// The wind: steady, noise or gusts.
+        #[arg(long, default_value = "steady")]
+        wind_case: String,
+        /// This process's shard, I/N (else SLURM_ARRAY_TASK_ID and _COUNT,
+        /// or JOB_COMPLETION_INDEX with --shards).
+        #[arg(long)]
+        shard: Option<String>,
+        /// The number of shards, with JOB_COMPLETION_INDEX.
+        #[arg(long)]
+        shards: Option<usize>,
+    },
+    /// Joins sweep shard files into sweep.csv and sweep.png in --out.
+    Merge {
+        /// The shard files (sweep.shard-I-of-N.csv).
+        #[arg(required = true)]
+        files: Vec<PathBuf>,
+    },
     /// All three, and summary.md beside the report's figures.
     Reproduce {
         #[command(flatten)]
@@ -408,10 +443,17 @@ fn main() -> ExitCode {
     let cli = Cli::parse();
     match run(cli) {
         Ok(()) => ExitCode::SUCCESS,
-        Err(e) => {
-            eprintln!("error: {e}");
-            ExitCode::FAILURE
-        }
+        Err(e) => match e.strip_prefix(airtens_lab::sweep::USAGE) {
+            // A command line that cannot be carried out: exit code 2.
+            Some(usage) => {
+                eprintln!("error: {usage}");
+                ExitCode::from(2)
+            }
+            None => {
+                eprintln!("error: {e}");
+                ExitCode::FAILURE
+            }
+        },
     }
 }
 
@@ -665,6 +707,59 @@ fn run(cli: Cli) -> Result<(), String> {
             let md = airtens_lab::track::track_study(&lab, *target, tuning)?;
             print!("{md}");
             wrote(&["track.csv", "track.md", "track.png"]);
+        }
+        Command::Sweep {
+            params,
+            seeds,
+            duration,
+            input,
+            wind_case,
+            shard,
+            shards,
+        } => {
+            use airtens_lab::sweep::{Param, Sweep, USAGE, run_sweep, shard_from};
+            let params = params
+                .iter()
+                .map(|p| Param::parse(p, &lab.design))
+                .collect::<Result<Vec<_>, _>>()?;
+            if *seeds == 0 {
+                return Err(format!("{USAGE}--seeds must be at least 1"));
+            }
+            if !(duration.is_finite() && *duration > airtens_lab::sweep::STEER_AT) {
+                return Err(format!(
+                    "{USAGE}--duration must be longer than {} s, got {duration}",
+                    airtens_lab::sweep::STEER_AT
+                ));
+            }
+            if !(input.is_finite() && input.abs() <= 1.0) {
+                return Err(format!("{USAGE}--input must be in [-1, 1], got {input}"));
+            }
+            let wind = match wind_case.as_str() {
+                "steady" => WindCase::Steady,
+                "noise" => WindCase::Noise,
+                "gusts" => WindCase::Gusts,
+                other => {
+                    return Err(format!(
+                        "{USAGE}--wind-case {other}: expected steady, noise or gusts"
+                    ));
+                }
+            };
+            let shard = shard_from(shard.as_deref(), *shards)?;
+            let sweep = Sweep {
+                params,
+                seeds: *seeds,
+                duration: *duration,
+                input: *input,
+                wind,
+            };
+            for path in run_sweep(&lab, &sweep, shard)? {
+                println!("wrote {}", path.display());
+            }
+        }
+        Command::Merge { files } => {
+            for path in airtens_lab::sweep::merge(&lab.out, files)? {
+                println!("wrote {}", path.display());
+            }
         }
         Command::Line { lengths, segments } => {
             if *segments < 2 {

@@ -277,3 +277,102 @@ fn draw_heat_map(
     }
     Ok(())
 }
+
+/// One heat-map cell's run: its two parameter values, its value (if it
+/// gave one) and whether it crashed.
+pub type HeatCell = (f64, f64, Option<f64>, bool);
+
+/// A heat map of `cells` `(a, b, value, crashed)` on the grid of their `a`
+/// and `b` values: each cell coloured by the mean value of the runs there
+/// (blue low, red high), crossed where any run crashed, grey where none
+/// gave a value.
+pub fn heat_map(
+    path: &Path,
+    a_label: &str,
+    b_label: &str,
+    value_label: &str,
+    cells: &[HeatCell],
+) -> Result<(), String> {
+    register_font();
+    let sorted = |pick: fn(&HeatCell) -> f64| {
+        let mut v: Vec<f64> = cells.iter().map(pick).collect();
+        v.sort_by(f64::total_cmp);
+        v.dedup();
+        v
+    };
+    let (xs, ys) = (sorted(|c| c.0), sorted(|c| c.1));
+    let index = |v: &[f64], x: f64| v.iter().position(|&u| u == x).unwrap_or(0);
+    let mut grid = vec![vec![(0.0, 0usize, false); ys.len()]; xs.len()];
+    for &(a, b, value, crashed) in cells {
+        let cell = &mut grid[index(&xs, a)][index(&ys, b)];
+        if let Some(v) = value.filter(|v| v.is_finite()) {
+            cell.0 += v;
+            cell.1 += 1;
+        }
+        cell.2 |= crashed;
+    }
+    let means: Vec<f64> = grid
+        .iter()
+        .flatten()
+        .filter(|c| c.1 > 0)
+        .map(|c| c.0 / c.1 as f64)
+        .collect();
+    let (lo, hi) = means
+        .iter()
+        .fold((f64::MAX, f64::MIN), |(lo, hi), &v| (lo.min(v), hi.max(v)));
+    let draw = || -> Result<(), Box<dyn std::error::Error>> {
+        let root = BitMapBackend::new(path, (900, 720)).into_drawing_area();
+        root.fill(&WHITE)?;
+        let mut chart = ChartBuilder::on(&root)
+            .caption(
+                format!("{value_label}: {lo:.2} (blue) to {hi:.2} (red); x: a crash"),
+                ("sans-serif", 20),
+            )
+            .margin(16)
+            .x_label_area_size(50)
+            .y_label_area_size(80)
+            .build_cartesian_2d(0..xs.len(), 0..ys.len())?;
+        chart
+            .configure_mesh()
+            .disable_mesh()
+            .x_desc(a_label)
+            .y_desc(b_label)
+            .x_labels(xs.len())
+            .y_labels(ys.len())
+            .x_label_formatter(&|i| xs.get(*i).map_or(String::new(), |v| format!("{v:.4}")))
+            .y_label_formatter(&|i| ys.get(*i).map_or(String::new(), |v| format!("{v:.4}")))
+            .label_style(("sans-serif", 14))
+            .draw()?;
+        for (i, column) in grid.iter().enumerate() {
+            for (j, &(sum, n, crashed)) in column.iter().enumerate() {
+                let colour = if n == 0 {
+                    RGBColor(190, 190, 190)
+                } else {
+                    let t = if hi > lo {
+                        (sum / n as f64 - lo) / (hi - lo)
+                    } else {
+                        0.5
+                    };
+                    RGBColor((255.0 * t) as u8, 60, (255.0 * (1.0 - t)) as u8)
+                };
+                chart.draw_series(std::iter::once(Rectangle::new(
+                    [(i, j), (i + 1, j + 1)],
+                    colour.filled(),
+                )))?;
+                if crashed {
+                    chart.draw_series(std::iter::once(PathElement::new(
+                        vec![(i, j), (i + 1, j + 1)],
+                        BLACK.stroke_width(3),
+                    )))?;
+                    chart.draw_series(std::iter::once(PathElement::new(
+                        vec![(i, j + 1), (i + 1, j)],
+                        BLACK.stroke_width(3),
+                    )))?;
+                }
+            }
+        }
+        root.present()?;
+        Ok(())
+    };
+    draw().map_err(|e| format!("{}: {e}", path.display()))
+}
