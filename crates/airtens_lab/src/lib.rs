@@ -15,6 +15,7 @@ pub mod impact;
 pub mod line;
 pub mod parallel;
 pub mod plot;
+pub mod smallest;
 pub mod stats;
 pub mod summary;
 pub mod sweep;

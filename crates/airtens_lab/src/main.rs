@@ -14,6 +14,7 @@
 //! airtens_lab track       # the steering-angle hold's step response
 //! airtens_lab sweep       # every combination of parameter ranges (shardable)
 //! airtens_lab merge       # sweep shards into the unsharded run's output
+//! airtens_lab smallest-stable  # the smallest size that flies, by bisection
 //! ```
 
 use airtens_lab::experiments::{
@@ -317,6 +318,28 @@ enum Command {
         /// The number of shards, with JOB_COMPLETION_INDEX.
         #[arg(long)]
         shards: Option<usize>,
+    },
+    /// The smallest size that flies the whole run in every seed, by
+    /// bisection.
+    SmallestStable {
+        /// Smallest size tried, m.
+        #[arg(long, default_value_t = 1.5)]
+        from: f64,
+        /// Largest size tried, m.
+        #[arg(long, default_value_t = 5.8)]
+        to: f64,
+        /// Wind seeds per size.
+        #[arg(long, default_value_t = 4)]
+        seeds: u64,
+        /// Seconds flown.
+        #[arg(long, default_value_t = 60.0)]
+        duration: f64,
+        /// Stop when the bracket is this narrow, m.
+        #[arg(long, default_value_t = 0.05)]
+        tolerance: f64,
+        /// The wind: steady, noise or gusts.
+        #[arg(long, default_value = "gusts")]
+        wind_case: String,
     },
     /// Joins sweep shard files into sweep.csv and sweep.png in --out.
     Merge {
@@ -755,6 +778,49 @@ fn run(cli: Cli) -> Result<(), String> {
             for path in run_sweep(&lab, &sweep, shard)? {
                 println!("wrote {}", path.display());
             }
+        }
+        Command::SmallestStable {
+            from,
+            to,
+            seeds,
+            duration,
+            tolerance,
+            wind_case,
+        } => {
+            use airtens_lab::sweep::USAGE;
+            let finite_positive = |v: f64| v.is_finite() && v > 0.0;
+            if !(finite_positive(*from) && finite_positive(*to) && from < to) {
+                return Err(format!(
+                    "{USAGE}--from and --to must be sizes with 0 < from < to, got {from} and {to}"
+                ));
+            }
+            if *seeds == 0 || !finite_positive(*duration) || !finite_positive(*tolerance) {
+                return Err(format!(
+                    "{USAGE}--seeds, --duration and --tolerance must be positive"
+                ));
+            }
+            let wind = match wind_case.as_str() {
+                "steady" => WindCase::Steady,
+                "noise" => WindCase::Noise,
+                "gusts" => WindCase::Gusts,
+                other => {
+                    return Err(format!(
+                        "{USAGE}--wind-case {other}: expected steady, noise or gusts"
+                    ));
+                }
+            };
+            let found = airtens_lab::smallest::smallest_stable(
+                &lab,
+                wind,
+                (*from, *to),
+                *seeds,
+                *duration,
+                *tolerance,
+            );
+            let md = airtens_lab::smallest::report(&found, wind, *seeds, *duration);
+            std::fs::write(lab.out.join("smallest_stable.md"), &md).map_err(|e| e.to_string())?;
+            print!("{md}");
+            wrote(&["smallest_stable.md"]);
         }
         Command::Merge { files } => {
             for path in airtens_lab::sweep::merge(&lab.out, files)? {
