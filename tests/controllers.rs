@@ -102,3 +102,21 @@ fn a_controller_of_ones_own_runs_in_control_systems() {
         last.steering_angle
     );
 }
+
+#[test]
+fn the_hold_works_in_simulated_time_whatever_the_speed() {
+    let (mut app, kite) = allround();
+    app.world_mut().resource_mut::<PhysicsSettings>().time_scale = 4.0;
+    app.world_mut()
+        .entity_mut(kite)
+        .insert(SteeringAngleHold::tuned(8.0, 20.0, 2.0, 2.0));
+    // A quarter of the ticks: 40 simulated seconds at four times the speed.
+    let samples = fly(&mut app, 10.0);
+    let last = samples.last().unwrap();
+    assert!(last.time > 39.0, "{}", last.time);
+    assert!(
+        (last.steering_angle - 8.0).abs() < 0.5,
+        "held {:.2} deg for 8 at 4x",
+        last.steering_angle
+    );
+}

@@ -303,12 +303,15 @@ pub struct Options {
     pub design: Option<String>,
     /// Open the mode viewer at this frame.
     pub show_mode: Option<u32>,
+    /// Hold this steering angle from the start, degrees (the panel's
+    /// "hold angle").
+    pub hold: Option<f64>,
 }
 
 impl Options {
     /// Reads `--screenshot PATH`, `--frames N`, `--speed X`, `--steer U`,
     /// `--wind steady|noise|gusts|turbulence`, `--shear EXPONENT`, `--wind-field`,
-    /// `--design allround|reference|FILE`, `--show-mode FRAME`.
+    /// `--design allround|reference|FILE`, `--show-mode FRAME`, `--hold DEGREES`.
     pub fn from_args() -> Options {
         let mut options = Options {
             frames: 60,
@@ -347,11 +350,12 @@ impl Options {
                 "--wind-field" => options.wind_field = true,
                 "--design" => options.design = Some(value()),
                 "--show-mode" => options.show_mode = Some(parse(&arg, &value())),
+                "--hold" => options.hold = Some(parse(&arg, &value())),
                 other => {
                     eprintln!(
                         "unknown option {other}; options: --screenshot PATH --frames N --speed X \
                          --steer U --wind steady|noise|gusts|turbulence --shear EXPONENT --wind-field \
-                         --design allround|reference|FILE --show-mode FRAME"
+                         --design allround|reference|FILE --show-mode FRAME --hold DEGREES"
                     );
                     std::process::exit(2)
                 }
@@ -393,6 +397,10 @@ pub fn apply_options(app: &mut App, options: &Options) {
             .wind_field = true;
     }
     app.add_systems(Update, hold_steering);
+    if let Some(target) = options.hold {
+        app.insert_resource(HoldAngle(target))
+            .add_systems(Update, hold_angle);
+    }
     if let Some(frame) = options.show_mode {
         app.insert_resource(ShowModeAt { frame, seen: 0 })
             .add_systems(Update, show_mode_at);
@@ -409,6 +417,24 @@ pub fn apply_options(app: &mut App, options: &Options) {
 
 #[derive(Resource)]
 struct HeldSteering(f64);
+
+#[derive(Resource)]
+struct HoldAngle(f64);
+
+/// Puts the panel's angle hold (with its tuning) on each new kite.
+fn hold_angle(
+    mut commands: Commands,
+    target: Res<HoldAngle>,
+    panel: Option<Res<bevy_airtens_render::KitePanel>>,
+    kites: Query<Entity, Added<Kite>>,
+) {
+    let (authority, delay, lag) = panel.map_or((20.0, 2.0, 2.0), |p| p.hold_tuning);
+    for kite in &kites {
+        commands
+            .entity(kite)
+            .insert(SteeringAngleHold::tuned(target.0, authority, delay, lag));
+    }
+}
 
 #[derive(Resource)]
 struct ShowModeAt {

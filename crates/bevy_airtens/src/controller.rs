@@ -21,6 +21,7 @@
 //! app.update();
 //! ```
 
+use crate::clock::SimulationClock;
 use crate::kite::KiteSteering;
 use crate::telemetry::KiteSample;
 use airtens_physics::control::AngleHold;
@@ -48,12 +49,19 @@ impl SteeringAngleHold {
     }
 }
 
-/// Each angle hold writes its kite's steering input from the last sample.
+/// Each angle hold writes its kite's steering input from the last sample,
+/// over the simulated time since the last tick (a faster or paused
+/// simulation changes nothing in the loop).
 pub(crate) fn hold_steering_angles(
-    time: Res<Time>,
+    clock: Res<SimulationClock>,
+    mut last: Local<Option<f64>>,
     mut kites: Query<(&mut SteeringAngleHold, &KiteSample, &mut KiteSteering)>,
 ) {
-    let dt = time.delta_secs_f64();
+    let dt = last.map_or(0.0, |t| clock.time - t);
+    *last = Some(clock.time);
+    if dt.is_nan() || dt <= 0.0 {
+        return;
+    }
     for (mut hold, sample, mut steering) in &mut kites {
         // Before the first tick's sample there is nothing to hold.
         if sample.time <= 0.0 {

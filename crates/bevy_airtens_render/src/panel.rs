@@ -13,7 +13,7 @@ use bevy_airtens::airtens_physics::wind::{
 };
 use bevy_airtens::{
     AnchorPull, FlightState, Foil, KeyBindings, KeyboardSteered, Kite, KiteSample, KiteSteering,
-    MarginKind, PhysicsSettings, SPEED_RANGE, SimulationClock, Tether, Wind,
+    MarginKind, PhysicsSettings, SPEED_RANGE, SimulationClock, SteeringAngleHold, Tether, Wind,
 };
 use bevy_egui::input::EguiWantsInput;
 use bevy_egui::{EguiContexts, EguiPrimaryContextPass, egui};
@@ -100,6 +100,10 @@ pub struct KitePanel {
     pub fps: f64,
     /// Simulated seconds per wall second, smoothed.
     pub real_time_factor: f64,
+    /// The angle hold the panel's "hold angle" switch puts on the kite:
+    /// degrees at full input, dead time and lag, s
+    /// ([`bevy_airtens::SteeringAngleHold::tuned`]; the all-round kite's).
+    pub hold_tuning: (f64, f64, f64),
     last_sim_time: f64,
     window_wall: f64,
     window_sim: f64,
@@ -127,6 +131,7 @@ impl Default for KitePanel {
             cable_names: Vec::new(),
             fps: 0.0,
             real_time_factor: 0.0,
+            hold_tuning: (20.0, 2.0, 2.0),
             last_sim_time: 0.0,
             window_wall: 0.0,
             window_sim: 0.0,
@@ -349,6 +354,7 @@ fn egui_colour(c: Color) -> egui::Color32 {
 
 #[allow(clippy::too_many_arguments, clippy::type_complexity)]
 fn draw_panel(
+    mut commands: Commands,
     mut contexts: EguiContexts,
     mut panel: ResMut<KitePanel>,
     mut wind: ResMut<Wind>,
@@ -364,6 +370,7 @@ fn draw_panel(
         &FlightState,
         Has<KeyboardSteered>,
         Option<&KiteSample>,
+        Option<&mut SteeringAngleHold>,
     )>,
     mut requests: MessageWriter<PanelRequest>,
     mut viewer: Option<ResMut<crate::ModeViewer>>,
@@ -374,7 +381,7 @@ fn draw_panel(
     };
     let shown = shown_kite(
         panel.kite,
-        kites.iter().map(|(e, k, _, _, kb, _)| (e, k, kb)),
+        kites.iter().map(|(e, k, _, _, kb, ..)| (e, k, kb)),
     )
     .map(|(e, _)| e);
     let all: Vec<(Entity, String)> = kites
@@ -539,9 +546,44 @@ fn draw_panel(
                     });
             }
             if let Some(entity) = shown
-                && let Ok((_, kite, mut steering, state, _, sample)) = kites.get_mut(entity)
+                && let Ok((_, kite, mut steering, state, _, sample, hold)) = kites.get_mut(entity)
             {
                 ui.label(format!("kite {} ({:.1} m)", kite.design, kite.size));
+                // Manual steering or the angle hold, and the hold's target.
+                let holding = hold.is_some();
+                let mut wanted = holding;
+                ui.horizontal(|ui| {
+                    ui.radio_value(&mut wanted, false, "manual");
+                    ui.radio_value(&mut wanted, true, "hold angle");
+                });
+                let angle = sample.map_or(0.0, |s| s.steering_angle);
+                if wanted != holding {
+                    if wanted {
+                        let (authority, delay, lag) = panel.hold_tuning;
+                        commands.entity(entity).insert(SteeringAngleHold::tuned(
+                            angle.round(),
+                            authority,
+                            delay,
+                            lag,
+                        ));
+                    } else {
+                        commands.entity(entity).remove::<SteeringAngleHold>();
+                        steering.input = 0.0;
+                    }
+                }
+                if let Some(mut hold) = hold {
+                    let mut target = hold.0.target;
+                    if ui
+                        .add(egui::Slider::new(&mut target, -30.0..=30.0).text("target angle, deg"))
+                        .changed()
+                    {
+                        hold.0.target = target;
+                    }
+                    ui.label(format!(
+                        "holding {:.1} deg: now {angle:.1} deg, input {:+.2}",
+                        hold.0.target, steering.input
+                    ));
+                }
                 let mut input = steering.input;
                 let label = with_keys("steering", steer_keys.clone());
                 if ui
