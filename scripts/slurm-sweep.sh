@@ -53,20 +53,33 @@ if ! pgrep -x munged >/dev/null; then
     started_munge=1
 fi
 stop() {
-    for pid in "$work/slurmd.pid" "$work/slurmctld.pid"; do
-        [ -f "$pid" ] && $sudo kill "$(cat "$pid")" 2>/dev/null || true
+    for pidfile in "$work/slurmd.pid" "$work/slurmctld.pid"; do
+        [ -f "$pidfile" ] || continue
+        pid="$(cat "$pidfile")"
+        $sudo kill "$pid" 2>/dev/null || true
+        # Wait for it: slurmctld saves its state on the way out.
+        for _ in $(seq 50); do
+            $sudo kill -0 "$pid" 2>/dev/null || break
+            sleep 0.2
+        done
     done
     if [ -n "$started_munge" ]; then $sudo pkill -x munged || true; fi
-    rm -rf "$work"
+    $sudo rm -rf "$work" || true
 }
 trap stop EXIT
-$sudo slurmctld
-$sudo slurmd -N localhost
+$sudo slurmctld -f "$SLURM_CONF"
+$sudo slurmd -f "$SLURM_CONF" -N localhost
+up=""
 for _ in $(seq 60); do
-    if sinfo -h -o '%t' 2>/dev/null | grep -q idle; then break; fi
+    if sinfo -h -o '%t' 2>/dev/null | grep -q idle; then up=1; break; fi
     sleep 1
 done
 sinfo
+if [ -z "$up" ]; then
+    echo "slurm sweep: the node did not come up; see $work/slurmctld.log and slurmd.log" >&2
+    cat "$work"/slurm*.log >&2 || true
+    exit 1
+fi
 
 # The sweep: 2 x 2 combinations, 12 s each, one run per shard.
 sweep=(--dt 0.004 --design assets/kites/allround.kite.ron
@@ -82,7 +95,7 @@ JOB
 chmod +x "$work/job.sh"
 mkdir -p "$work/shards"
 # The line a user types on a real cluster, less the partition and account.
-sbatch --wait --array=0-3 -o "$work/slurm-%A_%a.out" "$work/job.sh"
+timeout 600 sbatch --wait --array=0-3 -o "$work/slurm-%A_%a.out" "$work/job.sh"
 cat "$work"/slurm-*.out
 
 "$lab" --out "$work/merged" merge "$work"/shards/sweep.shard-*-of-4.csv

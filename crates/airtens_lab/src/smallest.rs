@@ -77,6 +77,10 @@ pub fn smallest_stable(
         let (mut lo, mut hi) = (from, to);
         while hi - lo > tolerance {
             let mid = 0.5 * (lo + hi);
+            // No size between them left (a tolerance below the rounding).
+            if mid <= lo || mid >= hi {
+                break;
+            }
             if flies(mid, &mut tried) {
                 hi = mid;
             } else {

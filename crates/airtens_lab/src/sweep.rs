@@ -8,7 +8,8 @@
 use crate::experiments::{Lab, WindCase};
 use crate::plot::heat_map;
 use airtens_harness::turn;
-use airtens_physics::design::KiteDesign;
+use airtens_physics::Vector3;
+use airtens_physics::design::{KiteDesign, KitePose};
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
@@ -59,6 +60,9 @@ impl Param {
                     .map_err(|_| bad(&format!("the count '{n}' is not an integer")))?;
                 if n <= 0 {
                     return Err(bad(&format!("the count must be positive, got {n}")));
+                }
+                if n as usize > MAX_RUNS {
+                    return Err(bad(&format!("the count {n} is more than {MAX_RUNS}")));
                 }
                 let (lo, hi) = (num(lo)?, num(hi)?);
                 let n = n as usize;
@@ -119,8 +123,17 @@ pub fn set(design: &mut KiteDesign, wind: &mut f64, path: &str, value: f64) -> R
                 _ => return Err(none()),
             };
             *slot = value;
-            // Its numbers are no longer its tube's.
-            rod.tube = None;
+            match *field {
+                // Its numbers are no longer its tube's.
+                "mass" | "stiffness" | "bending" => rod.tube = None,
+                // The same tube, longer or shorter.
+                "length" if rod.tube.is_some() => {
+                    design
+                        .derive_tube_rods()
+                        .map_err(|e| format!("{path}: {e}"))?;
+                }
+                _ => {}
+            }
         }
         ["cables", name, field] => {
             let cable = design
@@ -190,17 +203,18 @@ impl Sweep {
     }
 
     /// A text that is the same exactly for the same sweep (it names the
-    /// shard files' sweep).
+    /// shard files' sweep): a hash of the whole design, every setting of the
+    /// lab that changes a flight, and the sweep's own.
     pub fn identity(&self, lab: &Lab) -> String {
+        let settings = Lab {
+            out: PathBuf::new(),
+            threads: 0,
+            ..lab.clone()
+        };
         let mut id = format!(
-            "design {} dt {} nodes {} wind {} at {} seeds {} from {} duration {} input {}",
-            lab.design.name,
-            lab.dt,
-            lab.nodes,
+            "{settings:?} wind {} seeds {} duration {} input {}",
             self.wind.column(),
-            lab.wind_speed,
             self.seeds,
-            lab.seed,
             self.duration,
             self.input
         );
@@ -209,7 +223,51 @@ impl Sweep {
         }
         format!("{:016x}", fnv(id.as_bytes()))
     }
+
+    /// Checks that every run's design builds before any is flown; a bad one
+    /// is a usage error naming the run and its values.
+    pub fn check(&self, lab: &Lab) -> Result<(), String> {
+        let runs = self.runs(lab);
+        if runs.len() > MAX_RUNS {
+            return Err(usage(format!(
+                "the sweep has {} runs, more than {MAX_RUNS}",
+                runs.len()
+            )));
+        }
+        for (k, (values, _)) in runs.iter().enumerate().step_by(self.seeds.max(1) as usize) {
+            let (design, _) = self.design_for(lab, values)?;
+            let pose = KitePose::launch(&design, Vector3::zeros(), Vector3::x());
+            design.build(&pose, Vector3::zeros()).map_err(|e| {
+                let named: Vec<String> = self
+                    .params
+                    .iter()
+                    .zip(values)
+                    .map(|(p, v)| format!("{}={v}", p.path))
+                    .collect();
+                usage(format!("run {k} ({}): {e}", named.join(", ")))
+            })?;
+        }
+        Ok(())
+    }
+
+    /// The design and wind speed of a run with these values.
+    fn design_for(&self, lab: &Lab, values: &[f64]) -> Result<(KiteDesign, f64), String> {
+        let mut design = lab.design.clone();
+        let mut wind = lab.wind_speed;
+        for (p, &v) in self.params.iter().zip(values) {
+            set(&mut design, &mut wind, &p.path, v).map_err(usage)?;
+        }
+        if !(wind.is_finite() && wind >= 0.0) {
+            return Err(usage(format!(
+                "wind.speed must be finite and not negative, got {wind}"
+            )));
+        }
+        Ok((design, wind))
+    }
 }
+
+/// The most runs a sweep may have.
+pub const MAX_RUNS: usize = 10_000_000;
 
 fn fnv(bytes: &[u8]) -> u64 {
     bytes.iter().fold(0xcbf29ce484222325, |h, &b| {
@@ -219,11 +277,7 @@ fn fnv(bytes: &[u8]) -> u64 {
 
 /// Flies run `k` and gives its CSV row.
 fn fly(lab: &Lab, sweep: &Sweep, k: usize, values: &[f64], seed: u64) -> Result<String, String> {
-    let mut design = lab.design.clone();
-    let mut wind = lab.wind_speed;
-    for (p, &v) in sweep.params.iter().zip(values) {
-        set(&mut design, &mut wind, &p.path, v)?;
-    }
+    let (design, wind) = sweep.design_for(lab, values)?;
     let lab = Lab {
         design,
         wind_speed: wind,
@@ -296,8 +350,20 @@ pub fn shard_from(
             .ok_or_else(|| usage(format!("--shard {text}: expected I/N")))?;
         (number("--shard", i)?, number("--shard", n)?, "--shard")
     } else if let (Some(i), Some(n)) = (var("SLURM_ARRAY_TASK_ID"), var("SLURM_ARRAY_TASK_COUNT")) {
+        // Task ids run from the array's first id in its steps
+        // (`--array=1-64`, `--array=0-126:2`).
+        let first =
+            var("SLURM_ARRAY_TASK_MIN").map_or(Ok(0), |m| number("SLURM_ARRAY_TASK_MIN", &m))?;
+        let step =
+            var("SLURM_ARRAY_TASK_STEP").map_or(Ok(1), |s| number("SLURM_ARRAY_TASK_STEP", &s))?;
+        let id = number("SLURM_ARRAY_TASK_ID", &i)?;
+        if id < first || step == 0 || (id - first) % step != 0 {
+            return Err(usage(format!(
+                "SLURM_ARRAY_TASK_ID {id} is not in an array from {first} in steps of {step}"
+            )));
+        }
         (
-            number("SLURM_ARRAY_TASK_ID", &i)?,
+            (id - first) / step,
             number("SLURM_ARRAY_TASK_COUNT", &n)?,
             "SLURM_ARRAY_TASK_ID",
         )
@@ -332,6 +398,7 @@ pub fn run_sweep(
     sweep: &Sweep,
     shard: Option<(usize, usize)>,
 ) -> Result<Vec<PathBuf>, String> {
+    sweep.check(lab)?;
     let all = sweep.runs(lab);
     let mine: Vec<usize> = (0..all.len())
         .filter(|k| shard.is_none_or(|(i, n)| k % n == i))
@@ -402,7 +469,9 @@ fn write_outputs(out: &Path, header: &str, rows: &[String]) -> Result<Vec<PathBu
             })
             .collect();
         let png = out.join("sweep.png");
-        heat_map(&png, a, b, "held steering angle (deg)", &cells)?;
+        let partial = out.join("sweep.partial.png");
+        heat_map(&partial, a, b, "held steering angle (deg)", &cells)?;
+        std::fs::rename(&partial, &png).map_err(|e| format!("{}: {e}", png.display()))?;
         wrote.push(png);
     }
     Ok(wrote)
@@ -450,6 +519,14 @@ pub fn merge(out: &Path, files: &[PathBuf]) -> Result<Vec<PathBuf>, String> {
             _ => return Err(bad("not a sweep shard file")),
         };
         let header = lines.next().ok_or_else(|| bad("no header"))?.to_owned();
+        if count > files.len() {
+            return Err(usage(format!(
+                "merge: {} is shard {index} of {count}, but only {} files are given: shards \
+                 are missing",
+                file.display(),
+                files.len()
+            )));
+        }
         match &sweep {
             None => {
                 sweep = Some((id.clone(), count, total, header.clone()));

@@ -29,6 +29,8 @@ fn sweep(out: &Path, extra: &[&str], env: &[(&str, &str)]) -> std::process::Outp
         .args(extra)
         .env_remove("SLURM_ARRAY_TASK_ID")
         .env_remove("SLURM_ARRAY_TASK_COUNT")
+        .env_remove("SLURM_ARRAY_TASK_MIN")
+        .env_remove("SLURM_ARRAY_TASK_STEP")
         .env_remove("JOB_COMPLETION_INDEX");
     for (k, v) in env {
         c.env(k, v);
@@ -51,7 +53,9 @@ fn shards_merge_into_the_unsharded_run_and_bad_arguments_exit_2() {
         &shards,
         &[],
         &[
-            ("SLURM_ARRAY_TASK_ID", "1"),
+            // An array numbered from 1 (`--array=1-3`): task 2 is shard 1.
+            ("SLURM_ARRAY_TASK_ID", "2"),
+            ("SLURM_ARRAY_TASK_MIN", "1"),
             ("SLURM_ARRAY_TASK_COUNT", "3"),
         ],
     ));
@@ -109,6 +113,10 @@ fn shards_merge_into_the_unsharded_run_and_bad_arguments_exit_2() {
         (
             sweep(&dir.join("bad"), &["--shard", "3/3"], &[]),
             "out of range",
+        ),
+        (
+            sweep(&dir.join("bad"), &["--param", "rods.spar.mass=-1:1:2"], &[]),
+            "run 0",
         ),
     ] {
         let (status, err) = code(o);

@@ -69,7 +69,8 @@ impl Pid {
         let tried = tried.clamp(-self.integral_limit, self.integral_limit);
         let raw = unintegrated + tried;
         // Integrate only if that does not push further into a limit.
-        let winding_up = (raw > hi && error > 0.0) || (raw < lo && error < 0.0);
+        let push = tried - self.integral;
+        let winding_up = (raw > hi && push > 0.0) || (raw < lo && push < 0.0);
         if !winding_up {
             self.integral = tried;
         }
@@ -90,7 +91,8 @@ pub struct AngleHold {
 
 impl AngleHold {
     /// Holds `target` degrees with a PI tuned by Skogestad's SIMC rule for a
-    /// kite whose full input moves its steady angle by `authority` degrees,
+    /// kite whose full input moves its steady angle by `authority` degrees
+    /// (negative if positive input lowers it),
     /// after a dead time of `delay` seconds (the actuator's ramp and the
     /// kite's first response) and then with a time constant of `lag`
     /// seconds, both read off an open-loop step: with the closed loop's time
@@ -98,7 +100,8 @@ impl AngleHold {
     /// integral time `min(lag, 8 delay)`.
     pub fn tuned(target: f64, authority: f64, delay: f64, lag: f64) -> Self {
         let (delay, lag) = (delay.max(1e-3), lag.max(1e-3));
-        let kp = lag / (authority.abs().max(1e-3) * 2.0 * delay);
+        // A kite whose positive input lowers the angle gets negative gains.
+        let kp = authority.signum() * lag / (authority.abs().max(1e-3) * 2.0 * delay);
         let ti = lag.min(8.0 * delay);
         AngleHold {
             target,

@@ -609,3 +609,34 @@ fn a_particle_sliding_on_a_box_keeps_its_speed() {
         p.position
     );
 }
+
+#[test]
+fn a_ball_that_would_land_just_past_a_thin_pole_is_stopped_on_its_near_side() {
+    use airtens_physics::obstacle::{Placement, Shape};
+    use airtens_physics::sim::Obstacle;
+    // A 2 cm ball at 20 m/s, 4 ms steps (8 cm a step), at a 5 cm pole: from
+    // 5 cm before its axis the step ends 3 cm past it, overlapping the far
+    // face. Resolved where it ended it would come out on the far side.
+    let mut sim = Simulation::new(Settings {
+        dt: 4e-3,
+        ground: false,
+        gravity: Vector3::zeros(),
+        air_density: 0.0,
+        ..Default::default()
+    });
+    let mut ball = Particle::new(0.01, Vector3::new(-0.05, 1.0, 0.0)).with_radius(0.02);
+    ball.velocity = Vector3::new(20.0, 0.0, 0.0);
+    let ball = sim.add_particle(ball);
+    let pole = sim.add_obstacle(Obstacle::new(
+        Shape::Cylinder {
+            radius: 0.025,
+            half_length: 5.0,
+        },
+        Placement::at(Vector3::new(0.0, 1.0, 0.0)),
+    ));
+    let events = sim.advance(1);
+    assert!(events.obstacle_contacts.iter().any(|c| c.obstacle == pole));
+    let p = sim.particle(ball).unwrap();
+    assert!(p.position.x < -0.04, "came out at {:?}", p.position);
+    assert!(p.velocity.x < 1.0, "still moving on: {:?}", p.velocity);
+}

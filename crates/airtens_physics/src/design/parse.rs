@@ -50,7 +50,7 @@ impl KiteDesign {
     fn rods_given_twice(&self) -> Result<(), DesignError> {
         for r in &self.rods {
             let Some(tube) = r.tube else { continue };
-            if tube.check().is_err() {
+            if tube.check().is_err() || !(r.length.is_finite() && r.length > 0.0) {
                 continue;
             }
             let p = tube.rod_parameters(r.length);
@@ -83,6 +83,14 @@ impl KiteDesign {
         for r in &mut self.rods {
             let Some(tube) = r.tube else { continue };
             let el = format!("rod '{}'", r.name);
+            // The length first: the tube's numbers follow from it.
+            super::limits::within(
+                &el,
+                "length",
+                r.length,
+                (super::limits::MIN_LENGTH, super::limits::MAX_LENGTH),
+                "m",
+            )?;
             tube.check().map_err(|(field, message)| {
                 DesignError::in_field(el.clone(), &format!("tube.{field}"), message)
             })?;

@@ -98,14 +98,17 @@ impl Buffers {
                 if !(travel.is_finite() && near(&x, r + travel)) {
                     continue;
                 }
-                // Overlapping at the end of the step with its centre outside:
-                // resolved where it is. Otherwise (centre inside, or clear at
-                // the end) it may have gone into or through the obstacle:
-                // back to where its path first touched. Going back only then
-                // keeps a resting or sliding contact from undoing the step's
-                // motion of some nodes and not of their neighbours.
-                let end = o.placement.distance(&o.shape, &x).0;
-                let f = if (0.0..r).contains(&end) {
+                // Overlapping at the end of the step with its centre outside,
+                // on the side it came from (the surface's normal there as at
+                // the start): resolved where it is. Otherwise (centre inside,
+                // clear at the end, or across a thin obstacle) it may have
+                // gone into or through the obstacle: back to where its path
+                // first touched. Going back only then keeps a resting or
+                // sliding contact from undoing the step's motion of some
+                // nodes and not of their neighbours.
+                let (end, n_end) = o.placement.distance(&o.shape, &x);
+                let same_side = || o.placement.distance(&o.shape, &from).1.dot(&n_end) > 0.5;
+                let f = if (0.0..r).contains(&end) && same_side() {
                     1.0
                 } else {
                     let samples =
@@ -158,10 +161,18 @@ impl Buffers {
                 let edge = (radius / (xb - xa).norm()).min(0.02);
                 let within = |t: f64| t > edge && t < 1.0 - edge;
                 // As for particles: an overlap at the end of the step with the
-                // axis outside is resolved in place, anything else goes back
-                // along the path to its first touch.
+                // axis outside, on the side it came from, is resolved in
+                // place; anything else goes back along the path to its first
+                // touch.
                 let (t, d, n) = deepest_on_segment(&xa, &xb, &o.shape, &o.placement);
-                let mut found = (within(t) && (0.0..radius).contains(&d)).then_some((1.0, t, d, n));
+                let same_side = || {
+                    deepest_on_segment(&fa, &fb, &o.shape, &o.placement)
+                        .2
+                        .dot(&n)
+                        > 0.5
+                };
+                let mut found = (within(t) && (0.0..radius).contains(&d) && same_side())
+                    .then_some((1.0, t, d, n));
                 if found.is_none() && !(d >= radius && travel <= radius) {
                     let samples =
                         ((travel / radius.max(1e-3)).ceil() as usize).clamp(1, MAX_PATH_SAMPLES);
