@@ -308,9 +308,6 @@ enum Command {
         /// Steering input held from 10 s.
         #[arg(long, default_value_t = 1.0)]
         input: f64,
-        /// The wind: steady, noise or gusts.
-        #[arg(long, default_value = "steady")]
-        wind_case: String,
         /// This process's shard, I/N (else SLURM_ARRAY_TASK_ID and _COUNT,
         /// or JOB_COMPLETION_INDEX with --shards).
         #[arg(long)]
@@ -337,9 +334,6 @@ enum Command {
         /// Stop when the bracket is this narrow, m.
         #[arg(long, default_value_t = 0.05)]
         tolerance: f64,
-        /// The wind: steady, noise or gusts.
-        #[arg(long, default_value = "gusts")]
-        wind_case: String,
     },
     /// Joins sweep shard files into sweep.csv and sweep.png in --out.
     Merge {
@@ -497,6 +491,19 @@ fn winds(c: &Common, default: &[WindCase]) -> Result<Vec<WindCase>, String> {
         ));
     }
     Ok(winds)
+}
+
+/// The one wind of a command that flies in one (`--winds`, or `default`),
+/// with the same step check as [`winds`].
+fn one_wind(c: &Common, default: WindCase) -> Result<WindCase, String> {
+    match winds(c, &[default])?.as_slice() {
+        &[wind] => Ok(wind),
+        more => Err(format!(
+            "{}this command flies in one wind, --winds gave {}",
+            airtens_lab::sweep::USAGE,
+            more.len()
+        )),
+    }
 }
 
 /// The three grid sizes of `--turbulence-cells`.
@@ -736,7 +743,6 @@ fn run(cli: Cli) -> Result<(), String> {
             seeds,
             duration,
             input,
-            wind_case,
             shard,
             shards,
         } => {
@@ -757,16 +763,7 @@ fn run(cli: Cli) -> Result<(), String> {
             if !(input.is_finite() && input.abs() <= 1.0) {
                 return Err(format!("{USAGE}--input must be in [-1, 1], got {input}"));
             }
-            let wind = match wind_case.as_str() {
-                "steady" => WindCase::Steady,
-                "noise" => WindCase::Noise,
-                "gusts" => WindCase::Gusts,
-                other => {
-                    return Err(format!(
-                        "{USAGE}--wind-case {other}: expected steady, noise or gusts"
-                    ));
-                }
-            };
+            let wind = one_wind(c, WindCase::Steady)?;
             let shard = shard_from(shard.as_deref(), *shards)?;
             let sweep = Sweep {
                 params,
@@ -785,7 +782,6 @@ fn run(cli: Cli) -> Result<(), String> {
             seeds,
             duration,
             tolerance,
-            wind_case,
         } => {
             use airtens_lab::sweep::USAGE;
             let finite_positive = |v: f64| v.is_finite() && v > 0.0;
@@ -799,16 +795,7 @@ fn run(cli: Cli) -> Result<(), String> {
                     "{USAGE}--seeds, --duration and --tolerance must be positive"
                 ));
             }
-            let wind = match wind_case.as_str() {
-                "steady" => WindCase::Steady,
-                "noise" => WindCase::Noise,
-                "gusts" => WindCase::Gusts,
-                other => {
-                    return Err(format!(
-                        "{USAGE}--wind-case {other}: expected steady, noise or gusts"
-                    ));
-                }
-            };
+            let wind = one_wind(c, WindCase::Gusts)?;
             let found = airtens_lab::smallest::smallest_stable(
                 &lab,
                 wind,
