@@ -120,3 +120,42 @@ fn the_hold_works_in_simulated_time_whatever_the_speed() {
         last.steering_angle
     );
 }
+
+#[test]
+fn a_figure_eight_pilot_flies_loops_across_the_window() {
+    // A 40-degree eight high in the window: the all-round kite, flown by
+    // course, swings past both ends (15 degrees, three quarters of the half
+    // width) again and again, and the pilot's target stays on the path.
+    let (mut app, kite) = allround();
+    fly(&mut app, 15.0);
+    let path = FigureEight::default();
+    assert_eq!(
+        (path.width, path.height, path.centre.elevation),
+        (40.0, 6.0, 64.0)
+    );
+    app.world_mut()
+        .entity_mut(kite)
+        .insert(FigureEightPilot::turning(path));
+    let samples = fly(&mut app, 60.0);
+    let (mut ends, mut last_end) = (0, None);
+    for s in &samples {
+        assert_eq!(s.state, FlightState::Flying, "at {:.1} s", s.time);
+        assert!(s.steering_input.abs() <= 1.0);
+        let end = (s.steering_angle.abs() > 15.0).then_some(s.steering_angle > 0.0);
+        if end.is_some() && end != last_end {
+            ends += 1;
+            last_end = end;
+        }
+    }
+    assert!(ends >= 6, "reached an end {ends} times in 60 s");
+    let pilot = app.world().get::<FigureEightPilot>(kite).unwrap();
+    assert!(pilot.0.loops() > 2.0, "{} loops", pilot.0.loops());
+    assert!(path.distance(&pilot.0.target()) < 0.1);
+    // Taking the pilot off leaves the input where it was, for the flier.
+    let input = app.world().get::<KiteSteering>(kite).unwrap().input;
+    app.world_mut()
+        .entity_mut(kite)
+        .remove::<FigureEightPilot>();
+    fly(&mut app, 0.1);
+    assert_eq!(app.world().get::<KiteSteering>(kite).unwrap().input, input);
+}

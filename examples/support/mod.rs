@@ -306,12 +306,16 @@ pub struct Options {
     /// Hold this steering angle from the start, degrees (the panel's
     /// "hold angle").
     pub hold: Option<f64>,
+    /// Fly the panel's figure-eight from the start (the panel's
+    /// "figure-eight").
+    pub figure_eight: bool,
 }
 
 impl Options {
     /// Reads `--screenshot PATH`, `--frames N`, `--speed X`, `--steer U`,
     /// `--wind steady|noise|gusts|turbulence`, `--shear EXPONENT`, `--wind-field`,
-    /// `--design allround|reference|FILE`, `--show-mode FRAME`, `--hold DEGREES`.
+    /// `--design allround|reference|FILE`, `--show-mode FRAME`, `--hold DEGREES`,
+    /// `--figure-eight`.
     pub fn from_args() -> Options {
         let mut options = Options {
             frames: 60,
@@ -351,11 +355,13 @@ impl Options {
                 "--design" => options.design = Some(value()),
                 "--show-mode" => options.show_mode = Some(parse(&arg, &value())),
                 "--hold" => options.hold = Some(parse(&arg, &value())),
+                "--figure-eight" => options.figure_eight = true,
                 other => {
                     eprintln!(
                         "unknown option {other}; options: --screenshot PATH --frames N --speed X \
                          --steer U --wind steady|noise|gusts|turbulence --shear EXPONENT --wind-field \
-                         --design allround|reference|FILE --show-mode FRAME --hold DEGREES"
+                         --design allround|reference|FILE --show-mode FRAME --hold DEGREES \
+                         --figure-eight"
                     );
                     std::process::exit(2)
                 }
@@ -401,6 +407,9 @@ pub fn apply_options(app: &mut App, options: &Options) {
         app.insert_resource(HoldAngle(target))
             .add_systems(Update, hold_angle);
     }
+    if options.figure_eight {
+        app.add_systems(Update, fly_figure_eight);
+    }
     if let Some(frame) = options.show_mode {
         app.insert_resource(ShowModeAt { frame, seen: 0 })
             .add_systems(Update, show_mode_at);
@@ -433,6 +442,20 @@ fn hold_angle(
         commands
             .entity(kite)
             .insert(SteeringAngleHold::tuned(target.0, authority, delay, lag));
+    }
+}
+
+/// Puts the panel's figure-eight pilot on each new kite.
+fn fly_figure_eight(
+    mut commands: Commands,
+    panel: Option<Res<bevy_airtens_render::KitePanel>>,
+    kites: Query<Entity, Added<Kite>>,
+) {
+    let path = panel.map_or_else(FigureEight::default, |p| p.figure_eight);
+    for kite in &kites {
+        commands
+            .entity(kite)
+            .insert(FigureEightPilot::turning(path));
     }
 }
 

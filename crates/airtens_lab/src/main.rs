@@ -12,6 +12,7 @@
 //! airtens_lab line        # the tether's weight and drag at 30 and 100 m
 //! airtens_lab impact      # tensegrity against rigid into a wall, a pole, the ground
 //! airtens_lab track       # the steering-angle hold's step response
+//! airtens_lab track --figure-eight  # figure-eights on the wind window
 //! airtens_lab sweep       # every combination of parameter ranges (shardable)
 //! airtens_lab merge       # sweep shards into the unsharded run's output
 //! airtens_lab smallest-stable  # the smallest size that flies, by bisection
@@ -291,6 +292,30 @@ enum Command {
         /// Its time constant after the dead time, s.
         #[arg(long, default_value_t = 2.0)]
         lag: f64,
+        /// Fly figure-eights instead of the step (eights.csv, .md, .png).
+        #[arg(long)]
+        figure_eight: bool,
+        /// The eight's centre: azimuth, degrees.
+        #[arg(long, default_value_t = 0.0)]
+        centre_azimuth: f64,
+        /// The eight's centre: elevation, degrees.
+        #[arg(long, default_value_t = 62.0)]
+        centre_elevation: f64,
+        /// The eight's width, degrees of azimuth.
+        #[arg(long, default_value_t = 60.0)]
+        width: f64,
+        /// The eight's height, degrees of elevation.
+        #[arg(long, default_value_t = 8.0)]
+        height: f64,
+        /// Seconds per loop of the azimuth follower's target.
+        #[arg(long, default_value_t = 30.0)]
+        period: f64,
+        /// How far ahead the azimuth follower aims, in loops.
+        #[arg(long, default_value_t = 0.05)]
+        look_ahead: f64,
+        /// Minutes of figure-eights (after the 20 s climb).
+        #[arg(long, default_value_t = 10.0)]
+        minutes: f64,
     },
     /// Every combination of parameter ranges and seeds, one CSV row per
     /// run (sweep.csv, and sweep.png for two parameters), or one shard of
@@ -715,6 +740,14 @@ fn run(cli: Cli) -> Result<(), String> {
             authority,
             delay,
             lag,
+            figure_eight,
+            centre_azimuth,
+            centre_elevation,
+            width,
+            height,
+            period,
+            look_ahead,
+            minutes,
         } => {
             let positive = |name: &str, v: f64| {
                 if v.is_finite() && v > 0.0 {
@@ -726,14 +759,44 @@ fn run(cli: Cli) -> Result<(), String> {
             positive("authority", *authority)?;
             positive("delay", *delay)?;
             positive("lag", *lag)?;
-            if !target.is_finite() || *target == 0.0 {
-                return Err(format!("--target must be finite and not 0, got {target}"));
-            }
             let tuning = airtens_lab::track::Tuning {
                 authority: *authority,
                 delay: *delay,
                 lag: *lag,
             };
+            if *figure_eight {
+                positive("period", *period)?;
+                positive("minutes", *minutes)?;
+                if !look_ahead.is_finite() || *look_ahead < 0.0 {
+                    return Err(format!(
+                        "--look-ahead must be finite and not negative, got {look_ahead}"
+                    ));
+                }
+                let path = airtens_physics::guidance::FigureEight {
+                    centre: airtens_physics::guidance::WindowPoint {
+                        azimuth: *centre_azimuth,
+                        elevation: *centre_elevation,
+                    },
+                    width: *width,
+                    height: *height,
+                };
+                path.check()
+                    .map_err(|e| format!("{}{e}", airtens_lab::sweep::USAGE))?;
+                let plan = airtens_lab::eights::EightPlan {
+                    path,
+                    period: *period,
+                    look_ahead: *look_ahead,
+                    tuning,
+                    duration: airtens_lab::eights::JOIN_AT + 60.0 * minutes,
+                };
+                let md = airtens_lab::eights::eights_study(&lab, &plan)?;
+                print!("{md}");
+                wrote(&["eights.csv", "eights.md", "eights.png"]);
+                return Ok(());
+            }
+            if !target.is_finite() || *target == 0.0 {
+                return Err(format!("--target must be finite and not 0, got {target}"));
+            }
             let md = airtens_lab::track::track_study(&lab, *target, tuning)?;
             print!("{md}");
             wrote(&["track.csv", "track.md", "track.png"]);

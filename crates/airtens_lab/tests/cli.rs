@@ -184,3 +184,57 @@ fn a_bad_shear_is_refused_with_what_is_wrong() {
         assert!(stderr.contains(says), "{shear}: {stderr}");
     }
 }
+
+#[test]
+fn figure_eights_are_flown_measured_and_a_bad_path_is_refused() {
+    let dir = scratch("eights");
+    let out = dir.to_str().unwrap();
+    let common = [
+        "--out",
+        out,
+        "--design",
+        "assets/kites/eights.kite.ron",
+        "--dt",
+        "0.004",
+        "track",
+        "--figure-eight",
+        "--authority",
+        "28",
+        "--delay",
+        "1.5",
+    ];
+    let mut args = common.to_vec();
+    args.extend(["--minutes", "1"]);
+    let (code, stderr) = lab(&args);
+    assert_eq!(code, 0, "{stderr}");
+    let md = std::fs::read_to_string(dir.join("eights.md")).unwrap();
+    // Steady wind by course: at least two loops in a minute, a few degrees
+    // off the path at most, no crash.
+    let row = md
+        .lines()
+        .find(|l| l.starts_with("| steady wind | by course |"))
+        .expect("a row");
+    let cells: Vec<&str> = row.split('|').map(str::trim).collect();
+    let loops: u32 = cells[3].parse().unwrap();
+    let error: f64 = cells[4].parse().unwrap();
+    assert!(loops >= 2, "{row}");
+    assert!(error < 3.0, "{row}");
+    assert_eq!(cells[7], "no", "{row}");
+    let csv = std::fs::read_to_string(dir.join("eights.csv")).unwrap();
+    assert!(
+        csv.lines().count() > 4 * 400,
+        "ten samples a second, four runs"
+    );
+    assert!(dir.join("eights.png").exists());
+    for (bad, says) in [
+        (["--width", "0"], "width"),
+        (["--centre-elevation", "2"], "ground"),
+        (["--period=-1", "--look-ahead=0.05"], "--period"),
+    ] {
+        let mut args = common.to_vec();
+        args.extend(bad);
+        let (code, stderr) = lab(&args);
+        assert_ne!(code, 0, "{bad:?}");
+        assert!(stderr.contains(says), "{bad:?}: {stderr}");
+    }
+}

@@ -43,6 +43,7 @@ pub mod control;
 pub mod design;
 pub mod foil;
 pub mod ground;
+pub mod guidance;
 pub mod implicit;
 pub mod integrator;
 pub mod line;

@@ -22,9 +22,12 @@
 //! ```
 
 use crate::clock::SimulationClock;
+use crate::convert::to_core;
 use crate::kite::KiteSteering;
 use crate::telemetry::KiteSample;
+use crate::wind::Wind;
 use airtens_physics::control::AngleHold;
+use airtens_physics::guidance::{FigureEight, FigureEightGuidance};
 use bevy::prelude::*;
 
 /// Where controllers run: in the physics' schedule, before
@@ -49,6 +52,14 @@ impl SteeringAngleHold {
     }
 }
 
+/// The simulated seconds since the last call (`last` keeps the time), if
+/// the clock moved forward: a paused or rewound clock gives `None`.
+fn since_last_tick(clock: &SimulationClock, last: &mut Option<f64>) -> Option<f64> {
+    let dt = last.map_or(0.0, |t| clock.time - t);
+    *last = Some(clock.time);
+    (dt > 0.0).then_some(dt)
+}
+
 /// Each angle hold writes its kite's steering input from the last sample,
 /// over the simulated time since the last tick (a faster or paused
 /// simulation changes nothing in the loop).
@@ -57,16 +68,65 @@ pub(crate) fn hold_steering_angles(
     mut last: Local<Option<f64>>,
     mut kites: Query<(&mut SteeringAngleHold, &KiteSample, &mut KiteSteering)>,
 ) {
-    let dt = last.map_or(0.0, |t| clock.time - t);
-    *last = Some(clock.time);
-    if dt.is_nan() || dt <= 0.0 {
+    let Some(dt) = since_last_tick(&clock, &mut last) else {
         return;
-    }
+    };
     for (mut hold, sample, mut steering) in &mut kites {
         // Before the first tick's sample there is nothing to hold.
         if sample.time <= 0.0 {
             continue;
         }
         steering.input = hold.0.input(sample.steering_angle, dt);
+    }
+}
+
+/// Flies the kite along a figure-eight on the wind window: the core's
+/// [`FigureEightGuidance`] (nearest point, a look-ahead target, a PD
+/// course controller) writes the steering input from the last sample's
+/// tether and velocity and the wind's mean direction. Read `0.target()`
+/// for the point it steers for and `0.loops()` for its progress.
+#[derive(Component, Reflect, Clone, Copy, Debug, PartialEq)]
+#[reflect(opaque)]
+#[reflect(Component, Debug, PartialEq, Clone)]
+pub struct FigureEightPilot(pub FigureEightGuidance);
+
+impl FigureEightPilot {
+    /// Follows `path` by course ([`FigureEightGuidance::turning`]): what
+    /// flies the shipped kites round.
+    pub fn turning(path: FigureEight) -> Self {
+        FigureEightPilot(FigureEightGuidance::turning(path))
+    }
+
+    /// Follows `path` by azimuth, for a kite whose input only sets where it
+    /// hangs: a target that goes round every `period` seconds,
+    /// `look_ahead` loops ahead, held by `hold`
+    /// ([`FigureEightGuidance::banking`]).
+    pub fn banking(path: FigureEight, hold: AngleHold, period: f64, look_ahead: f64) -> Self {
+        FigureEightPilot(FigureEightGuidance::banking(path, hold, period, look_ahead))
+    }
+}
+
+/// Each figure-eight pilot writes its kite's steering input from the last
+/// sample, over the simulated time since the last tick.
+pub(crate) fn fly_figure_eights(
+    clock: Res<SimulationClock>,
+    wind: Res<Wind>,
+    mut last: Local<Option<f64>>,
+    mut kites: Query<(&mut FigureEightPilot, &KiteSample, &mut KiteSteering)>,
+) {
+    let Some(dt) = since_last_tick(&clock, &mut last) else {
+        return;
+    };
+    let wind = to_core(wind.direction);
+    for (mut pilot, sample, mut steering) in &mut kites {
+        if sample.time <= 0.0 {
+            continue;
+        }
+        steering.input = pilot.0.input(
+            &to_core(sample.tether),
+            &to_core(sample.velocity),
+            &wind,
+            dt,
+        );
     }
 }

@@ -63,7 +63,7 @@ pub use asset::{KiteAssetPlugin, KiteDesignAsset, KiteDesignLoader, SpawnKite};
 pub use attachment::Attachment;
 pub use cable::{Cable, CableActuator};
 pub use clock::SimulationClock;
-pub use controller::{ControlSystems, SteeringAngleHold};
+pub use controller::{ControlSystems, FigureEightPilot, SteeringAngleHold};
 #[cfg(feature = "keyboard")]
 pub use controls::{KeyBindings, KeyboardSteered, KiteKeyboardPlugin, held_steering};
 pub use diagnostics::{
@@ -114,6 +114,7 @@ fn register_types(app: &mut bevy::prelude::App) {
         .register_type::<MemberMargin>()
         .register_type::<MarginKind>()
         .register_type::<SteeringAngleHold>()
+        .register_type::<FigureEightPilot>()
         .register_type::<KiteTelemetry>()
         .register_type::<PhysicsSettings>()
         .register_type::<SimulationClock>()
@@ -127,12 +128,12 @@ pub mod prelude {
     pub use crate::{
         AirtensAppExt, AirtensDiagnosticsPlugin, AirtensPlugin, AirtensPlugins, AirtensWorldExt,
         AnchorFollows, AnchorPull, Attachment, Cable, CableActuator, ControlSystems, ErrorKind,
-        FlightState, Foil, FoilState, ForceContext, ForceLaw, GroundAnchor, GroundContact,
-        Integrator, Kite, KiteAssetPlugin, KiteCrashed, KiteDesignAsset, KiteSample, KiteSteering,
-        KiteTelemetry, MarginKind, MemberMargin, Obstacle, ObstacleContact, ObstacleShape,
-        Particle, PhysicsEngine, PhysicsSettings, PhysicsSystems, Rod, RodContact, SimulationClock,
-        SimulationError, SpawnKite, SteeringAngleHold, Structure, Tether, Wind, spawn_blueprint,
-        spawn_kite, spawn_kite_design,
+        FigureEightPilot, FlightState, Foil, FoilState, ForceContext, ForceLaw, GroundAnchor,
+        GroundContact, Integrator, Kite, KiteAssetPlugin, KiteCrashed, KiteDesignAsset, KiteSample,
+        KiteSteering, KiteTelemetry, MarginKind, MemberMargin, Obstacle, ObstacleContact,
+        ObstacleShape, Particle, PhysicsEngine, PhysicsSettings, PhysicsSystems, Rod, RodContact,
+        SimulationClock, SimulationError, SpawnKite, SteeringAngleHold, Structure, Tether, Wind,
+        spawn_blueprint, spawn_kite, spawn_kite_design,
     };
     #[cfg(feature = "keyboard")]
     pub use crate::{KeyBindings, KeyboardSteered, KiteKeyboardPlugin};
@@ -142,6 +143,7 @@ pub mod prelude {
     };
     pub use airtens_physics::design::{DesignError, KiteBlueprint, KiteDesign, KitePose};
     pub use airtens_physics::foil::FoilModel;
+    pub use airtens_physics::guidance::{FigureEight, WindowPoint};
     pub use airtens_physics::rod::{RodPlacement, RodSpec};
     pub use airtens_physics::wind::{Intensity, Shear, TurbulenceSpec, WindModel};
     pub use bevy::math::DVec3;

@@ -93,7 +93,11 @@ impl Plugin for AirtensPlugin {
         )
         .add_systems(
             self.schedule,
-            crate::controller::hold_steering_angles.in_set(crate::controller::ControlSystems),
+            (
+                crate::controller::hold_steering_angles,
+                crate::controller::fly_figure_eights,
+            )
+                .in_set(crate::controller::ControlSystems),
         )
         .add_systems(
             self.schedule,

@@ -29,6 +29,7 @@ mod debug;
 mod foils;
 mod interpolate;
 mod lines;
+mod margins;
 mod mode_viewer;
 #[cfg(feature = "panel")]
 mod panel;
@@ -44,6 +45,7 @@ pub use camera::{CameraMode, KiteCamera, KiteCameraPlugin, kite_centre};
 pub use debug::toggle_debug_layer;
 pub use foils::{FoilVisual, triangle_mesh, triangle_normal};
 pub use interpolate::InterpolatedPosition;
+pub use margins::{MemberWarning, MemberWarnings, NEAR_FAILURE};
 pub use mode_viewer::{ModeViewer, ShownMode, toggle_mode_viewer};
 #[cfg(feature = "panel")]
 pub use panel::{KitePanel, KitePanelPlugin, PanelRequest, PanelWind, PlotSample};

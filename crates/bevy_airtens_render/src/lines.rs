@@ -2,27 +2,34 @@
 
 use crate::attach::drawn_point;
 use crate::interpolate::InterpolatedPosition;
+use crate::margins::MemberWarnings;
 use crate::plugin::{AirtensGizmos, RenderSettings};
 use crate::tension::tension_colour;
 use bevy::prelude::*;
 use bevy_airtens::{Cable, GroundAnchor, Rod, Tether};
 
-/// Draws every cable, coloured by tension on [`RenderSettings::cable_scale`].
+/// Draws every cable, coloured by tension on [`RenderSettings::cable_scale`],
+/// or in its warning colour if it is near failure ([`MemberWarnings`]).
 pub(crate) fn draw_cables(
     settings: Res<RenderSettings>,
     mut gizmos: Gizmos<AirtensGizmos>,
-    cables: Query<&Cable>,
+    warnings: Res<MemberWarnings>,
+    cables: Query<(Entity, &Cable)>,
     rods: Query<&Rod>,
     positions: Query<&InterpolatedPosition>,
 ) {
     if !settings.cables {
         return;
     }
-    for cable in &cables {
+    for (entity, cable) in &cables {
         let a = drawn_point(&cable.a, &positions, &rods);
         let b = drawn_point(&cable.b, &positions, &rods);
         if let (Some(a), Some(b)) = (a, b) {
-            gizmos.line(a, b, tension_colour(cable.tension, settings.cable_scale));
+            let colour = warnings.0.get(&entity).map_or_else(
+                || tension_colour(cable.tension, settings.cable_scale),
+                |w| w.colour(),
+            );
+            gizmos.line(a, b, colour);
         }
     }
 }

@@ -8,12 +8,14 @@ use crate::plugin::RenderSettings;
 use crate::tension::tension_colour;
 use bevy::prelude::*;
 use bevy_airtens::airtens_physics::foil::FoilModel;
+use bevy_airtens::airtens_physics::guidance::FigureEight;
 use bevy_airtens::airtens_physics::wind::{
     Intensity, Shear, TurbulenceGrid, TurbulenceSpec, WindModel,
 };
 use bevy_airtens::{
-    AnchorPull, FlightState, Foil, KeyBindings, KeyboardSteered, Kite, KiteSample, KiteSteering,
-    MarginKind, PhysicsSettings, SPEED_RANGE, SimulationClock, SteeringAngleHold, Tether, Wind,
+    AnchorPull, FigureEightPilot, FlightState, Foil, KeyBindings, KeyboardSteered, Kite,
+    KiteSample, KiteSteering, MarginKind, PhysicsSettings, SPEED_RANGE, SimulationClock,
+    SteeringAngleHold, Tether, Wind,
 };
 use bevy_egui::input::EguiWantsInput;
 use bevy_egui::{EguiContexts, EguiPrimaryContextPass, egui};
@@ -104,10 +106,25 @@ pub struct KitePanel {
     /// degrees at full input, dead time and lag, s
     /// ([`bevy_airtens::SteeringAngleHold::tuned`]; the all-round kite's).
     pub hold_tuning: (f64, f64, f64),
+    /// The path the panel's "figure-eight" switch flies (by course,
+    /// [`bevy_airtens::FigureEightPilot::turning`]); its sliders change it.
+    #[reflect(ignore)]
+    pub figure_eight: FigureEight,
     last_sim_time: f64,
     window_wall: f64,
     window_sim: f64,
     window_frames: u32,
+}
+
+/// What steers the shown kite, as the panel's switch sets it.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Steering {
+    /// The slider and the keys.
+    Manual,
+    /// A [`SteeringAngleHold`].
+    Hold,
+    /// A [`FigureEightPilot`].
+    FigureEight,
 }
 
 impl Default for KitePanel {
@@ -132,6 +149,7 @@ impl Default for KitePanel {
             fps: 0.0,
             real_time_factor: 0.0,
             hold_tuning: (20.0, 2.0, 2.0),
+            figure_eight: FigureEight::default(),
             last_sim_time: 0.0,
             window_wall: 0.0,
             window_sim: 0.0,
@@ -371,6 +389,7 @@ fn draw_panel(
         Has<KeyboardSteered>,
         Option<&KiteSample>,
         Option<&mut SteeringAngleHold>,
+        Option<&mut FigureEightPilot>,
     )>,
     mut requests: MessageWriter<PanelRequest>,
     mut viewer: Option<ResMut<crate::ModeViewer>>,
@@ -546,30 +565,69 @@ fn draw_panel(
                     });
             }
             if let Some(entity) = shown
-                && let Ok((_, kite, mut steering, state, _, sample, hold)) = kites.get_mut(entity)
+                && let Ok((_, kite, mut steering, state, _, sample, hold, pilot)) =
+                    kites.get_mut(entity)
             {
                 ui.label(format!("kite {} ({:.1} m)", kite.design, kite.size));
-                // Manual steering or the angle hold, and the hold's target.
-                let holding = hold.is_some();
-                let mut wanted = holding;
+                // Manual steering, the angle hold or the figure-eight, and
+                // their targets.
+                let mode = match (hold.is_some(), pilot.is_some()) {
+                    (true, _) => Steering::Hold,
+                    (_, true) => Steering::FigureEight,
+                    _ => Steering::Manual,
+                };
+                let mut wanted = mode;
                 ui.horizontal(|ui| {
-                    ui.radio_value(&mut wanted, false, "manual");
-                    ui.radio_value(&mut wanted, true, "hold angle");
+                    ui.radio_value(&mut wanted, Steering::Manual, "manual");
+                    ui.radio_value(&mut wanted, Steering::Hold, "hold angle");
+                    ui.radio_value(&mut wanted, Steering::FigureEight, "figure-eight");
                 });
                 let angle = sample.map_or(0.0, |s| s.steering_angle);
-                if wanted != holding {
-                    if wanted {
-                        let (authority, delay, lag) = panel.hold_tuning;
-                        commands.entity(entity).insert(SteeringAngleHold::tuned(
-                            angle.round(),
-                            authority,
-                            delay,
-                            lag,
-                        ));
-                    } else {
-                        commands.entity(entity).remove::<SteeringAngleHold>();
-                        steering.input = 0.0;
+                if wanted != mode {
+                    let mut kite_commands = commands.entity(entity);
+                    kite_commands.remove::<(SteeringAngleHold, FigureEightPilot)>();
+                    match wanted {
+                        Steering::Hold => {
+                            let (authority, delay, lag) = panel.hold_tuning;
+                            kite_commands.insert(SteeringAngleHold::tuned(
+                                angle.round(),
+                                authority,
+                                delay,
+                                lag,
+                            ));
+                        }
+                        Steering::FigureEight => {
+                            kite_commands.insert(FigureEightPilot::turning(panel.figure_eight));
+                        }
+                        Steering::Manual => steering.input = 0.0,
                     }
+                }
+                if let Some(mut pilot) = pilot {
+                    let mut path = pilot.0.path;
+                    let centre = &mut path.centre.elevation;
+                    let mut changed = ui
+                        .add(egui::Slider::new(centre, 30.0..=75.0).text("eight's centre, deg"))
+                        .changed();
+                    changed |= ui
+                        .add(egui::Slider::new(&mut path.width, 10.0..=80.0).text("width, deg"))
+                        .changed();
+                    changed |= ui
+                        .add(egui::Slider::new(&mut path.height, 2.0..=30.0).text("height, deg"))
+                        .changed();
+                    if changed && path.check().is_ok() {
+                        pilot.0.path = path;
+                        panel.figure_eight = path;
+                    }
+                    let target = pilot.0.target();
+                    ui.label(format!(
+                        "steering for {:.1} deg azimuth, {:.1} deg elevation: now {angle:.1}, \
+                         {:.1}; {:.1} loops, input {:+.2}",
+                        target.azimuth,
+                        target.elevation,
+                        sample.map_or(0.0, |s| s.elevation),
+                        pilot.0.loops(),
+                        steering.input
+                    ));
                 }
                 if let Some(mut hold) = hold {
                     let mut target = hold.0.target;

@@ -146,6 +146,9 @@ pub struct RenderAssets {
     pub anchor: Handle<Mesh>,
     /// Rod material.
     pub rod: Handle<StandardMaterial>,
+    /// Rod material near failure and past it
+    /// ([`crate::MemberWarning`]).
+    pub rod_warnings: [Handle<StandardMaterial>; 2],
     /// Foil material: translucent, double-sided.
     pub foil: Handle<StandardMaterial>,
     /// Anchor marker material.
@@ -165,6 +168,13 @@ impl FromWorld for RenderAssets {
             metallic: 0.2,
             ..default()
         });
+        let rod_warnings = [crate::MemberWarning::Near, crate::MemberWarning::Past].map(|w| {
+            materials.add(StandardMaterial {
+                base_color: w.colour(),
+                emissive: w.colour().to_linear() * 0.5,
+                ..default()
+            })
+        });
         let foil = materials.add(StandardMaterial {
             base_color: Color::srgba(1.0, 0.42, 0.1, 0.7),
             alpha_mode: AlphaMode::Blend,
@@ -182,6 +192,7 @@ impl FromWorld for RenderAssets {
             ball,
             anchor,
             rod,
+            rod_warnings,
             foil,
             anchor_material,
         }
@@ -191,6 +202,7 @@ impl FromWorld for RenderAssets {
 impl Plugin for AirtensRenderPlugin {
     fn build(&self, app: &mut App) {
         app.init_resource::<RenderSettings>()
+            .init_resource::<crate::MemberWarnings>()
             .init_resource::<crate::ModeViewer>()
             .register_type::<RenderSettings>()
             .register_type::<crate::ModeViewer>()
@@ -238,6 +250,9 @@ impl Plugin for AirtensRenderPlugin {
                         scene::spawn_anchor_visuals,
                     )
                         .in_set(AirtensRenderSystems::Spawn),
+                    crate::margins::find_members_near_failure
+                        .before(AirtensRenderSystems::Sync)
+                        .after(AirtensRenderSystems::Spawn),
                     (
                         rods::sync_rod_visuals,
                         foils::sync_foil_visuals,

@@ -75,12 +75,20 @@ pub(crate) fn spawn_rod_visuals(
     }
 }
 
-/// Moves the tubes and balls to the rods' drawn node positions.
+/// Moves the tubes and balls to the rods' drawn node positions, and gives a
+/// rod near failure its warning colour ([`crate::MemberWarnings`]).
 pub(crate) fn sync_rod_visuals(
     settings: Res<RenderSettings>,
+    assets: Res<RenderAssets>,
+    warnings: Res<crate::MemberWarnings>,
     rods: Query<&Rod>,
     positions: Query<&InterpolatedPosition>,
-    mut segments: Query<(&RodSegmentVisual, &mut Transform, &mut Visibility)>,
+    mut segments: Query<(
+        &RodSegmentVisual,
+        &mut Transform,
+        &mut Visibility,
+        &mut MeshMaterial3d<StandardMaterial>,
+    )>,
     mut nodes: Query<(&RodNodeVisual, &mut Transform, &mut Visibility), Without<RodSegmentVisual>>,
 ) {
     let node = |rod: Entity, index: usize| -> Option<Vec3> {
@@ -92,7 +100,15 @@ pub(crate) fn sync_rod_visuals(
     } else {
         Visibility::Hidden
     };
-    for (segment, mut transform, mut visibility) in &mut segments {
+    for (segment, mut transform, mut visibility, mut material) in &mut segments {
+        let wanted = match warnings.0.get(&segment.rod) {
+            Some(crate::MemberWarning::Near) => &assets.rod_warnings[0],
+            Some(crate::MemberWarning::Past) => &assets.rod_warnings[1],
+            None => &assets.rod,
+        };
+        if material.0 != *wanted {
+            material.0 = wanted.clone();
+        }
         if let (Some(a), Some(b)) = (
             node(segment.rod, segment.index),
             node(segment.rod, segment.index + 1),

@@ -1,0 +1,585 @@
+//! Flight-path guidance on the wind window, without Bevy: where a kite is
+//! on the window, which way it is going, a figure-eight path, and the
+//! guidance law that follows it (a course controller in the manner of
+//! Fechner's thesis and KiteControllers.jl). The plugin runs it as the
+//! `FigureEightPilot` component.
+//!
+//! The wind window is the sphere the tether sweeps, seen from the anchor
+//! looking downwind: azimuth is the telemetry's steering angle (positive to
+//! the right), elevation the tether's angle above the ground. A kite's
+//! course is the direction of its velocity on that sphere, in degrees
+//! clockwise from straight up: 0 climbing, 90 going right, 180 diving, -90
+//! going left.
+//!
+//! The guidance law: find the point of the path nearest the kite (searching
+//! forward from the last one, so the kite keeps its way round), aim at the
+//! point a fixed share of a loop ahead of it, and steer for that point:
+//! [`Follower::Course`] turns the course onto the bearing of that point
+//! with a PD controller on the course error (a positive input must turn
+//! the course clockwise, as it does on the shipped kites);
+//! [`Follower::Azimuth`] instead holds the azimuth of a target paced round
+//! the path, for a kite whose input only sets where it hangs. The report's
+//! kite is in between: its input banks it, and a held bank takes it to a
+//! new azimuth where it hangs, but while it moves its course answers the
+//! input, so high in the window the course follower flies it round (the
+//! lab's `track --figure-eight` compares both).
+
+use crate::Vector3;
+use crate::control::{AngleHold, Pid};
+use crate::telemetry::{elevation, steering_angle};
+use std::f64::consts::{PI, TAU};
+
+/// A point of the wind window, degrees.
+#[derive(Clone, Copy, Debug, PartialEq, Default)]
+pub struct WindowPoint {
+    /// Azimuth: the steering angle, positive to the right of the wind.
+    pub azimuth: f64,
+    /// Elevation above the ground.
+    pub elevation: f64,
+}
+
+impl WindowPoint {
+    /// Where `tether` (anchor to kite) points on the window of `wind`.
+    pub fn of_tether(tether: &Vector3, wind: &Vector3) -> Self {
+        WindowPoint {
+            azimuth: steering_angle(tether, wind),
+            elevation: elevation(tether),
+        }
+    }
+
+    /// The angle between two points of the window (the great circle),
+    /// degrees.
+    pub fn distance(&self, other: &WindowPoint) -> f64 {
+        let (a1, e1) = (self.azimuth.to_radians(), self.elevation.to_radians());
+        let (a2, e2) = (other.azimuth.to_radians(), other.elevation.to_radians());
+        // The haversine form, exact for small angles too.
+        let h =
+            ((e2 - e1) / 2.0).sin().powi(2) + e1.cos() * e2.cos() * ((a2 - a1) / 2.0).sin().powi(2);
+        (2.0 * h.clamp(0.0, 1.0).sqrt().asin()).to_degrees()
+    }
+
+    /// The direction from here to `other`, as a course (degrees clockwise
+    /// from up), on the window flattened around here.
+    pub fn bearing_to(&self, other: &WindowPoint) -> f64 {
+        let across = (other.azimuth - self.azimuth) * self.elevation.to_radians().cos();
+        let up = other.elevation - self.elevation;
+        across.atan2(up).to_degrees()
+    }
+
+    /// The unit vectors at this point toward higher azimuth (right) and
+    /// higher elevation (up), for a horizontal `wind`.
+    pub fn axes(&self, wind: &Vector3) -> (Vector3, Vector3) {
+        let downwind = Vector3::new(wind.x, 0.0, wind.z)
+            .try_normalize(1e-12)
+            .unwrap_or(Vector3::x());
+        let right = downwind.cross(&Vector3::y());
+        let (a, e) = (self.azimuth.to_radians(), self.elevation.to_radians());
+        let horizontal = downwind * a.cos() + right * a.sin();
+        let toward_azimuth = -downwind * a.sin() + right * a.cos();
+        let toward_elevation = -horizontal * e.sin() + Vector3::y() * e.cos();
+        (toward_azimuth, toward_elevation)
+    }
+}
+
+/// The kite's course on the window, degrees clockwise from up, from the
+/// tether and the kite's velocity. `rest_speed` (m/s) is added upward
+/// before taking the angle, so a kite hanging still in the sky has the
+/// course of a kite at rest, nose up (0), and a fast one its velocity's.
+pub fn course(tether: &Vector3, velocity: &Vector3, wind: &Vector3, rest_speed: f64) -> f64 {
+    let (right, up) = WindowPoint::of_tether(tether, wind).axes(wind);
+    velocity
+        .dot(&right)
+        .atan2(velocity.dot(&up) + rest_speed)
+        .to_degrees()
+}
+
+/// `angle` wrapped into (-180, 180] degrees.
+pub fn wrap_degrees(angle: f64) -> f64 {
+    let a = (angle + 180.0).rem_euclid(360.0) - 180.0;
+    if a == -180.0 { 180.0 } else { a }
+}
+
+/// A figure-eight on the wind window (a lemniscate of Gerono): `width`
+/// degrees of azimuth and `height` of elevation about `centre`. Flown the
+/// way [`FigureEight::point`] goes: down through the centre and up round
+/// each side.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct FigureEight {
+    /// The crossing point.
+    pub centre: WindowPoint,
+    /// From the left end to the right end, degrees of azimuth.
+    pub width: f64,
+    /// From the bottom to the top, degrees of elevation.
+    pub height: f64,
+}
+
+impl Default for FigureEight {
+    /// 40 degrees wide and 6 high, centred straight downwind at 64 degrees:
+    /// an eight the all-round kite flies in 6 m/s.
+    fn default() -> Self {
+        FigureEight {
+            centre: WindowPoint {
+                azimuth: 0.0,
+                elevation: 64.0,
+            },
+            width: 40.0,
+            height: 6.0,
+        }
+    }
+}
+
+impl FigureEight {
+    /// Checks the path: finite numbers, positive width and height, and the
+    /// whole path above the ground and below the zenith. The error names
+    /// the field.
+    pub fn check(&self) -> Result<(), String> {
+        for (name, v) in [
+            ("centre azimuth", self.centre.azimuth),
+            ("centre elevation", self.centre.elevation),
+            ("width", self.width),
+            ("height", self.height),
+        ] {
+            if !v.is_finite() {
+                return Err(format!("figure-eight {name} must be finite, got {v}"));
+            }
+        }
+        if self.width <= 0.0 || self.height <= 0.0 {
+            return Err(format!(
+                "figure-eight width and height must be positive, got {} and {}",
+                self.width, self.height
+            ));
+        }
+        let (low, high) = (
+            self.centre.elevation - self.height / 2.0,
+            self.centre.elevation + self.height / 2.0,
+        );
+        if low <= 0.0 || high >= 90.0 {
+            return Err(format!(
+                "figure-eight must stay between the ground and the zenith: its elevation runs \
+                 from {low} to {high} degrees"
+            ));
+        }
+        if self.centre.azimuth.abs() + self.width / 2.0 >= 90.0 {
+            return Err(format!(
+                "figure-eight must stay downwind of the anchor: it reaches {} degrees of azimuth",
+                self.centre.azimuth.abs() + self.width / 2.0
+            ));
+        }
+        Ok(())
+    }
+
+    /// The point at parameter `s` (radians; one loop is 2 pi). At 0 the
+    /// path crosses the centre going down and left, at pi/2 it is at the
+    /// left end going up, at pi it crosses going down and right.
+    pub fn point(&self, s: f64) -> WindowPoint {
+        WindowPoint {
+            azimuth: self.centre.azimuth - self.width / 2.0 * s.sin(),
+            elevation: self.centre.elevation - self.height / 2.0 * (2.0 * s).sin(),
+        }
+    }
+
+    /// The parameter of the path's point nearest `p`, searched from
+    /// `from - 0.1 pi` to `from + 0.4 pi` (so the nearest point moves only
+    /// forward along the path, and never jumps across the crossing).
+    pub fn nearest(&self, p: &WindowPoint, from: f64) -> f64 {
+        const STEPS: usize = 100;
+        let (lo, hi) = (from - 0.1 * PI, from + 0.4 * PI);
+        (0..=STEPS)
+            .map(|i| lo + (hi - lo) * i as f64 / STEPS as f64)
+            .map(|s| (s, self.point(s).distance(p)))
+            .fold(
+                (from, f64::INFINITY),
+                |best, c| {
+                    if c.1 < best.1 { c } else { best }
+                },
+            )
+            .0
+    }
+
+    /// The parameter in `[0, 2 pi)` of the nearest point of the whole path
+    /// (a dense search, to join the path or to measure).
+    pub fn nearest_anywhere(&self, p: &WindowPoint) -> f64 {
+        (0..720)
+            .map(|i| TAU * i as f64 / 720.0)
+            .map(|s| (s, self.point(s).distance(p)))
+            .fold(
+                (0.0, f64::INFINITY),
+                |best, c| {
+                    if c.1 < best.1 { c } else { best }
+                },
+            )
+            .0
+    }
+
+    /// The distance from `p` to the nearest point of the whole path,
+    /// degrees.
+    pub fn distance(&self, p: &WindowPoint) -> f64 {
+        self.point(self.nearest_anywhere(p)).distance(p)
+    }
+}
+
+/// How the guidance turns its target into a steering input.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Follower {
+    /// Steers the course onto the target's bearing: a PD controller on the
+    /// course error, error in degrees, output the input. `rest_speed` is added upward to the
+    /// kite's velocity before taking its course (see [`course`]).
+    Course {
+        /// The controller.
+        pid: Pid,
+        /// m/s.
+        rest_speed: f64,
+    },
+    /// For a kite whose input only sets where on the window it hangs: an
+    /// angle hold on the azimuth of a target that goes round the path once
+    /// every `period` seconds. The elevation follows the window's edge; it
+    /// is not steered. (The nearest point
+    /// cannot lead such a kite: one whose elevation is off the path stalls
+    /// where the target's azimuth meets its own.)
+    Azimuth {
+        /// The hold (its target is overwritten each call).
+        hold: AngleHold,
+        /// Seconds per loop.
+        period: f64,
+    },
+}
+
+/// Flies a kite along a [`FigureEight`]: nearest point, a look-ahead
+/// target, and a [`Follower`] that steers for it (see the module docs).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct FigureEightGuidance {
+    /// The path.
+    pub path: FigureEight,
+    /// How far ahead of the nearest point the kite aims, in loops.
+    pub look_ahead: f64,
+    /// What steers for the target.
+    pub follower: Follower,
+    progress: f64,
+    joined: f64,
+    course: Option<(f64, f64)>,
+    target: WindowPoint,
+}
+
+impl FigureEightGuidance {
+    /// Follows `path` by course: full input for a course error of 40
+    /// degrees, damped by the course's rate, aiming a twelfth of a loop
+    /// ahead.
+    pub fn turning(path: FigureEight) -> Self {
+        let mut pid = Pid::new(1.0 / 40.0, 0.0, 0.1 / 40.0);
+        pid.integral_limit = 0.0;
+        Self::with_follower(
+            path,
+            0.08,
+            Follower::Course {
+                pid,
+                rest_speed: 1.0,
+            },
+        )
+    }
+
+    /// Follows `path` by azimuth with `hold`, for a kite that banks to an
+    /// azimuth: the path's point goes round once every `period` seconds and
+    /// the hold aims `look_ahead` loops ahead of it (to cover its lag).
+    pub fn banking(path: FigureEight, hold: AngleHold, period: f64, look_ahead: f64) -> Self {
+        Self::with_follower(path, look_ahead, Follower::Azimuth { hold, period })
+    }
+
+    fn with_follower(path: FigureEight, look_ahead: f64, follower: Follower) -> Self {
+        FigureEightGuidance {
+            path,
+            look_ahead,
+            follower,
+            progress: 0.0,
+            joined: 0.0,
+            course: None,
+            target: path.point(0.0),
+        }
+    }
+
+    /// Loops the guidance has gone round the path (its parameter over 2
+    /// pi) since the kite joined it: the nearest point's for a course
+    /// follower, the paced target's for an azimuth follower (whether the
+    /// kite kept up is for its telemetry to say).
+    pub fn loops(&self) -> f64 {
+        (self.progress - self.joined) / TAU
+    }
+
+    /// The point the kite is steering for now.
+    pub fn target(&self) -> WindowPoint {
+        self.target
+    }
+
+    /// The steering input for a kite at `tether` (anchor to kite) moving at
+    /// `velocity` in a mean wind along `wind`, `dt` seconds after the last
+    /// call. Non-finite measurements leave the state as it was.
+    pub fn input(&mut self, tether: &Vector3, velocity: &Vector3, wind: &Vector3, dt: f64) -> f64 {
+        let here = WindowPoint::of_tether(tether, wind);
+        let rest_speed = match self.follower {
+            Follower::Course { rest_speed, .. } => rest_speed,
+            Follower::Azimuth { .. } => 0.0,
+        };
+        let chi = course(tether, velocity, wind, rest_speed);
+        if !(here.azimuth.is_finite() && here.elevation.is_finite() && chi.is_finite()) {
+            return match &mut self.follower {
+                Follower::Course { pid, .. } => pid.update(f64::NAN, f64::NAN, dt),
+                Follower::Azimuth { hold, .. } => hold.pid.update(f64::NAN, f64::NAN, dt),
+            };
+        }
+        // The first call joins the path at its point nearest the kite.
+        if self.course.is_none() {
+            self.joined = self.path.nearest_anywhere(&here);
+            self.progress = self.joined;
+        }
+        self.progress = match self.follower {
+            Follower::Course { .. } => self.path.nearest(&here, self.progress).max(self.progress),
+            Follower::Azimuth { period, .. } => self.progress + TAU * dt / period.max(1e-3),
+        };
+        self.target = self.path.point(self.progress + self.look_ahead * TAU);
+        // The course is unwrapped, so its rate is right across +-180.
+        let unwrapped = match self.course {
+            Some((last, unwrapped)) => unwrapped + wrap_degrees(chi - last),
+            None => chi,
+        };
+        self.course = Some((chi, unwrapped));
+        match &mut self.follower {
+            Follower::Course { pid, .. } => {
+                let wanted = here.bearing_to(&self.target);
+                pid.update(unwrapped + wrap_degrees(wanted - chi), unwrapped, dt)
+            }
+            Follower::Azimuth { hold, .. } => {
+                hold.target = self.target.azimuth;
+                hold.input(here.azimuth, dt)
+            }
+        }
+    }
+
+    /// Starts again: forgets the progress, the course and the controller's
+    /// state (the path and gains stay).
+    pub fn reset(&mut self) {
+        self.progress = 0.0;
+        self.joined = 0.0;
+        self.course = None;
+        match &mut self.follower {
+            Follower::Course { pid, .. } => pid.reset(),
+            Follower::Azimuth { hold, .. } => hold.pid.reset(),
+        }
+        self.target = self.path.point(0.0);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn eight() -> FigureEight {
+        FigureEight {
+            centre: WindowPoint {
+                azimuth: 0.0,
+                elevation: 40.0,
+            },
+            width: 60.0,
+            height: 20.0,
+        }
+    }
+
+    #[test]
+    fn the_path_crosses_its_centre_down_and_turns_up_at_its_ends() {
+        let p = eight();
+        assert!(p.point(0.0).distance(&p.centre) < 1e-9);
+        assert!(p.point(PI).distance(&p.centre) < 1e-9);
+        let left = p.point(PI / 2.0);
+        assert!((left.azimuth + 30.0).abs() < 1e-9 && (left.elevation - 40.0).abs() < 1e-9);
+        // Just after 0 it goes down and left; just after pi/2, up.
+        let a = p.point(1e-3);
+        assert!(a.azimuth < 0.0 && a.elevation < 40.0);
+        assert!(p.point(PI / 2.0 + 1e-3).elevation > 40.0);
+        // Bearings on the window: down-left from the centre.
+        let b = p.centre.bearing_to(&a);
+        assert!(b < -90.0 && b > -180.0, "{b}");
+    }
+
+    #[test]
+    fn window_points_and_distances_match_hand_values() {
+        let wind = Vector3::x();
+        // 30 m at 45 deg elevation, 30 deg to the right (toward wind x Y = z).
+        let (a, e) = (30f64.to_radians(), 45f64.to_radians());
+        let tether = 30.0 * Vector3::new(e.cos() * a.cos(), e.sin(), e.cos() * a.sin());
+        let p = WindowPoint::of_tether(&tether, &wind);
+        assert!((p.azimuth - 30.0).abs() < 1e-9 && (p.elevation - 45.0).abs() < 1e-9);
+        // Along the ground (elevation 0) azimuths differ by their angle; up
+        // a meridian, elevations by theirs; the zenith is 90 from the ground.
+        let g = |az: f64, el: f64| WindowPoint {
+            azimuth: az,
+            elevation: el,
+        };
+        assert!((g(-10.0, 0.0).distance(&g(25.0, 0.0)) - 35.0).abs() < 1e-9);
+        assert!((g(12.0, 20.0).distance(&g(12.0, 65.0)) - 45.0).abs() < 1e-9);
+        assert!((g(0.0, 90.0).distance(&g(70.0, 0.0)) - 90.0).abs() < 1e-9);
+        // The axes are unit, perpendicular to the tether and to each other;
+        // a small step along them moves the point as they say.
+        let (right, up) = p.axes(&wind);
+        let t = tether.normalize();
+        for v in [right, up] {
+            assert!((v.norm() - 1.0).abs() < 1e-12 && v.dot(&t).abs() < 1e-12);
+        }
+        assert!(right.dot(&up).abs() < 1e-12);
+        let moved = WindowPoint::of_tether(&(tether + 0.01 * right), &wind);
+        assert!(moved.azimuth > p.azimuth && (moved.elevation - p.elevation).abs() < 1e-5);
+        let moved = WindowPoint::of_tether(&(tether + 0.01 * up), &wind);
+        assert!(moved.elevation > p.elevation && (moved.azimuth - p.azimuth).abs() < 1e-5);
+    }
+
+    #[test]
+    fn the_course_is_the_velocity_on_the_window_and_up_at_rest() {
+        let wind = Vector3::x();
+        let tether = Vector3::new(20.0, 20.0, 0.0);
+        let (right, up) = WindowPoint::of_tether(&tether, &wind).axes(&wind);
+        assert_eq!(course(&tether, &Vector3::zeros(), &wind, 1.0), 0.0);
+        assert!((course(&tether, &(5.0 * right), &wind, 0.0) - 90.0).abs() < 1e-9);
+        assert!((course(&tether, &(-5.0 * up), &wind, 0.0).abs() - 180.0).abs() < 1e-9);
+        assert!((course(&tether, &(-3.0 * right + 3.0 * up), &wind, 0.0) + 45.0).abs() < 1e-9);
+        // Moving along the tether (reeling) is no course at all.
+        assert_eq!(course(&tether, &tether, &wind, 1.0), 0.0);
+        assert_eq!(wrap_degrees(190.0), -170.0);
+        assert_eq!(wrap_degrees(-180.0), 180.0);
+        assert_eq!(wrap_degrees(-540.0), 180.0);
+    }
+
+    #[test]
+    fn the_nearest_point_moves_forward_and_a_bad_path_is_named() {
+        let p = eight();
+        // Points on the path are found at their parameter, from just behind.
+        for s in [0.3, 1.2, 2.9, 4.4, 6.0] {
+            let found = p.nearest(&p.point(s), s - 0.2);
+            assert!((found - s).abs() < 0.02, "{s}: {found}");
+        }
+        // At the crossing the search keeps to the branch it is on.
+        let found = p.nearest(&p.centre, PI - 0.1);
+        assert!((found - PI).abs() < 0.02, "{found}");
+        assert!(p.distance(&p.point(2.0)) < 0.5);
+        // Beyond the left end, the end is the nearest point.
+        let (end, out) = (
+            WindowPoint {
+                azimuth: -30.0,
+                elevation: 40.0,
+            },
+            WindowPoint {
+                azimuth: -40.0,
+                elevation: 40.0,
+            },
+        );
+        assert!((p.distance(&out) - end.distance(&out)).abs() < 0.05);
+        let bad = |f: fn(&mut FigureEight)| {
+            let mut e = eight();
+            f(&mut e);
+            e.check().expect_err("must be refused")
+        };
+        assert!(eight().check().is_ok());
+        assert!(bad(|e| e.width = 0.0).contains("width"));
+        assert!(bad(|e| e.height = f64::NAN).contains("height"));
+        assert!(bad(|e| e.centre.elevation = 8.0).contains("ground"));
+        assert!(bad(|e| e.width = 200.0).contains("azimuth"));
+    }
+
+    /// A kite on the window that flies at `speed` degrees per second along
+    /// its course and turns at `rate` degrees per second per unit input.
+    fn fly_point_kite(guidance: &mut FigureEightGuidance, seconds: f64) -> (f64, f64) {
+        let wind = Vector3::x();
+        let (speed, rate, dt) = (15.0f64, 120.0, 0.01);
+        let (mut p, mut chi) = (
+            WindowPoint {
+                azimuth: 5.0,
+                elevation: 55.0,
+            },
+            0.0f64,
+        );
+        let mut worst_late: f64 = 0.0;
+        let steps = (seconds / dt) as usize;
+        for i in 0..steps {
+            let (a, e) = (p.azimuth.to_radians(), p.elevation.to_radians());
+            let tether = 30.0 * Vector3::new(e.cos() * a.cos(), e.sin(), e.cos() * a.sin());
+            let (right, up) = p.axes(&wind);
+            let v = (speed.to_radians() * 30.0)
+                * (right * chi.to_radians().sin() + up * chi.to_radians().cos());
+            let u = guidance.input(&tether, &v, &wind, dt);
+            assert!((-1.0..=1.0).contains(&u));
+            chi += rate * u * dt;
+            p.azimuth += speed * chi.to_radians().sin() * dt / e.cos();
+            p.elevation += speed * chi.to_radians().cos() * dt;
+            if i > steps / 2 {
+                worst_late = worst_late.max(guidance.path.distance(&p));
+            }
+        }
+        (guidance.loops(), worst_late)
+    }
+
+    #[test]
+    fn a_point_kite_that_turns_as_it_is_told_flies_the_eight() {
+        // At 15 deg/s, a kite on the path makes a loop in the path's length
+        // over 15 s: in 60 s nearly as many loops as that gives (less the
+        // joining), and the second half stays near the path.
+        let path = eight();
+        let length: f64 = (0..1000)
+            .map(|i| {
+                let s = TAU * i as f64 / 1000.0;
+                path.point(s).distance(&path.point(s + TAU / 1000.0))
+            })
+            .sum();
+        let on_path = 60.0 * 15.0 / length;
+        let mut g = FigureEightGuidance::turning(path);
+        let (loops, worst) = fly_point_kite(&mut g, 60.0);
+        assert!(
+            loops > 0.85 * on_path && loops < 1.05 * on_path,
+            "{loops} loops of {on_path}"
+        );
+        assert!(worst < 4.0, "{worst} degrees off the path");
+        // Reset forgets the progress.
+        g.reset();
+        assert_eq!(g.loops(), 0.0);
+        // Bad numbers change nothing.
+        let before = g;
+        let _ = g.input(
+            &Vector3::new(f64::NAN, 1.0, 0.0),
+            &Vector3::zeros(),
+            &Vector3::x(),
+            0.01,
+        );
+        assert_eq!(g, before);
+    }
+
+    #[test]
+    fn a_kite_that_banks_to_an_azimuth_sweeps_the_eights_width() {
+        // Full input hangs it at 40 degrees after a 2 s lag; its elevation
+        // falls toward the window's sides. Following by azimuth a target
+        // that goes round in 20 s, it reaches both ends of a 40-degree eight
+        // and does not overshoot them far.
+        let path = FigureEight {
+            centre: WindowPoint {
+                azimuth: 0.0,
+                elevation: 60.0,
+            },
+            width: 40.0,
+            height: 10.0,
+        };
+        let hold = AngleHold::tuned(0.0, 40.0, 0.2, 2.0);
+        let mut g = FigureEightGuidance::banking(path, hold, 20.0, 0.05);
+        let (wind, dt) = (Vector3::x(), 0.01);
+        let (mut az, mut last_az, mut reach) = (0.0f64, 0.0f64, (0.0f64, 0.0f64));
+        for i in 0..20_000 {
+            let el = (65.0 - 0.01 * az * az).to_radians();
+            let a = az.to_radians();
+            let tether = 30.0 * Vector3::new(el.cos() * a.cos(), el.sin(), el.cos() * a.sin());
+            let velocity = tether.cross(&Vector3::y()) * ((az - last_az) / dt).to_radians();
+            let u = g.input(&tether, &velocity, &wind, dt);
+            assert!((-1.0..=1.0).contains(&u));
+            last_az = az;
+            az += (40.0 * u - az) / 2.0 * dt;
+            if i > 5000 {
+                reach = (reach.0.min(az), reach.1.max(az));
+            }
+        }
+        assert!((g.loops() - 10.0).abs() < 0.01, "{} loops", g.loops());
+        assert!(reach.0 < -16.0 && reach.1 > 16.0, "{reach:?}");
+        assert!(reach.0 > -30.0 && reach.1 < 30.0, "{reach:?}");
+    }
+}
