@@ -2,15 +2,15 @@
 //! (`KiteSample::margins`, `1 - load / limit`) turn a rod's tubes and a
 //! cable's line orange below [`NEAR_FAILURE`] and red past its limit.
 
+use bevy::platform::collections::HashMap;
 use bevy::prelude::*;
 use bevy_airtens::{Kite, KiteSample};
-use std::collections::HashMap;
 
 /// A margin below this share of the limit counts as near failure.
 pub const NEAR_FAILURE: f64 = 0.25;
 
 /// How near its limit a member is.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Reflect, Clone, Copy, Debug, PartialEq, Eq)]
 pub enum MemberWarning {
     /// Margin below [`NEAR_FAILURE`].
     Near,
@@ -41,7 +41,8 @@ impl MemberWarning {
 
 /// The rods and cables near failure now, by entity (the worst of a
 /// member's limits).
-#[derive(Resource, Default, Debug)]
+#[derive(Resource, Reflect, Default, Debug)]
+#[reflect(Resource)]
 pub struct MemberWarnings(pub HashMap<Entity, MemberWarning>);
 
 /// Finds each kite's members near failure from its last sample.

@@ -203,6 +203,7 @@ impl Plugin for AirtensRenderPlugin {
     fn build(&self, app: &mut App) {
         app.init_resource::<RenderSettings>()
             .init_resource::<crate::MemberWarnings>()
+            .register_type::<crate::MemberWarnings>()
             .init_resource::<crate::ModeViewer>()
             .register_type::<RenderSettings>()
             .register_type::<crate::ModeViewer>()
