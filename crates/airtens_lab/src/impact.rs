@@ -4,10 +4,12 @@
 //! same cases with a rigid kite of the same mass, shape and sail.
 //!
 //! The rigid kite is the same structure with every stiffness (the rods'
-//! axial and bending, the cables') 1000 times larger and every damping
-//! `sqrt(1000)` times larger: at rest it has the same shape (all its forces
-//! scale together), under a load it deforms 1000 times less, and its modes
-//! are 32 times faster with the same damping ratios.
+//! axial and bending, the cables') [`RIGID_FACTOR`] (10) times larger and
+//! every damping `sqrt(RIGID_FACTOR)` times larger: at rest it has the same
+//! shape (all its forces scale together), under a load it deforms 10 times
+//! less, and its modes are 3.2 times faster with the same damping ratios.
+//! (A factor of 100 was tried: its loads do not converge at any step down
+//! to 1.25 us, see the README.)
 //!
 //! Each case starts from the kite relaxed in free fall (no gravity, no
 //! wind, 2 s), turned to a random orientation (uniform over rotations),
@@ -51,8 +53,8 @@ pub const WINDOW: f64 = 0.002;
 pub const AFTER_TOUCH: f64 = 0.25;
 /// Gap between the kite's nearest point and the obstacle at the start, m.
 pub const GAP: f64 = 0.02;
-/// How much stiffer the rigid kite is.
-pub const RIGID_FACTOR: f64 = 100.0;
+/// How much stiffer the rigid kite is (see the module docs).
+pub const RIGID_FACTOR: f64 = 10.0;
 /// Radius of the pole, m.
 pub const POLE_RADIUS: f64 = 0.05;
 
