@@ -408,6 +408,10 @@ pub fn apply_options(app: &mut App, options: &Options) {
             .add_systems(Update, hold_angle);
     }
     if options.figure_eight {
+        if options.hold.is_some() {
+            eprintln!("--hold and --figure-eight both steer the kite: give one of them");
+            std::process::exit(2);
+        }
         app.add_systems(Update, fly_figure_eight);
     }
     if let Some(frame) = options.show_mode {

@@ -6,10 +6,10 @@
 //! (an angle hold on a target paced round the path).
 //!
 //! Measured by the kite's own telemetry, not by the guidance: loops
-//! completed (one loop is reaching beyond three quarters of the way to the
-//! left end and then to the right end, or the other way round), the path
-//! error (the RMS distance on the window from the kite to the nearest point
-//! of the path, after the first loop's period), and crashes.
+//! completed (one loop is reaching beyond three quarters of the way to one
+//! end, then to the other and back: two changes of side), the path error
+//! (the RMS distance on the window from the kite to the nearest point of
+//! the path, after the first loop's period), and crashes.
 
 use crate::experiments::{Lab, WindCase};
 use crate::plot::{Panel, Series, line_charts};
@@ -131,16 +131,31 @@ pub fn measure(samples: &[[f64; 6]], path: &FigureEight, from: f64) -> EightMeas
             })
         })
         .collect();
-    let path_error = (late.iter().map(|d| d * d).sum::<f64>() / late.len().max(1) as f64).sqrt();
-    let reach = samples
-        .iter()
-        .fold((0.0f64, 0.0f64), |r, s| (r.0.min(s[1]), r.1.max(s[1])));
-    let elevations = samples
-        .iter()
-        .filter(|s| s[0] >= from)
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |r, s| {
-            (r.0.min(s[2]), r.1.max(s[2]))
-        });
+    // No samples (a crash before `from`) measure as NaN, not as zero.
+    let path_error = if late.is_empty() {
+        f64::NAN
+    } else {
+        (late.iter().map(|d| d * d).sum::<f64>() / late.len() as f64).sqrt()
+    };
+    let reach = if samples.is_empty() {
+        (f64::NAN, f64::NAN)
+    } else {
+        samples
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |r, s| {
+                (r.0.min(s[1]), r.1.max(s[1]))
+            })
+    };
+    let elevations = if late.is_empty() {
+        (f64::NAN, f64::NAN)
+    } else {
+        samples
+            .iter()
+            .filter(|s| s[0] >= from)
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |r, s| {
+                (r.0.min(s[2]), r.1.max(s[2]))
+            })
+    };
     EightMeasures {
         loops,
         path_error,
@@ -257,7 +272,7 @@ pub fn eights_study(lab: &Lab, plan: &EightPlan) -> Result<String, String> {
          round the path every {:.1} s, aimed {:.2} loops ahead, held by a PI tuned for \
          {:.1} deg at full input, {:.1} s delay, {:.1} s lag. By course: a PD on the course \
          error (full input at 40 deg). A loop: reaching past {:.0} % of the half width on \
-         one side and then the other. Path error: RMS distance to the path after the first \
+         one side, then the other and back. Path error: RMS distance to the path after the first \
          {:.0} s, when the kite's elevations are taken too (the path spans {:.1} to {:.1}).\n\n",
         p.centre.azimuth,
         p.centre.elevation,
@@ -384,5 +399,9 @@ mod tests {
         let above = [[0.0, 0.0, 65.0, 0.0, 0.0, 0.0]];
         let m = measure(&above, &p, 0.0);
         assert!(m.path_error > 2.0 && m.path_error <= 5.0, "{m:?}");
+        // Nothing after `from` is no measure, not a perfect one.
+        let m = measure(&above, &p, 10.0);
+        assert!(m.path_error.is_nan() && m.elevations.0.is_nan(), "{m:?}");
+        assert_eq!(m.reach, (0.0, 0.0));
     }
 }

@@ -765,11 +765,12 @@ fn run(cli: Cli) -> Result<(), String> {
                 lag: *lag,
             };
             if *figure_eight {
-                positive("period", *period)?;
-                positive("minutes", *minutes)?;
+                let usage = airtens_lab::sweep::USAGE;
+                positive("period", *period).map_err(|e| format!("{usage}{e}"))?;
+                positive("minutes", *minutes).map_err(|e| format!("{usage}{e}"))?;
                 if !look_ahead.is_finite() || *look_ahead < 0.0 {
                     return Err(format!(
-                        "--look-ahead must be finite and not negative, got {look_ahead}"
+                        "{usage}--look-ahead must be finite and not negative, got {look_ahead}"
                     ));
                 }
                 let path = airtens_physics::guidance::FigureEight {
@@ -780,8 +781,7 @@ fn run(cli: Cli) -> Result<(), String> {
                     width: *width,
                     height: *height,
                 };
-                path.check()
-                    .map_err(|e| format!("{}{e}", airtens_lab::sweep::USAGE))?;
+                path.check().map_err(|e| format!("{usage}{e}"))?;
                 let plan = airtens_lab::eights::EightPlan {
                     path,
                     period: *period,

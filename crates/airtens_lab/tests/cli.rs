@@ -234,7 +234,7 @@ fn figure_eights_are_flown_measured_and_a_bad_path_is_refused() {
         let mut args = common.to_vec();
         args.extend(bad);
         let (code, stderr) = lab(&args);
-        assert_ne!(code, 0, "{bad:?}");
+        assert_eq!(code, 2, "{bad:?}");
         assert!(stderr.contains(says), "{bad:?}: {stderr}");
     }
 }

@@ -82,15 +82,21 @@ impl WindowPoint {
 }
 
 /// The kite's course on the window, degrees clockwise from up, from the
-/// tether and the kite's velocity. `rest_speed` (m/s) is added upward
-/// before taking the angle, so a kite hanging still in the sky has the
-/// course of a kite at rest, nose up (0), and a fast one its velocity's.
+/// tether and the kite's velocity. An upward speed of `rest_speed^2 /
+/// (rest_speed + v)` (m/s, `v` the kite's speed on the window) is added
+/// before taking the angle: a kite hanging still in the sky has the course
+/// of a kite at rest, nose up (0); at 5 m/s with a rest speed of 1 m/s the
+/// added speed is 0.17 m/s, so a fast kite has nearly its velocity's.
 pub fn course(tether: &Vector3, velocity: &Vector3, wind: &Vector3, rest_speed: f64) -> f64 {
     let (right, up) = WindowPoint::of_tether(tether, wind).axes(wind);
-    velocity
-        .dot(&right)
-        .atan2(velocity.dot(&up) + rest_speed)
-        .to_degrees()
+    let (across, along) = (velocity.dot(&right), velocity.dot(&up));
+    let speed = across.hypot(along);
+    let lift = if rest_speed > 0.0 {
+        rest_speed * rest_speed / (rest_speed + speed)
+    } else {
+        0.0
+    };
+    across.atan2(along + lift).to_degrees()
 }
 
 /// `angle` wrapped into (-180, 180] degrees.
@@ -179,8 +185,10 @@ impl FigureEight {
     }
 
     /// The parameter of the path's point nearest `p`, searched from
-    /// `from - 0.1 pi` to `from + 0.4 pi` (so the nearest point moves only
-    /// forward along the path, and never jumps across the crossing).
+    /// `from - 0.1 pi` to `from + 0.4 pi`: near the crossing this keeps to
+    /// the branch the search started on. (The guidance keeps its progress
+    /// from going back; a kite far off the path can still move it on by up
+    /// to 0.4 pi a call.)
     pub fn nearest(&self, p: &WindowPoint, from: f64) -> f64 {
         const STEPS: usize = 100;
         let (lo, hi) = (from - 0.1 * PI, from + 0.4 * PI);
@@ -262,8 +270,7 @@ pub struct FigureEightGuidance {
 
 impl FigureEightGuidance {
     /// Follows `path` by course: full input for a course error of 40
-    /// degrees, damped by the course's rate, aiming a twelfth of a loop
-    /// ahead.
+    /// degrees, damped by the course's rate, aiming 0.08 of a loop ahead.
     pub fn turning(path: FigureEight) -> Self {
         let mut pid = Pid::new(1.0 / 40.0, 0.0, 0.1 / 40.0);
         pid.integral_limit = 0.0;
@@ -280,7 +287,14 @@ impl FigureEightGuidance {
     /// Follows `path` by azimuth with `hold`, for a kite that banks to an
     /// azimuth: the path's point goes round once every `period` seconds and
     /// the hold aims `look_ahead` loops ahead of it (to cover its lag).
+    ///
+    /// # Panics
+    /// If `period` is not positive and finite.
     pub fn banking(path: FigureEight, hold: AngleHold, period: f64, look_ahead: f64) -> Self {
+        assert!(
+            period.is_finite() && period > 0.0,
+            "a figure-eight's period must be positive and finite, got {period}"
+        );
         Self::with_follower(path, look_ahead, Follower::Azimuth { hold, period })
     }
 
@@ -311,7 +325,8 @@ impl FigureEightGuidance {
 
     /// The steering input for a kite at `tether` (anchor to kite) moving at
     /// `velocity` in a mean wind along `wind`, `dt` seconds after the last
-    /// call. Non-finite measurements leave the state as it was.
+    /// call. Non-finite measurements, or a `dt` that is not positive and
+    /// finite, leave the state as it was.
     pub fn input(&mut self, tether: &Vector3, velocity: &Vector3, wind: &Vector3, dt: f64) -> f64 {
         let here = WindowPoint::of_tether(tether, wind);
         let rest_speed = match self.follower {
@@ -319,7 +334,8 @@ impl FigureEightGuidance {
             Follower::Azimuth { .. } => 0.0,
         };
         let chi = course(tether, velocity, wind, rest_speed);
-        if !(here.azimuth.is_finite() && here.elevation.is_finite() && chi.is_finite()) {
+        let good_dt = dt.is_finite() && dt > 0.0;
+        if !(here.azimuth.is_finite() && here.elevation.is_finite() && chi.is_finite() && good_dt) {
             return match &mut self.follower {
                 Follower::Course { pid, .. } => pid.update(f64::NAN, f64::NAN, dt),
                 Follower::Azimuth { hold, .. } => hold.pid.update(f64::NAN, f64::NAN, dt),
@@ -332,7 +348,7 @@ impl FigureEightGuidance {
         }
         self.progress = match self.follower {
             Follower::Course { .. } => self.path.nearest(&here, self.progress).max(self.progress),
-            Follower::Azimuth { period, .. } => self.progress + TAU * dt / period.max(1e-3),
+            Follower::Azimuth { period, .. } => self.progress + TAU * dt / period,
         };
         self.target = self.path.point(self.progress + self.look_ahead * TAU);
         // The course is unwrapped, so its rate is right across +-180.
@@ -545,6 +561,12 @@ mod tests {
             0.01,
         );
         assert_eq!(g, before);
+        // And so do steps that are not positive and finite.
+        let tether = Vector3::new(10.0, 20.0, 1.0);
+        for dt in [0.0, -0.01, f64::NAN, f64::INFINITY] {
+            let _ = g.input(&tether, &Vector3::x(), &Vector3::x(), dt);
+            assert_eq!(g, before, "dt {dt}");
+        }
     }
 
     #[test]

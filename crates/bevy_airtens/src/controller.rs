@@ -81,10 +81,13 @@ pub(crate) fn hold_steering_angles(
 }
 
 /// Flies the kite along a figure-eight on the wind window: the core's
-/// [`FigureEightGuidance`] (nearest point, a look-ahead target, a PD
-/// course controller) writes the steering input from the last sample's
-/// tether and velocity and the wind's mean direction. Read `0.target()`
-/// for the point it steers for and `0.loops()` for its progress.
+/// [`FigureEightGuidance`] (a look-ahead target on the path and a follower
+/// that steers for it: by course, or by azimuth with an angle hold) writes
+/// the steering input from the last sample's tether and velocity and the
+/// wind's mean direction. Read `0.target()` for the point it steers for and
+/// `0.loops()` for its progress. One controller per kite: on a kite that
+/// also has a [`SteeringAngleHold`], the pilot runs after it and its input
+/// is the one that counts.
 #[derive(Component, Reflect, Clone, Copy, Debug, PartialEq)]
 #[reflect(opaque)]
 #[reflect(Component, Debug, PartialEq, Clone)]

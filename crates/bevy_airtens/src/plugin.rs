@@ -97,6 +97,7 @@ impl Plugin for AirtensPlugin {
                 crate::controller::hold_steering_angles,
                 crate::controller::fly_figure_eights,
             )
+                .chain()
                 .in_set(crate::controller::ControlSystems),
         )
         .add_systems(

@@ -182,11 +182,14 @@ impl From<&sim::margins::Margin> for MemberMargin {
 }
 
 impl KiteSample {
-    /// The member nearest its limit (`None` if no member states one).
+    /// The member nearest its limit (`None` if no member states one); a
+    /// margin that is not a number counts as the smallest.
     pub fn smallest_margin(&self) -> Option<&MemberMargin> {
-        self.margins
-            .iter()
-            .min_by(|a, b| a.margin().total_cmp(&b.margin()))
+        let key = |m: &MemberMargin| {
+            let v = m.margin();
+            if v.is_nan() { f64::NEG_INFINITY } else { v }
+        };
+        self.margins.iter().min_by(|a, b| key(a).total_cmp(&key(b)))
     }
 }
 
@@ -259,4 +262,28 @@ pub struct KiteCrashed {
     pub position: DVec3,
     /// Whether it lay flipped.
     pub flipped: bool,
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_smallest_margin_is_the_nearest_limit_and_a_nan_counts_as_nearest() {
+        let member = |name: &str, load: f64| MemberMargin {
+            member: name.into(),
+            kind: MarginKind::Breaking,
+            load,
+            limit: 100.0,
+        };
+        let mut sample = KiteSample {
+            margins: vec![member("a", 30.0), member("b", 80.0), member("c", 10.0)],
+            ..default()
+        };
+        assert_eq!(sample.smallest_margin().unwrap().member, "b");
+        sample.margins.push(member("d", f64::NAN));
+        assert_eq!(sample.smallest_margin().unwrap().member, "d");
+        sample.margins.clear();
+        assert!(sample.smallest_margin().is_none());
+    }
 }

@@ -690,12 +690,11 @@ fn draw_panel(
                         MarginKind::Bending => "bending against its strength",
                         MarginKind::Breaking => "tension against its breaking strength",
                     };
-                    let colour = if m.margin() < 0.0 {
-                        egui::Color32::RED
-                    } else if m.margin() < 0.25 {
-                        egui::Color32::ORANGE
-                    } else {
-                        egui::Color32::LIGHT_GREEN
+                    // The 3-D view's warning colours, green when far from it.
+                    let colour = match crate::MemberWarning::of(m.margin()) {
+                        Some(crate::MemberWarning::Past) => egui::Color32::RED,
+                        Some(crate::MemberWarning::Near) => egui::Color32::ORANGE,
+                        None => egui::Color32::LIGHT_GREEN,
                     };
                     ui.colored_label(
                         colour,
