@@ -99,6 +99,23 @@ pub fn course(tether: &Vector3, velocity: &Vector3, wind: &Vector3, rest_speed: 
     across.atan2(along + lift).to_degrees()
 }
 
+/// The speed of a kite at `tether` moving at `velocity` across the window
+/// (its motion along the tether left out), degrees per second.
+pub fn angular_speed(tether: &Vector3, velocity: &Vector3) -> f64 {
+    let length = tether.norm();
+    if length < 1e-9 {
+        return 0.0;
+    }
+    let radial = tether / length;
+    let across = velocity - radial * velocity.dot(&radial);
+    (across.norm() / length).to_degrees()
+}
+
+/// The slowest the course follower's nearest point may move on along the
+/// path, degrees per second: a kite hanging still short of an end is led on
+/// at this pace rather than held there.
+pub const CREEP: f64 = 2.0;
+
 /// `angle` wrapped into (-180, 180] degrees.
 pub fn wrap_degrees(angle: f64) -> f64 {
     let a = (angle + 180.0).rem_euclid(360.0) - 180.0;
@@ -187,8 +204,7 @@ impl FigureEight {
     /// The parameter of the path's point nearest `p`, searched from
     /// `from - 0.1 pi` to `from + 0.4 pi`: near the crossing this keeps to
     /// the branch the search started on. (The guidance keeps its progress
-    /// from going back; a kite far off the path can still move it on by up
-    /// to 0.4 pi a call.)
+    /// from going back, and from going on faster than the kite moves.)
     pub fn nearest(&self, p: &WindowPoint, from: f64) -> f64 {
         const STEPS: usize = 100;
         let (lo, hi) = (from - 0.1 * PI, from + 0.4 * PI);
@@ -202,6 +218,13 @@ impl FigureEight {
                 },
             )
             .0
+    }
+
+    /// How fast the path's point moves with its parameter at `s`, degrees
+    /// per radian.
+    pub fn rate(&self, s: f64) -> f64 {
+        let h = 1e-4;
+        self.point(s - h).distance(&self.point(s + h)) / (2.0 * h)
     }
 
     /// The parameter in `[0, 2 pi)` of the nearest point of the whole path
@@ -347,7 +370,17 @@ impl FigureEightGuidance {
             self.progress = self.joined;
         }
         self.progress = match self.follower {
-            Follower::Course { .. } => self.path.nearest(&here, self.progress).max(self.progress),
+            Follower::Course { .. } => {
+                // Forward only, and no faster than three times the kite's
+                // own speed along the path (or CREEP, so a kite that stalls
+                // short of an end is led on): a kite thrown off the path
+                // does not skip its way round.
+                let speed = (3.0 * angular_speed(tether, velocity)).max(CREEP);
+                let rate = self.path.rate(self.progress).max(1e-6);
+                let most = self.progress + speed * dt / rate;
+                let nearest = self.path.nearest(&here, self.progress);
+                nearest.min(most).max(self.progress)
+            }
             Follower::Azimuth { period, .. } => self.progress + TAU * dt / period,
         };
         self.target = self.path.point(self.progress + self.look_ahead * TAU);
@@ -561,6 +594,26 @@ mod tests {
             0.01,
         );
         assert_eq!(g, before);
+        // A kite hanging still off the path moves the progress on only at
+        // CREEP, however near a later point of the path is: 1 s moves it 2
+        // degrees along the path, not the 30 to that point.
+        let mut still = FigureEightGuidance::turning(eight());
+        let p = eight().point(0.3);
+        let (a, e) = (p.azimuth.to_radians(), p.elevation.to_radians());
+        let on = 30.0 * Vector3::new(e.cos() * a.cos(), e.sin(), e.cos() * a.sin());
+        let _ = still.input(&on, &Vector3::zeros(), &Vector3::x(), 0.01);
+        let joined = still.loops();
+        let q = eight().point(1.0);
+        let (a, e) = (q.azimuth.to_radians(), q.elevation.to_radians());
+        let later = 30.0 * Vector3::new(e.cos() * a.cos(), e.sin(), e.cos() * a.sin());
+        for _ in 0..100 {
+            let _ = still.input(&later, &Vector3::zeros(), &Vector3::x(), 0.01);
+        }
+        let moved = (still.loops() - joined) * TAU * eight().rate(0.3);
+        assert!(moved > 1.5 && moved < 2.5, "{moved} degrees");
+        assert!(
+            (angular_speed(&on, &(on.cross(&Vector3::y()).normalize() * 3.0)) - 5.73).abs() < 0.01
+        );
         // And so do steps that are not positive and finite.
         let tether = Vector3::new(10.0, 20.0, 1.0);
         for dt in [0.0, -0.01, f64::NAN, f64::INFINITY] {
