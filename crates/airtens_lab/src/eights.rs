@@ -121,46 +121,37 @@ pub fn loops_completed(azimuths: impl IntoIterator<Item = f64>, path: &FigureEig
 /// seconds on.
 pub fn measure(samples: &[[f64; 6]], path: &FigureEight, from: f64) -> EightMeasures {
     let loops = loops_completed(samples.iter().map(|s| s[1]), path);
-    let late: Vec<f64> = samples
-        .iter()
-        .filter(|s| s[0] >= from)
-        .map(|s| {
-            path.distance(&WindowPoint {
-                azimuth: s[1],
-                elevation: s[2],
-            })
-        })
-        .collect();
+    let late: Vec<&[f64; 6]> = samples.iter().filter(|s| s[0] >= from).collect();
     // No samples (a crash before `from`) measure as NaN, not as zero.
     let path_error = if late.is_empty() {
         f64::NAN
     } else {
-        (late.iter().map(|d| d * d).sum::<f64>() / late.len() as f64).sqrt()
-    };
-    let reach = if samples.is_empty() {
-        (f64::NAN, f64::NAN)
-    } else {
-        samples
-            .iter()
-            .fold((f64::INFINITY, f64::NEG_INFINITY), |r, s| {
-                (r.0.min(s[1]), r.1.max(s[1]))
-            })
-    };
-    let elevations = if late.is_empty() {
-        (f64::NAN, f64::NAN)
-    } else {
-        samples
-            .iter()
-            .filter(|s| s[0] >= from)
-            .fold((f64::INFINITY, f64::NEG_INFINITY), |r, s| {
-                (r.0.min(s[2]), r.1.max(s[2]))
-            })
+        let squares = late.iter().map(|s| {
+            let d = path.distance(&WindowPoint {
+                azimuth: s[1],
+                elevation: s[2],
+            });
+            d * d
+        });
+        (squares.sum::<f64>() / late.len() as f64).sqrt()
     };
     EightMeasures {
         loops,
         path_error,
-        reach,
-        elevations,
+        reach: range(samples.iter().map(|s| s[1])),
+        elevations: range(late.iter().map(|s| s[2])),
+    }
+}
+
+/// The smallest and largest of `values`, NaN for none.
+fn range(values: impl Iterator<Item = f64>) -> (f64, f64) {
+    let (lo, hi) = values.fold((f64::INFINITY, f64::NEG_INFINITY), |r, v| {
+        (r.0.min(v), r.1.max(v))
+    });
+    if lo > hi {
+        (f64::NAN, f64::NAN)
+    } else {
+        (lo, hi)
     }
 }
 

@@ -208,16 +208,8 @@ impl FigureEight {
     pub fn nearest(&self, p: &WindowPoint, from: f64) -> f64 {
         const STEPS: usize = 100;
         let (lo, hi) = (from - 0.1 * PI, from + 0.4 * PI);
-        (0..=STEPS)
-            .map(|i| lo + (hi - lo) * i as f64 / STEPS as f64)
-            .map(|s| (s, self.point(s).distance(p)))
-            .fold(
-                (from, f64::INFINITY),
-                |best, c| {
-                    if c.1 < best.1 { c } else { best }
-                },
-            )
-            .0
+        let candidates = (0..=STEPS).map(|i| lo + (hi - lo) * i as f64 / STEPS as f64);
+        self.nearest_of(p, candidates, from)
     }
 
     /// How fast the path's point moves with its parameter at `s`, degrees
@@ -230,15 +222,22 @@ impl FigureEight {
     /// The parameter in `[0, 2 pi)` of the nearest point of the whole path
     /// (a dense search, to join the path or to measure).
     pub fn nearest_anywhere(&self, p: &WindowPoint) -> f64 {
-        (0..720)
-            .map(|i| TAU * i as f64 / 720.0)
+        self.nearest_of(p, (0..720).map(|i| TAU * i as f64 / 720.0), 0.0)
+    }
+
+    /// The first of `candidates` whose point is nearest `p` (`fallback` if
+    /// there are none or no distance is a number).
+    fn nearest_of(
+        &self,
+        p: &WindowPoint,
+        candidates: impl Iterator<Item = f64>,
+        fallback: f64,
+    ) -> f64 {
+        candidates
             .map(|s| (s, self.point(s).distance(p)))
-            .fold(
-                (0.0, f64::INFINITY),
-                |best, c| {
-                    if c.1 < best.1 { c } else { best }
-                },
-            )
+            .fold((fallback, f64::INFINITY), |best, c| {
+                if c.1 < best.1 { c } else { best }
+            })
             .0
     }
 
