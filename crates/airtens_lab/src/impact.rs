@@ -4,15 +4,15 @@
 //! same cases with a rigid kite of the same mass, shape and sail.
 //!
 //! The rigid kite is the same structure with every stiffness (the rods'
-//! axial and bending, the cables') [`RIGID_FACTOR`] (10) times larger and
+//! axial and bending, the cables') [`RIGID_FACTOR`] (100) times larger and
 //! every damping `sqrt(RIGID_FACTOR)` times larger: at rest it has the same
-//! shape (all its forces scale together), under a load it deforms 10 times
-//! less, and its modes are 3.2 times faster with the same damping ratios.
-//! (A factor of 100 was tried: its loads do not converge at any step down
-//! to 1.25 us, see the README.)
+//! shape (all its forces scale together), under a load it deforms 100 times
+//! less, and its modes are 10 times faster with the same damping ratios.
 //!
 //! Each case starts from the kite relaxed in free fall (no gravity, no
-//! wind, 2 s), turned to a random orientation (uniform over rotations),
+//! wind; 2 s of dynamic relaxation at [`RELAX_STEP`] whatever the impacts'
+//! step, so a case is the same case at every step), turned to a random
+//! orientation (uniform over rotations),
 //! its nearest point 2 cm from the obstacle, every particle at the impact
 //! velocity; gravity acts, the air is still, the sails are no collision
 //! geometry (rods, rod nodes and free points are). It runs until 0.25 s
@@ -54,7 +54,18 @@ pub const AFTER_TOUCH: f64 = 0.25;
 /// Gap between the kite's nearest point and the obstacle at the start, m.
 pub const GAP: f64 = 0.02;
 /// How much stiffer the rigid kite is (see the module docs).
-pub const RIGID_FACTOR: f64 = 10.0;
+pub const RIGID_FACTOR: f64 = 100.0;
+/// The step the kite relaxes at, s, whatever the impacts' step: every case
+/// at every step starts from the same kite. (Relaxed at the impacts' own
+/// step, the kite came out turned and deformed differently at each, and
+/// the cases of two steps were not the same cases.)
+pub const RELAX_STEP: f64 = 1e-5;
+/// How long the kite relaxes, s.
+pub const RELAX_SECONDS: f64 = 2.0;
+/// How often the relaxation looks at the kinetic energy, s.
+const RELAX_CHECK: f64 = 1e-4;
+/// The fastest a particle of a relaxed kite may still move, m/s.
+pub const RELAXED_SPEED: f64 = 1e-3;
 /// Radius of the pole, m.
 pub const POLE_RADIUS: f64 = 0.05;
 
@@ -168,8 +179,8 @@ pub struct RelaxedKite {
     rest_tensions: Vec<f64>,
 }
 
-/// Builds `design` at `nodes` with steps of `dt` and lets it relax for 2 s
-/// in free fall with no wind.
+/// Builds `design` at `nodes` and relaxes it (see [`RELAX_STEP`]) for the
+/// impacts to run at steps of `dt`.
 pub fn relax(
     design: &KiteDesign,
     nodes: usize,
@@ -182,7 +193,7 @@ pub fn relax(
         .build(&KitePose::launch(&design, anchor, Vector3::x()), anchor)
         .map_err(|e| e.to_string())?;
     let mut sim = Simulation::new(Settings {
-        dt,
+        dt: RELAX_STEP,
         gravity: Vector3::zeros(),
         ground: false,
         ..Default::default()
@@ -197,11 +208,14 @@ pub fn relax(
     let id = sim.add_kite(&kite);
     let parts = sim.kite(id).ok_or("no kite")?.parts().clone();
     sim.remove_tether(parts.tether);
-    let steps = (2.0 / dt).round() as u64;
-    let events = sim.advance(steps);
-    if let Some(e) = events.errors.first() {
-        return Err(format!("{name}: relaxing: {}", e.message));
+    let speed = settle(&mut sim, &parts.particles).map_err(|e| format!("{name}: relaxing: {e}"))?;
+    if speed > RELAXED_SPEED {
+        return Err(format!(
+            "{name}: relaxing: still moving at {speed:.2e} m/s after {RELAX_SECONDS} s \
+             (more than {RELAXED_SPEED} m/s)"
+        ));
     }
+    sim.settings_mut().dt = dt;
     let mass = |p: &ParticleId| sim.particle(*p).map_or(0.0, |p| p.mass);
     let heaviest = *parts
         .particles
@@ -235,7 +249,60 @@ pub fn relax(
     Ok(relaxed)
 }
 
+/// Dynamic relaxation with kinetic damping (the form-finding method for
+/// tensegrities): the kite moves under its own forces, and each time its
+/// kinetic energy passes a peak every velocity is set to zero, so it comes to
+/// rest in its equilibrium, neither turning nor ringing. Returns how fast
+/// the fastest particle still moved at the last peak or at the end
+/// (infinite if the energy never peaked); the velocities are zero on return.
+fn settle(sim: &mut Simulation, particles: &[ParticleId]) -> Result<f64, String> {
+    let every = ((RELAX_CHECK / RELAX_STEP).round() as u64).max(1);
+    let checks = (RELAX_SECONDS / RELAX_CHECK).round() as usize;
+    // Sets every velocity to zero; returns the fastest speed before.
+    let stop = |sim: &mut Simulation| -> Result<f64, String> {
+        let mut fastest: f64 = 0.0;
+        for &p in particles {
+            let particle = sim.particle_mut(p).ok_or("a particle is gone")?;
+            fastest = fastest.max(particle.velocity.norm());
+            particle.velocity = Vector3::zeros();
+        }
+        Ok(fastest)
+    };
+    let (mut last, mut at_peak) = (0.0, f64::INFINITY);
+    for _ in 0..checks {
+        let events = sim.advance(every);
+        if let Some(e) = events.errors.first() {
+            return Err(e.message.clone());
+        }
+        let energy: f64 = particles
+            .iter()
+            .filter_map(|&p| sim.particle(p))
+            .map(|p| 0.5 * p.mass * p.velocity.norm_squared())
+            .sum();
+        if !energy.is_finite() {
+            return Err("its kinetic energy is not finite".into());
+        }
+        if energy < last {
+            at_peak = stop(sim)?;
+            last = 0.0;
+        } else {
+            last = energy;
+        }
+    }
+    Ok(at_peak.max(stop(sim)?))
+}
+
 impl RelaxedKite {
+    /// The bending moment at every inner node of every rod at rest, N m.
+    pub fn rest_moments(&self) -> &[Vec<f64>] {
+        &self.rest_moments
+    }
+
+    /// Every cable's tension at rest, N.
+    pub fn rest_tensions(&self) -> &[f64] {
+        &self.rest_tensions
+    }
+
     /// The bending moment at every inner node of every rod, N m.
     fn moments(&self, sim: &Simulation) -> Vec<Vec<f64>> {
         let at = |p: &ParticleId| sim.particle(*p).map_or(Vector3::zeros(), |p| p.position);
@@ -533,7 +600,8 @@ pub fn impact_study(
     );
     let misses = outcomes.iter().filter(|o| !o.touched).count();
     if misses > 0 {
-        let _ = writeln!(md, "{misses} cases touched nothing (left out).\n");
+        let cases = if misses == 1 { "case" } else { "cases" };
+        let _ = writeln!(md, "{misses} {cases} touched nothing (left out).\n");
     }
     md += "| kite | target | cases | peak force (N) median / p95 | peak deceleration (g) median / p95 | absorbed (J) median / p95 | absorbed share median | rod moment (N m) median / p95 | cable load (N) median / p95 |\n|---|---|---|---|---|---|---|---|---|\n";
     for kite in ["tensegrity", "rigid"] {

@@ -96,3 +96,46 @@ fn into_a_wall_the_rigid_kite_pulls_harder_and_both_lose_most_energy() {
         );
     }
 }
+
+#[test]
+fn a_case_is_the_same_case_at_every_step() {
+    // The kite relaxes at one step whatever the impacts' step, so halving
+    // the step changes only how finely the impact is resolved. (Relaxed at
+    // the impacts' own step it came out turned and ringing differently, and
+    // a case's rod moment moved by a factor of 2 between steps.)
+    let d = rigid(&reference());
+    let (coarse, fine) = (
+        relax(&d, 10, 2e-5, "rigid").unwrap(),
+        relax(&d, 10, 1e-5, "rigid").unwrap(),
+    );
+    assert_eq!(coarse.rest_moments(), fine.rest_moments());
+    assert_eq!(coarse.rest_tensions(), fine.rest_tensions());
+    // Prestressed: at rest its cables pull (a slack one reads 0).
+    let tensions = coarse.rest_tensions();
+    assert!(tensions.iter().all(|t| t.is_finite() && *t >= 0.0));
+    assert!(tensions.iter().filter(|t| **t > 0.0).count() >= tensions.len() / 2);
+    let case = Case {
+        index: 0,
+        target: Target::Pole,
+        speed: 8.0,
+        height: 0.0,
+        rotation: [0.8f64.sqrt(), 0.2f64.sqrt(), 0.0, 0.0],
+        offset: 0.1,
+    };
+    let a = run_case(&coarse, &case, 9.81).unwrap();
+    let b = run_case(&fine, &case, 9.81).unwrap();
+    assert!(a.touched && b.touched);
+    // This case converges slowly (its rod moment is 520, 472, 443 and
+    // 434 N m at 20, 10, 5 and 2.5 us): within 10 % at these steps.
+    for (name, x, y) in [
+        ("peak force", a.peak_force, b.peak_force),
+        ("rod moment", a.rod_load, b.rod_load),
+        ("cable load", a.cable_load, b.cable_load),
+        ("absorbed", a.absorbed, b.absorbed),
+    ] {
+        assert!(
+            (x - y).abs() < 0.1 * x.abs().max(y.abs()),
+            "{name}: {x} at 20 us, {y} at 10 us"
+        );
+    }
+}
