@@ -124,22 +124,15 @@ impl Terrain {
     /// The ground's height under (x, z): bilinear between the samples, as
     /// the obstacle's surface (0 off the grid, where the flat ground is).
     pub fn height_at(&self, x: f64, z: f64) -> f64 {
-        let u = (x - self.centre.x) / self.spacing + 0.5 * (self.columns - 1) as f64;
-        let v = (z - self.centre.z) / self.spacing + 0.5 * (self.rows - 1) as f64;
-        if !(u >= 0.0 && v >= 0.0 && u <= (self.columns - 1) as f64 && v <= (self.rows - 1) as f64)
-        {
-            return 0.0;
-        }
-        let (i, j) = (
-            (u.floor() as usize).min(self.columns - 2),
-            (v.floor() as usize).min(self.rows - 2),
-        );
-        let (fu, fv) = (u - i as f64, v - j as f64);
-        let h = |r: usize, c: usize| self.heights[r * self.columns + c];
-        h(j, i) * (1.0 - fu) * (1.0 - fv)
-            + h(j, i + 1) * fu * (1.0 - fv)
-            + h(j + 1, i) * (1.0 - fu) * fv
-            + h(j + 1, i + 1) * fu * fv
+        airtens::physics::obstacle::height_field_at(
+            &self.heights,
+            self.rows,
+            self.columns,
+            self.spacing,
+            x - self.centre.x,
+            z - self.centre.z,
+        )
+        .map_or(0.0, |surface| surface.height)
     }
 
     /// Half the grid's extent along X and Z, m.

@@ -53,6 +53,9 @@ pub const WINDOW: f64 = 0.002;
 pub const AFTER_TOUCH: f64 = 0.25;
 /// Gap between the kite's nearest point and the obstacle at the start, m.
 pub const GAP: f64 = 0.02;
+/// The study's step when `--dt` is not given, s: halving it moves every
+/// median by at most 1.2% (see the README).
+pub const STEP: f64 = 1e-5;
 /// How much stiffer the rigid kite is (see the module docs).
 pub const RIGID_FACTOR: f64 = 100.0;
 /// The step the kite relaxes at, s, whatever the impacts' step: every case

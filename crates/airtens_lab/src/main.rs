@@ -57,11 +57,13 @@ struct Common {
     /// Nodes per rod.
     #[arg(long, global = true, default_value_t = 10)]
     nodes: usize,
-    /// Physics step, s (the same for every size, so the report's per-step
-    /// noise compares; runs in that noise need at most 1e-3 s, the others
-    /// take any stable step, such as the implicit integrator's 0.016 s).
-    #[arg(long, global = true, default_value_t = 1.25e-4)]
-    dt: f64,
+    /// Physics step, s (default 1.25e-4, and for `impact` 1e-5, the step
+    /// its figures converge at; the same for every size, so the report's
+    /// per-step noise compares; runs in that noise need at most 1e-3 s, the
+    /// others take any stable step, such as the implicit integrator's
+    /// 0.016 s).
+    #[arg(long, global = true)]
+    dt: Option<f64>,
     /// Winds to fly in (default: the report's noise and gusts for
     /// `stability`, and steady wind too for the turn).
     #[arg(long, global = true, value_delimiter = ',')]
@@ -506,13 +508,13 @@ fn winds(c: &Common, default: &[WindCase]) -> Result<Vec<WindCase>, String> {
         Some(w) => w.iter().map(|&w| w.into()).collect(),
         None => default.to_vec(),
     };
-    if c.dt > NOISE_MAX_DT && winds.iter().any(|w| w.needs_small_step()) {
+    if c.flight_dt() > NOISE_MAX_DT && winds.iter().any(|w| w.needs_small_step()) {
         return Err(format!(
             "--dt {} s with the report's uniform noise: that noise is redrawn every step, so its \
              effect on the kite depends on the step (it shrinks as the step shrinks); its runs \
              need --dt <= {NOISE_MAX_DT} s. For a larger step fly the other winds, e.g. \
              --winds steady,gusts",
-            c.dt
+            c.flight_dt()
         ));
     }
     Ok(winds)
@@ -557,20 +559,34 @@ fn check_flights(failures: Vec<String>, total: usize) -> Result<(), String> {
     ))
 }
 
+/// The step of every command but `impact` when `--dt` is not given, s.
+const DEFAULT_DT: f64 = 1.25e-4;
+
+impl Common {
+    /// `--dt`, or the default step of the flights.
+    fn flight_dt(&self) -> f64 {
+        self.dt.unwrap_or(DEFAULT_DT)
+    }
+}
+
 fn run(cli: Cli) -> Result<(), String> {
     let c = &cli.common;
+    let dt = match cli.command {
+        Command::Impact { .. } => c.dt.unwrap_or(airtens_lab::impact::STEP),
+        _ => c.flight_dt(),
+    };
     let design = KiteDesign::load(&c.design).map_err(|e| e.to_string())?;
     if c.nodes < 3 {
         return Err(format!("--nodes must be at least 3, got {}", c.nodes));
     }
-    if !(c.dt > 0.0 && c.dt <= 0.05) {
-        return Err(format!("--dt must be in (0, 0.05] s, got {}", c.dt));
+    if !(dt > 0.0 && dt <= 0.05) {
+        return Err(format!("--dt must be in (0, 0.05] s, got {dt}"));
     }
     std::fs::create_dir_all(&c.out).map_err(|e| format!("{}: {e}", c.out.display()))?;
     let lab = Lab {
         design,
         nodes: c.nodes,
-        dt: c.dt,
+        dt,
         seed: c.seed,
         wind_speed: c.wind,
         noise: (c.noise_min, c.noise_max),

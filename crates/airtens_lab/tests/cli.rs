@@ -238,3 +238,22 @@ fn figure_eights_are_flown_measured_and_a_bad_path_is_refused() {
         assert!(stderr.contains(says), "{bad:?}: {stderr}");
     }
 }
+
+#[test]
+fn the_collision_study_runs_at_its_own_step_and_refuses_too_few_cases() {
+    let dir = scratch("impact");
+    let out = dir.to_str().unwrap();
+    // No --dt: the study's own 10 us, not the flights' 125 us.
+    let (code, stderr) = lab(&["--out", out, "impact", "--cases", "3"]);
+    assert_eq!(code, 0, "{stderr}");
+    let md = std::fs::read_to_string(dir.join("impact.md")).unwrap();
+    assert!(md.contains("implicit step 0.00001 s"), "{md}");
+    assert!(md.contains("| tensegrity | all | 3 |"), "{md}");
+    assert!(md.contains("| rigid | all |"), "{md}");
+    assert!(md.contains("at 0.00001 s and 0.000005 s"), "{md}");
+    let csv = std::fs::read_to_string(dir.join("impact.csv")).unwrap();
+    assert_eq!(csv.lines().count(), 1 + 2 * 3);
+    let (code, stderr) = lab(&["--out", out, "impact", "--cases", "2"]);
+    assert_ne!(code, 0);
+    assert!(stderr.contains("--cases must be at least 3"), "{stderr}");
+}

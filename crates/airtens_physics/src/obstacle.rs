@@ -245,30 +245,12 @@ impl Shape {
                 columns,
                 spacing,
             } => {
-                let (w, l) = (
-                    (*columns - 1) as f64 * spacing,
-                    (*rows - 1) as f64 * spacing,
-                );
-                let (u, v) = ((p.x + 0.5 * w) / spacing, (p.z + 0.5 * l) / spacing);
-                if !(u >= 0.0 && v >= 0.0 && u <= (*columns - 1) as f64 && v <= (*rows - 1) as f64)
-                {
+                let Some(surface) = height_field_at(heights, *rows, *columns, *spacing, p.x, p.z)
+                else {
                     return (f64::INFINITY, Vector3::y());
-                }
-                let (i, j) = (
-                    (u.floor() as usize).min(columns - 2),
-                    (v.floor() as usize).min(rows - 2),
-                );
-                let (fu, fv) = (u - i as f64, v - j as f64);
-                let h = |r: usize, c: usize| heights[r * columns + c];
-                let (h00, h01, h10, h11) = (h(j, i), h(j, i + 1), h(j + 1, i), h(j + 1, i + 1));
-                let height = h00 * (1.0 - fu) * (1.0 - fv)
-                    + h01 * fu * (1.0 - fv)
-                    + h10 * (1.0 - fu) * fv
-                    + h11 * fu * fv;
-                let dx = ((h01 - h00) * (1.0 - fv) + (h11 - h10) * fv) / spacing;
-                let dz = ((h10 - h00) * (1.0 - fu) + (h11 - h01) * fu) / spacing;
-                let n = Vector3::new(-dx, 1.0, -dz).normalize();
-                ((p.y - height) * n.y, n)
+                };
+                let n = Vector3::new(-surface.slope_x, 1.0, -surface.slope_z).normalize();
+                ((p.y - surface.height) * n.y, n)
             }
         }
     }
@@ -305,6 +287,51 @@ impl Shape {
             }
         }
     }
+}
+
+/// A height field's surface at one point: its height and slopes.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct HeightFieldSurface {
+    /// Height, m.
+    pub height: f64,
+    /// `dh/dx`.
+    pub slope_x: f64,
+    /// `dh/dz`.
+    pub slope_z: f64,
+}
+
+/// The surface of a [`Shape::HeightField`] (its fields as given) above
+/// `(x, z)` in its own frame: bilinear between the samples; `None` off the
+/// grid.
+pub fn height_field_at(
+    heights: &[f64],
+    rows: usize,
+    columns: usize,
+    spacing: f64,
+    x: f64,
+    z: f64,
+) -> Option<HeightFieldSurface> {
+    let (last_column, last_row) = ((columns - 1) as f64, (rows - 1) as f64);
+    let (w, l) = (last_column * spacing, last_row * spacing);
+    let (u, v) = ((x + 0.5 * w) / spacing, (z + 0.5 * l) / spacing);
+    if !(u >= 0.0 && v >= 0.0 && u <= last_column && v <= last_row) {
+        return None;
+    }
+    let (i, j) = (
+        (u.floor() as usize).min(columns - 2),
+        (v.floor() as usize).min(rows - 2),
+    );
+    let (fu, fv) = (u - i as f64, v - j as f64);
+    let h = |r: usize, c: usize| heights[r * columns + c];
+    let (h00, h01, h10, h11) = (h(j, i), h(j, i + 1), h(j + 1, i), h(j + 1, i + 1));
+    Some(HeightFieldSurface {
+        height: h00 * (1.0 - fu) * (1.0 - fv)
+            + h01 * fu * (1.0 - fv)
+            + h10 * (1.0 - fu) * fv
+            + h11 * fu * fv,
+        slope_x: ((h01 - h00) * (1.0 - fv) + (h11 - h10) * fv) / spacing,
+        slope_z: ((h10 - h00) * (1.0 - fu) + (h11 - h01) * fu) / spacing,
+    })
 }
 
 /// Where an obstacle is and how it moves.
@@ -543,6 +570,46 @@ mod tests {
         assert!(close(d, 1.0 / 2f64.sqrt()), "{d}");
         assert!((n - Vector3::new(-1.0, 1.0, 0.0).normalize()).norm() < 1e-12);
         assert_eq!(f.distance(&Vector3::new(5.0, 0.0, 0.0)).0, f64::INFINITY);
+    }
+
+    #[test]
+    fn a_height_field_is_bilinear_between_its_samples_and_absent_off_its_grid() {
+        // 3 columns (x = -2, 0, 2) by 2 rows (z = -1, 1), spacing 2.
+        let heights = [0.0, 1.0, 3.0, 2.0, 5.0, 7.0];
+        let at = |x, z| height_field_at(&heights, 2, 3, 2.0, x, z);
+        // On the samples: the samples.
+        assert!(close(at(-2.0, -1.0).unwrap().height, 0.0));
+        assert!(close(at(2.0, 1.0).unwrap().height, 7.0));
+        // The middle of the first cell: the mean of its corners (0, 1, 2,
+        // 5), and its slopes the mean differences over the spacing.
+        let middle = at(-1.0, 0.0).unwrap();
+        assert!(close(middle.height, 2.0), "{middle:?}");
+        assert!(close(
+            middle.slope_x,
+            ((1.0 - 0.0) + (5.0 - 2.0)) / 2.0 / 2.0
+        ));
+        assert!(close(
+            middle.slope_z,
+            ((2.0 - 0.0) + (5.0 - 1.0)) / 2.0 / 2.0
+        ));
+        // A quarter into the second cell along x on its near edge.
+        assert!(close(at(0.5, -1.0).unwrap().height, 1.0 + 0.25 * 2.0));
+        assert_eq!(at(2.1, 0.0), None);
+        assert_eq!(at(0.0, -1.5), None);
+        // The shape's distance agrees: 1 m above the middle of the cell,
+        // along its normal.
+        let shape = Shape::HeightField {
+            heights: heights.to_vec(),
+            rows: 2,
+            columns: 3,
+            spacing: 2.0,
+        };
+        let (d, n) = Placement::default().distance(&shape, &Vector3::new(-1.0, 3.0, 0.0));
+        let normal = Vector3::new(-middle.slope_x, 1.0, -middle.slope_z).normalize();
+        assert!(
+            close(d, normal.y) && (n - normal).norm() < 1e-12,
+            "{d} {n:?}"
+        );
     }
 
     #[test]
