@@ -465,7 +465,8 @@ impl FlightVerdict {
     }
 }
 
-fn integrator_name(i: Integrator) -> &'static str {
+/// How the tables name an integrator: `implicit` or `explicit`.
+pub(crate) fn integrator_name(i: Integrator) -> &'static str {
     match i {
         Integrator::ImplicitRods => "implicit",
         Integrator::SymplecticEuler => "explicit",

@@ -40,7 +40,9 @@ use crate::stats::median;
 use airtens_physics::Vector3;
 use airtens_physics::design::{KiteDesign, KitePose};
 use airtens_physics::obstacle::{Placement, Shape};
-use airtens_physics::sim::{CableId, Obstacle, ParticleId, RodId, Settings, Simulation};
+use airtens_physics::sim::{
+    CableId, Integrator, Obstacle, ParticleId, RodId, Settings, Simulation,
+};
 use airtens_physics::wind::{WindSpec, WindState};
 use nalgebra::UnitQuaternion;
 use rand::{RngExt, SeedableRng};
@@ -66,7 +68,7 @@ pub const RELAX_STEP: f64 = 1e-5;
 /// How long the kite relaxes, s.
 pub const RELAX_SECONDS: f64 = 2.0;
 /// How often the relaxation looks at the kinetic energy, s.
-const RELAX_CHECK: f64 = 1e-4;
+pub const RELAX_CHECK: f64 = 1e-4;
 /// The fastest a particle of a relaxed kite may still move, m/s.
 pub const RELAXED_SPEED: f64 = 1e-3;
 /// Radius of the pole, m.
@@ -256,8 +258,9 @@ pub fn relax(
 /// tensegrities): the kite moves under its own forces, and each time its
 /// kinetic energy passes a peak every velocity is set to zero, so it comes to
 /// rest in its equilibrium, neither turning nor ringing. Returns how fast
-/// the fastest particle still moved at the last peak or at the end
-/// (infinite if the energy never peaked); the velocities are zero on return.
+/// the fastest particle still moved when the last peak was seen (within
+/// [`RELAX_CHECK`] after it) or at the end, whichever is faster; the
+/// velocities are zero on return.
 fn settle(sim: &mut Simulation, particles: &[ParticleId]) -> Result<f64, String> {
     let every = ((RELAX_CHECK / RELAX_STEP).round() as u64).max(1);
     let checks = (RELAX_SECONDS / RELAX_CHECK).round() as usize;
@@ -265,13 +268,15 @@ fn settle(sim: &mut Simulation, particles: &[ParticleId]) -> Result<f64, String>
     let stop = |sim: &mut Simulation| -> Result<f64, String> {
         let mut fastest: f64 = 0.0;
         for &p in particles {
-            let particle = sim.particle_mut(p).ok_or("a particle is gone")?;
+            let particle = sim
+                .particle_mut(p)
+                .ok_or_else(|| format!("its particle {p:?} is gone"))?;
             fastest = fastest.max(particle.velocity.norm());
             particle.velocity = Vector3::zeros();
         }
         Ok(fastest)
     };
-    let (mut last, mut at_peak) = (0.0, f64::INFINITY);
+    let (mut last, mut at_peak) = (0.0, 0.0);
     for _ in 0..checks {
         let events = sim.advance(every);
         if let Some(e) = events.errors.first() {
@@ -296,6 +301,24 @@ fn settle(sim: &mut Simulation, particles: &[ParticleId]) -> Result<f64, String>
 }
 
 impl RelaxedKite {
+    /// A copy whose impacts run at steps of `dt` with `integrator` (the
+    /// relaxed state is the same: it does not depend on the impacts' step).
+    pub fn stepping(&self, dt: f64, integrator: Integrator) -> RelaxedKite {
+        let mut sim = self.sim.snapshot();
+        sim.settings_mut().dt = dt;
+        sim.settings_mut().integrator = integrator;
+        RelaxedKite {
+            name: self.name.clone(),
+            sim,
+            particles: self.particles.clone(),
+            heaviest: self.heaviest,
+            rods: self.rods.clone(),
+            cables: self.cables.clone(),
+            rest_moments: self.rest_moments.clone(),
+            rest_tensions: self.rest_tensions.clone(),
+        }
+    }
+
     /// The bending moment at every inner node of every rod at rest, N m.
     pub fn rest_moments(&self) -> &[Vec<f64>] {
         &self.rest_moments
@@ -562,8 +585,8 @@ pub fn impact_study(
 ) -> Result<(String, bool), String> {
     let g = 9.81;
     let kites = [
-        relax(&lab.design, lab.nodes, lab.dt, "tensegrity")?,
-        relax(&rigid(&lab.design), lab.nodes, lab.dt, "rigid")?,
+        relax(&lab.design, lab.nodes, lab.dt, "tensegrity")?.stepping(lab.dt, lab.integrator),
+        relax(&rigid(&lab.design), lab.nodes, lab.dt, "rigid")?.stepping(lab.dt, lab.integrator),
     ];
     let all = cases(count, lab.seed);
     let jobs: Vec<(usize, Case)> = (0..kites.len())
@@ -578,10 +601,9 @@ pub fn impact_study(
     };
     let outcomes = run(&jobs, &kites, "impacts")?;
     // The same first cases at half the step.
-    let halved = [
-        relax(&lab.design, lab.nodes, lab.dt / 2.0, "tensegrity")?,
-        relax(&rigid(&lab.design), lab.nodes, lab.dt / 2.0, "rigid")?,
-    ];
+    let halved = kites
+        .each_ref()
+        .map(|k| k.stepping(lab.dt / 2.0, lab.integrator));
     let few: Vec<(usize, Case)> = (0..kites.len())
         .flat_map(|k| all.iter().take(convergence_cases).map(move |c| (k, *c)))
         .collect();
@@ -591,12 +613,13 @@ pub fn impact_study(
     write_csv(&lab.out.join("impact.csv"), &outcomes)?;
     write_csv(&lab.out.join("impact_half_step.csv"), &fine)?;
     let mut md = format!(
-        "{} cases per kite (seed {}), N = {}, implicit step {} s; wall and pole at 2-12 m/s, \
+        "{} cases per kite (seed {}), N = {}, {} step {} s; wall and pole at 2-12 m/s, \
          drops from 0.5-5 m; orientations uniform. Peaks over {} ms windows; loads above the \
          relaxed kite's. Rigid kite: every stiffness x{RIGID_FACTOR}, damping x{:.1}.\n\n",
         count,
         lab.seed,
         lab.nodes,
+        crate::envelope::integrator_name(lab.integrator),
         lab.dt,
         WINDOW * 1e3,
         RIGID_FACTOR.sqrt()

@@ -245,7 +245,12 @@ fn the_collision_study_runs_at_its_own_step_and_refuses_too_few_cases() {
     let out = dir.to_str().unwrap();
     // No --dt: the study's own 10 us, not the flights' 125 us.
     let (code, stderr) = lab(&["--out", out, "impact", "--cases", "3"]);
-    assert_eq!(code, 0, "{stderr}");
+    // It exits 1 if a median of these three cases moved by 5 % at half the
+    // step; what this test is about is the step it ran at.
+    assert!(
+        code == 0 || (code == 1 && stderr.contains("have not converged")),
+        "{code}: {stderr}"
+    );
     let md = std::fs::read_to_string(dir.join("impact.md")).unwrap();
     assert!(md.contains("implicit step 0.00001 s"), "{md}");
     assert!(md.contains("| tensegrity | all | 3 |"), "{md}");

@@ -302,7 +302,8 @@ pub struct HeightFieldSurface {
 
 /// The surface of a [`Shape::HeightField`] (its fields as given) above
 /// `(x, z)` in its own frame: bilinear between the samples; `None` off the
-/// grid.
+/// grid, or when the grid is smaller than 2 x 2 or has fewer than
+/// `rows * columns` heights (a shape that [`Shape::validate`] refuses).
 pub fn height_field_at(
     heights: &[f64],
     rows: usize,
@@ -311,6 +312,9 @@ pub fn height_field_at(
     x: f64,
     z: f64,
 ) -> Option<HeightFieldSurface> {
+    if rows < 2 || columns < 2 || heights.len() < rows * columns {
+        return None;
+    }
     let (last_column, last_row) = ((columns - 1) as f64, (rows - 1) as f64);
     let (w, l) = (last_column * spacing, last_row * spacing);
     let (u, v) = ((x + 0.5 * w) / spacing, (z + 0.5 * l) / spacing);

@@ -640,3 +640,28 @@ fn a_ball_that_would_land_just_past_a_thin_pole_is_stopped_on_its_near_side() {
     assert!(p.position.x < -0.04, "came out at {:?}", p.position);
     assert!(p.velocity.x < 1.0, "still moving on: {:?}", p.velocity);
 }
+
+#[test]
+fn a_new_step_carries_the_time_on_in_one_piece_and_in_islands() {
+    // The time was the steps taken times the current step: halving the
+    // step after a second of flight put the clock back to half a second.
+    for threads in [1, 2] {
+        let mut sim = kites(2, 10, 4e-3);
+        let pool = ScopedThreads(threads);
+        sim.advance_in(250, &pool);
+        assert!((sim.time() - 1.0).abs() < 1e-12, "{}", sim.time());
+        sim.settings_mut().dt = 2e-3;
+        let mut split = false;
+        for _ in 0..25 {
+            assert!(sim.advance_in(10, &pool).errors.is_empty());
+            split |= sim.islands_used() >= 2;
+        }
+        assert_eq!(sim.steps(), 500);
+        assert!((sim.time() - 1.5).abs() < 1e-12, "{}", sim.time());
+        assert_eq!(split, threads > 1, "{threads} threads");
+        // And back: one step throughout after the first change.
+        sim.settings_mut().dt = 4e-3;
+        sim.advance_in(250, &pool);
+        assert!((sim.time() - 2.5).abs() < 1e-12, "{}", sim.time());
+    }
+}

@@ -56,6 +56,8 @@ pub(crate) struct Islands {
 pub(crate) struct IslandStep<'a> {
     pub steps: u64,
     pub first_step: u64,
+    /// The step and time at which the current `dt` took over.
+    pub clock: (u64, f64),
     pub settings: &'a Settings,
     pub laws: &'a [Box<dyn ForceLaw>],
     pub pool: &'a dyn Parallel,
@@ -78,6 +80,7 @@ impl Islands {
         let IslandStep {
             steps,
             first_step,
+            clock,
             settings,
             laws,
             pool,
@@ -109,9 +112,11 @@ impl Islands {
         split(b, &self.cuts, &mut self.islands[..count]);
 
         let winds = &self.winds[..];
+        // Steps since the current `dt` took over, and the time then.
+        let since = (first_step - clock.0, clock.1);
         let mut runs: Vec<_> = self.islands[..count]
             .iter_mut()
-            .map(|island| move || island.run(winds, wind, settings, laws, first_step, dt))
+            .map(|island| move || island.run(winds, wind, settings, laws, since, dt))
             .collect();
         let mut jobs: Vec<&mut (dyn FnMut() + Send)> = runs
             .iter_mut()
@@ -347,14 +352,14 @@ impl Island {
         wind: &WindState,
         settings: &Settings,
         laws: &[Box<dyn ForceLaw>],
-        first_step: u64,
+        (since, time_then): (u64, f64),
         dt: f64,
     ) {
         self.events.clear();
         self.frozen.clear();
         self.swept = bounds(&self.buffers.position);
         for (s, &sample) in winds.iter().enumerate() {
-            let time = (first_step + s as u64) as f64 * dt;
+            let time = time_then + (since + s as u64) as f64 * dt;
             let air = wind.air(sample, time);
             self.buffers.substep(&air, settings, laws, &mut self.events);
             if !self.buffers.all_finite() {

@@ -105,6 +105,9 @@ pub struct Simulation {
     events: Events,
     steps: u64,
     time: f64,
+    /// The step and time at which the current `dt` took over, and that `dt`
+    /// (see [`Simulation::time`]).
+    clock: (u64, f64, f64),
     stable_dt: f64,
     islands_used: usize,
     /// Obstacles left out, as they were then.
@@ -206,7 +209,10 @@ impl Simulation {
         self.wind = wind;
     }
 
-    /// Simulated time, s: the steps taken times the current step.
+    /// Simulated time, s: the steps taken times the step, counted on from
+    /// where it was when the step changed (step `k` after a change at step
+    /// `k0`, time `t0`, is at `t0 + (k - k0) dt`; with one step throughout
+    /// that is `k dt`, bit for bit).
     pub fn time(&self) -> f64 {
         self.time
     }
@@ -570,6 +576,10 @@ impl Simulation {
         }
         self.stable_dt = self.buffers.stability_limit();
         let dt = self.settings.dt;
+        if dt.to_bits() != self.clock.2.to_bits() {
+            self.clock = (self.steps, self.time, dt);
+        }
+        let (since_step, since_time, _) = self.clock;
         if dt > MAX_LINE_STEP && self.settings.integrator == Integrator::ImplicitRods {
             for t in self.buffers.tethers.iter().filter(|t| !t.via.is_empty()) {
                 let key = (t.id, dt.to_bits());
@@ -590,6 +600,7 @@ impl Simulation {
                 IslandStep {
                     steps,
                     first_step: self.steps,
+                    clock: (since_step, since_time),
                     settings: &self.settings,
                     laws: &self.laws,
                     pool,
@@ -602,7 +613,7 @@ impl Simulation {
         };
         if self.islands_used > 0 {
             self.steps += steps;
-            self.time = self.steps as f64 * dt;
+            self.time = since_time + (self.steps - since_step) as f64 * dt;
             for (f, time) in frozen {
                 self.report_frozen(f, time, ErrorKind::BecameNonFinite, "became non-finite");
             }
@@ -623,7 +634,7 @@ impl Simulation {
                     }
                 }
                 self.steps += 1;
-                self.time = self.steps as f64 * dt;
+                self.time = since_time + (self.steps - since_step) as f64 * dt;
             }
         }
         self.report_wind_failures();
@@ -663,6 +674,7 @@ impl Simulation {
             dirty: true,
             steps: self.steps,
             time: self.time,
+            clock: self.clock,
             ..Default::default()
         }
     }
