@@ -13,9 +13,14 @@ use airtens_physics::wind::{WindSpec, WindState};
 use nalgebra::Complex;
 
 fn reference_kite(speed: f64, settings: Settings) -> (Simulation, KiteId) {
-    let design = KiteDesign::load(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../../assets/kites/reference.kite.ron"
+    kite("reference", speed, settings)
+}
+
+/// The design `assets/kites/{name}.kite.ron` launched in steady wind.
+fn kite(name: &str, speed: f64, settings: Settings) -> (Simulation, KiteId) {
+    let design = KiteDesign::load(format!(
+        "{}/../../assets/kites/{name}.kite.ron",
+        env!("CARGO_MANIFEST_DIR")
     ))
     .unwrap();
     let anchor = Vector3::zeros();
@@ -183,6 +188,36 @@ fn the_trim_is_where_a_long_flight_settles() {
     );
     let (mut trimmed, tid) = reference_kite(6.0, Settings::default());
     trimmed.trim(&TrimOptions::default()).unwrap();
+    flown.advance(50_000); // 200 s
+    let mut worst: f64 = 0.0;
+    for ((_, a), (_, b)) in flown.particles().zip(trimmed.particles()) {
+        worst = worst.max((a.position - b.position).norm());
+    }
+    assert!(worst < 1e-3, "positions differ by up to {worst} m");
+    let tension = |s: &Simulation, k| s.kite(k).unwrap().sample().unwrap().tether_tension;
+    let (tf, tt) = (tension(&flown, id), tension(&trimmed, tid));
+    assert!(
+        (tf - tt).abs() < 1e-3 * tt,
+        "tension {tf} N flown, {tt} N trimmed"
+    );
+}
+
+#[test]
+fn the_carbon_kite_trims_where_its_flight_settles() {
+    // Its tubes are 50 to 130 times stiffer along their axis than the
+    // reference's rods: the force residual refused every Newton step and
+    // 200 steps left 17.6 N unbalanced, until the natural test.
+    let (mut flown, id) = kite(
+        "carbon",
+        6.0,
+        Settings {
+            dt: 4e-3,
+            ..Default::default()
+        },
+    );
+    let (mut trimmed, tid) = kite("carbon", 6.0, Settings::default());
+    let trim = trimmed.trim(&TrimOptions::default()).unwrap();
+    assert!(trim.iterations < 100, "{} Newton steps", trim.iterations);
     flown.advance(50_000); // 200 s
     let mut worst: f64 = 0.0;
     for ((_, a), (_, b)) in flown.particles().zip(trimmed.particles()) {

@@ -5,8 +5,16 @@
 //! The solve is Newton's method on `f(x, 0) = 0` with the finite-difference
 //! stiffness `K = df/dx` (the same forces the step runs), globalised by
 //! pseudo-transient continuation. Each iteration first tries Newton's own
-//! step, shortened (halved up to five times) until it lowers the residual;
-//! if none does, it takes the mass-damped step `(K - mu M) dx = -f`, a
+//! step `dx`, shortened (halved up to five times) until it lowers the
+//! residual or, if no length does, until it passes Deuflhard's natural
+//! monotonicity test (the next
+//! correction `K^-1 f(x + t dx)`, with the same matrix, is shorter than
+//! `(1 - t/4) |dx|`). The test measures the residual in displacements, not
+//! forces: a stiff rod segment turned by a millimetre shows a force of tens
+//! of newtons (its stretch goes with the square of the turn) but a tiny
+//! correction, so with real tubes' axial stiffness (a million N/m) the
+//! force alone refused every Newton step and the solve crawled. If no
+//! shortened step passes, it takes the mass-damped step `(K - mu M) dx = -f`, a
 //! heavily damped static relaxation that heads for a stable balance from a
 //! rough start even through larger forces, with `mu` (1/s^2) following the
 //! residual (switched evolution relaxation) and raised when a step blows
@@ -145,6 +153,10 @@ impl fmt::Display for TrimError {
 
 impl std::error::Error for TrimError {}
 
+/// The natural test is used while the largest force left is above this
+/// many times the tolerance.
+const NATURAL_ABOVE: f64 = 1e3;
+
 /// How much larger the residual may grow in one step of the continuation.
 const GROWTH_LIMIT: f64 = 4.0;
 
@@ -197,16 +209,32 @@ impl Simulation {
             iterations += 1;
             let (k, _) = eq.jacobians(&x, &rest, all, false);
             let mut accepted = false;
-            // Newton's own step first, shortened until it lowers the residual.
-            if mu > 0.0
-                && let Some(dx) = k.clone().lu().solve(&(-&f))
+            // Newton's own step first, shortened until it lowers the
+            // residual or, failing that, passes the natural test.
+            let newton = (mu > 0.0).then(|| k.clone().lu());
+            if let Some(lu) = &newton
+                && let Some(dx) = lu.solve(&(-&f))
             {
+                // Deuflhard's restricted monotonicity test: the next Newton
+                // correction (with this step's matrix) is shorter.
+                // Only far from the balance: near it the forces are a fair
+                // measure again (Newton's steps lower them quadratically),
+                // and at their rounding floor a step along a nearly free
+                // motion (a pinned rod turning about its pins) can pass the
+                // test without getting anywhere.
+                let step = dx.norm();
+                let far = largest_force(&f) > NATURAL_ABOVE * options.tolerance;
+                let natural = |ft: &DVector<f64>, fraction: f64| {
+                    far && lu
+                        .solve(&(-ft))
+                        .is_some_and(|c| c.norm() < (1.0 - fraction / 4.0) * step)
+                };
                 let mut fraction = 1.0;
                 for _ in 0..6 {
                     let trial = &x + &dx * fraction;
                     let ft = eq.forces(&trial, None, all);
                     let nt = ft.norm();
-                    if nt.is_finite() && nt < norm {
+                    if nt.is_finite() && (nt < norm || natural(&ft, fraction)) {
                         x = trial;
                         f = ft;
                         norm = nt;
