@@ -177,29 +177,38 @@ fn the_linearisation_is_the_derivative_of_the_full_step() {
     );
 }
 
-#[test]
-fn the_trim_is_where_a_long_flight_settles() {
-    let (mut flown, id) = reference_kite(
+/// Trims the design `name` in steady 6 m/s and flies it for 200 s: every
+/// particle within 1 mm of its trim and the tension within 0.1%. Returns
+/// the trim's Newton steps.
+fn trim_is_where_the_flight_settles(name: &str) -> usize {
+    let (mut flown, id) = kite(
+        name,
         6.0,
         Settings {
             dt: 4e-3,
             ..Default::default()
         },
     );
-    let (mut trimmed, tid) = reference_kite(6.0, Settings::default());
-    trimmed.trim(&TrimOptions::default()).unwrap();
+    let (mut trimmed, tid) = kite(name, 6.0, Settings::default());
+    let trim = trimmed.trim(&TrimOptions::default()).unwrap();
     flown.advance(50_000); // 200 s
     let mut worst: f64 = 0.0;
     for ((_, a), (_, b)) in flown.particles().zip(trimmed.particles()) {
         worst = worst.max((a.position - b.position).norm());
     }
-    assert!(worst < 1e-3, "positions differ by up to {worst} m");
+    assert!(worst < 1e-3, "{name}: positions differ by up to {worst} m");
     let tension = |s: &Simulation, k| s.kite(k).unwrap().sample().unwrap().tether_tension;
     let (tf, tt) = (tension(&flown, id), tension(&trimmed, tid));
     assert!(
         (tf - tt).abs() < 1e-3 * tt,
-        "tension {tf} N flown, {tt} N trimmed"
+        "{name}: tension {tf} N flown, {tt} N trimmed"
     );
+    trim.iterations
+}
+
+#[test]
+fn the_trim_is_where_a_long_flight_settles() {
+    trim_is_where_the_flight_settles("reference");
 }
 
 #[test]
@@ -207,29 +216,8 @@ fn the_carbon_kite_trims_where_its_flight_settles() {
     // Its tubes are 50 to 130 times stiffer along their axis than the
     // reference's rods: the force residual refused every Newton step and
     // 200 steps left 17.6 N unbalanced, until the natural test.
-    let (mut flown, id) = kite(
-        "carbon",
-        6.0,
-        Settings {
-            dt: 4e-3,
-            ..Default::default()
-        },
-    );
-    let (mut trimmed, tid) = kite("carbon", 6.0, Settings::default());
-    let trim = trimmed.trim(&TrimOptions::default()).unwrap();
-    assert!(trim.iterations < 100, "{} Newton steps", trim.iterations);
-    flown.advance(50_000); // 200 s
-    let mut worst: f64 = 0.0;
-    for ((_, a), (_, b)) in flown.particles().zip(trimmed.particles()) {
-        worst = worst.max((a.position - b.position).norm());
-    }
-    assert!(worst < 1e-3, "positions differ by up to {worst} m");
-    let tension = |s: &Simulation, k| s.kite(k).unwrap().sample().unwrap().tether_tension;
-    let (tf, tt) = (tension(&flown, id), tension(&trimmed, tid));
-    assert!(
-        (tf - tt).abs() < 1e-3 * tt,
-        "tension {tf} N flown, {tt} N trimmed"
-    );
+    let steps = trim_is_where_the_flight_settles("carbon");
+    assert!(steps < 100, "{steps} Newton steps");
 }
 
 #[test]
