@@ -9,6 +9,7 @@
 //! without islands, and whatever the thread count.
 
 use super::buffers::Buffers;
+use super::clock::StepClock;
 use super::contacts::{bounds, boxes_overlap};
 use super::events::{Events, Warning};
 use super::force_law::ForceLaw;
@@ -56,8 +57,8 @@ pub(crate) struct Islands {
 pub(crate) struct IslandStep<'a> {
     pub steps: u64,
     pub first_step: u64,
-    /// The step and time at which the current `dt` took over.
-    pub clock: (u64, f64),
+    /// Where the current `dt` took over.
+    pub clock: StepClock,
     pub settings: &'a Settings,
     pub laws: &'a [Box<dyn ForceLaw>],
     pub pool: &'a dyn Parallel,
@@ -112,11 +113,9 @@ impl Islands {
         split(b, &self.cuts, &mut self.islands[..count]);
 
         let winds = &self.winds[..];
-        // Steps since the current `dt` took over, and the time then.
-        let since = (first_step - clock.0, clock.1);
         let mut runs: Vec<_> = self.islands[..count]
             .iter_mut()
-            .map(|island| move || island.run(winds, wind, settings, laws, since, dt))
+            .map(|island| move || island.run(winds, wind, settings, laws, (first_step, clock)))
             .collect();
         let mut jobs: Vec<&mut (dyn FnMut() + Send)> = runs
             .iter_mut()
@@ -352,14 +351,13 @@ impl Island {
         wind: &WindState,
         settings: &Settings,
         laws: &[Box<dyn ForceLaw>],
-        (since, time_then): (u64, f64),
-        dt: f64,
+        (first_step, clock): (u64, StepClock),
     ) {
         self.events.clear();
         self.frozen.clear();
         self.swept = bounds(&self.buffers.position);
         for (s, &sample) in winds.iter().enumerate() {
-            let time = time_then + (since + s as u64) as f64 * dt;
+            let time = clock.time_at(first_step + s as u64);
             let air = wind.air(sample, time);
             self.buffers.substep(&air, settings, laws, &mut self.events);
             if !self.buffers.all_finite() {

@@ -33,6 +33,7 @@
 
 mod buffers;
 mod cable_coupling;
+mod clock;
 mod contacts;
 mod elements;
 mod equations;
@@ -105,9 +106,8 @@ pub struct Simulation {
     events: Events,
     steps: u64,
     time: f64,
-    /// The step and time at which the current `dt` took over, and that `dt`
-    /// (see [`Simulation::time`]).
-    clock: (u64, f64, f64),
+    /// Where the current `dt` took over (see [`Simulation::time`]).
+    clock: clock::StepClock,
     stable_dt: f64,
     islands_used: usize,
     /// Obstacles left out, as they were then.
@@ -576,10 +576,7 @@ impl Simulation {
         }
         self.stable_dt = self.buffers.stability_limit();
         let dt = self.settings.dt;
-        if dt.to_bits() != self.clock.2.to_bits() {
-            self.clock = (self.steps, self.time, dt);
-        }
-        let (since_step, since_time, _) = self.clock;
+        self.clock.take(dt, self.steps, self.time);
         if dt > MAX_LINE_STEP && self.settings.integrator == Integrator::ImplicitRods {
             for t in self.buffers.tethers.iter().filter(|t| !t.via.is_empty()) {
                 let key = (t.id, dt.to_bits());
@@ -600,7 +597,7 @@ impl Simulation {
                 IslandStep {
                     steps,
                     first_step: self.steps,
-                    clock: (since_step, since_time),
+                    clock: self.clock,
                     settings: &self.settings,
                     laws: &self.laws,
                     pool,
@@ -613,7 +610,7 @@ impl Simulation {
         };
         if self.islands_used > 0 {
             self.steps += steps;
-            self.time = since_time + (self.steps - since_step) as f64 * dt;
+            self.time = self.clock.time_at(self.steps);
             for (f, time) in frozen {
                 self.report_frozen(f, time, ErrorKind::BecameNonFinite, "became non-finite");
             }
@@ -634,7 +631,7 @@ impl Simulation {
                     }
                 }
                 self.steps += 1;
-                self.time = since_time + (self.steps - since_step) as f64 * dt;
+                self.time = self.clock.time_at(self.steps);
             }
         }
         self.report_wind_failures();
