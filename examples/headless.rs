@@ -21,11 +21,9 @@ fn main() {
         })
         .unwrap_or(60.0);
     let design = support::reference_design();
-    // One fixed tick per update: as fast as the machine allows.
-    let mut app = airtens_harness::headless_app(
-        support::DT * f64::from(support::SUBSTEPS),
-        support::SUBSTEPS,
-    );
+    // One fixed tick (Bevy's 64 Hz) per update, as fast as the machine
+    // allows, in the plugin's default step (chosen: one step per tick).
+    let mut app = airtens_harness::stepped_app(1.0 / 64.0, StepMode::default());
     app.insert_resource(support::wind(&design, false));
     let kite = app
         .world_mut()

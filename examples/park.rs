@@ -79,7 +79,6 @@ fn main() {
                 .before(bevy::transform::TransformSystems::Propagate),
         );
     app.world_mut().resource_mut::<RenderSettings>().grid = false;
-    support::timing(&mut app, park::DT, park::SUBSTEPS);
     support::apply_options(&mut app, &options);
     app.run();
 }

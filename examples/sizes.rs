@@ -40,7 +40,6 @@ fn main() {
         })
         .add_systems(Startup, setup)
         .add_systems(Update, carry_out_actions);
-    support::physics_timing(&mut app);
     support::apply_options(&mut app, &options);
     app.run();
 }

@@ -10,8 +10,7 @@ use common::Flight;
 #[test]
 fn an_anchor_follows_its_holder_and_feels_the_pull() {
     let mut f = Flight::new(common::reference_design(), 1.0);
-    f.dt = 4e-3;
-    f.substeps = 4;
+    f.set_steps(4e-3, 4);
     let (mut app, kite) = f.app();
     let anchor = app.world().get::<Kite>(kite).unwrap().anchor;
     let tether = app.world().get::<Kite>(kite).unwrap().tether;
@@ -24,7 +23,7 @@ fn an_anchor_follows_its_holder_and_feels_the_pull() {
         offset: DVec3::new(0.0, 1.0, 0.0),
     });
     // Fly 10 s, then walk downwind at 1 m/s for 5 s.
-    let tick = f.dt * f64::from(f.substeps);
+    let tick = f.tick;
     for _ in 0..(10.0 / tick) as usize {
         app.update();
     }

@@ -15,7 +15,7 @@ use common::Flight;
 /// The flight's headless app with avian's plugins and ours: every update
 /// one fixed tick (avian steps in `FixedPostUpdate` after our tick).
 fn with_avian(flight: &Flight) -> (App, Entity) {
-    let tick = std::time::Duration::from_secs_f64(flight.dt * f64::from(flight.substeps));
+    let tick = std::time::Duration::from_secs_f64(flight.tick);
     let mut app = App::new();
     app.add_plugins((
         MinimalPlugins,
@@ -32,7 +32,7 @@ fn with_avian(flight: &Flight) -> (App, Entity) {
     let mut virtual_time = app.world_mut().resource_mut::<Time<Virtual>>();
     let cap = virtual_time.max_delta().max(tick);
     virtual_time.set_max_delta(cap);
-    app.world_mut().resource_mut::<PhysicsSettings>().substeps = flight.substeps;
+    app.world_mut().resource_mut::<PhysicsSettings>().step = flight.step;
     // Tests drive `update` themselves: finish the plugins as `run` would
     // (avian sets up its diagnostics there).
     app.finish();
@@ -48,8 +48,7 @@ fn with_avian(flight: &Flight) -> (App, Entity) {
 #[test]
 fn a_kite_falls_onto_an_avian_static_collider_and_rests_on_it() {
     let mut f = Flight::new(common::reference_design(), 1.0);
-    f.dt = 2e-3;
-    f.substeps = 8;
+    f.set_steps(2e-3, 8);
     f.wind = WindSpec {
         speed: 0.0,
         ..Default::default()
@@ -118,7 +117,7 @@ fn a_crate_tied_to_the_kite_is_dragged_downwind_across_avian_floor() {
         target: crate_,
         offset: DVec3::new(0.0, 0.3, 0.0),
     });
-    let tick = f.dt * f64::from(f.substeps);
+    let tick = f.tick;
     let mut pulled = 0.0f64;
     for _ in 0..(12.0 / tick) as usize {
         app.update();

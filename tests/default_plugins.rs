@@ -117,6 +117,10 @@ fn plugins_step_and_draw_a_kite_inside_default_plugins() {
 fn the_mode_viewer_draws_the_kite_along_its_mode_and_gives_it_back() {
     use bevy_airtens_render::ModeViewer;
     let mut app = common::default_plugins_app();
+    // Flown at 16 steps per 64 Hz tick (the plugin's default before the
+    // step was chosen; the first second of flight, which the mode's
+    // displacement is measured from, depends a little on the step).
+    app.world_mut().resource_mut::<PhysicsSettings>().step = StepMode::Substeps(16);
     app.add_systems(Startup, |mut commands: Commands| {
         spawn_kite_design(
             &mut commands,

@@ -8,9 +8,11 @@ use airtens::physics::wind::{WindModel, WindSpec};
 use airtens::prelude::*;
 use common::{Flight, FlightRecord, turn};
 
+/// The reference kite at the plugin's default step (chosen from the
+/// engine's stable step: one step per 64 Hz tick), a sample every 78 ms.
 fn flight(duration: f64) -> Flight {
     let mut f = Flight::new(common::reference_design(), duration);
-    f.record_every = 25;
+    f.record_every = 5;
     f
 }
 
@@ -116,12 +118,11 @@ fn negative_input_steers_left() {
 
 #[test]
 fn steering_converges_as_the_rods_get_finer() {
-    // The turn's first 10 s at N = 10, 20, 40, each at 0.8 of its stable step.
-    // (The lab's `converge` command runs the long version.)
+    // The turn's first 10 s at N = 10, 20, 40, each at the plugin's default
+    // (chosen) step. (The lab's `converge` command runs the long version.)
     let run = |n: usize| {
         let mut f = Flight::new(common::reference_design().with_nodes(n), 10.0);
         f.steering = turn(0.0, f64::INFINITY, 1.0);
-        f.dt = (0.8 * f.stable_dt()).min(2e-4);
         let r = f.run();
         let s = r.samples.last().unwrap().clone();
         (s.steering_angle, s.tether_tension)
@@ -150,7 +151,7 @@ fn a_kite_without_wind_falls_crashes_and_stays_above_the_ground() {
         .world_mut()
         .resource_mut::<bevy::prelude::Messages<KiteCrashed>>()
         .get_cursor();
-    let ticks = (10.0 / (f.dt * f.substeps as f64)) as usize;
+    let ticks = (10.0 / f.tick) as usize;
     for _ in 0..ticks {
         app.update();
         let messages = app
@@ -208,7 +209,7 @@ fn the_same_seed_gives_the_same_flight_bit_for_bit() {
 fn rods_shorten_by_less_than_one_percent_under_the_flying_loads() {
     let f = flight(20.0);
     let (mut app, kite) = f.app();
-    let ticks = (20.0 / (f.dt * f.substeps as f64)) as usize;
+    let ticks = (20.0 / f.tick) as usize;
     let mut shortest: [f64; 2] = [f64::MAX; 2];
     for _ in 0..ticks {
         app.update();
@@ -266,7 +267,7 @@ fn the_carbon_kite_carries_its_members_margins() {
     ))
     .expect("carbon.kite.ron loads");
     let mut f = Flight::new(design, 10.0);
-    f.record_every = 25;
+    f.record_every = 5;
     let r = f.run();
     assert!(r.errors.is_empty(), "{:?}", r.errors);
     assert_eq!(r.crashed_at, None);

@@ -12,8 +12,7 @@ use common::Flight;
 
 fn still_air_flight() -> Flight {
     let mut f = Flight::new(common::reference_design(), 1.0);
-    f.dt = 2e-3;
-    f.substeps = 8;
+    f.set_steps(2e-3, 8);
     f.wind = WindSpec {
         speed: 0.0,
         ..Default::default()

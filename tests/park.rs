@@ -10,7 +10,8 @@ use airtens::prelude::*;
 use bevy::prelude::*;
 use support::park::{self, ParkPlugin, Player, Terrain};
 
-const TICK: f64 = park::DT * park::SUBSTEPS as f64;
+/// The park's tick; the step is the plugin's default (chosen).
+const TICK: f64 = park::TICK;
 
 struct Park {
     app: App,
@@ -23,7 +24,7 @@ fn park_app() -> Park {
         &support::Options::default(),
         "allround",
     ));
-    let mut app = airtens_harness::headless_app(TICK, park::SUBSTEPS);
+    let mut app = airtens_harness::stepped_app(TICK, StepMode::default());
     app.add_plugins(ParkPlugin)
         .insert_resource(support::wind(&design, false));
     let terrain = app.world().resource::<Terrain>().clone();

@@ -12,10 +12,11 @@ use bevy::prelude::*;
 use common::{Flight, Workload, bench_app, many_kites_app, state_hash, turn};
 
 #[test]
-fn reference_kite_ten_seconds_of_full_right_input_at_the_default_step() {
-    // The plugin's defaults: Bevy's 64 Hz fixed tick, 16 substeps (0.977 ms), implicit rods.
+fn reference_kite_ten_seconds_of_full_right_input_at_the_old_default_step() {
+    // The plugin's defaults before the step was chosen: Bevy's 64 Hz fixed
+    // tick, 16 substeps (0.977 ms), implicit rods.
     let design = common::reference_design();
-    let mut app = common::headless_app(64.0, PhysicsSettings::default().substeps);
+    let mut app = common::headless_app(64.0, 16);
     app.insert_resource(
         Wind::default()
             .with_seed(1)
@@ -87,8 +88,7 @@ fn bench_turn_at_n20_and_16_ms() {
     // time, so that some updates ran no tick (the harness now raises the
     // cap); the last sample, at 58.1 s, was the steady figure.
     let mut f = Flight::new(common::reference_design().with_nodes(20), 60.0);
-    f.dt = 16e-3;
-    f.substeps = 16;
+    f.set_steps(16e-3, 16);
     f.steering = turn(0.0, f64::INFINITY, 1.0);
     let (mut app, kite) = f.app();
     app.world_mut()

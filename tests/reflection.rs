@@ -58,11 +58,20 @@ fn every_component_and_resource_is_registered_and_diagnostics_report() {
     drop(registry);
 
     let store = app.world().resource::<DiagnosticsStore>();
-    use airtens::plugin::{ISLANDS, PARTICLES, REAL_TIME_FACTOR, STEP_TIME, SUBSTEPS};
+    use airtens::plugin::{
+        ISLANDS, PARTICLES, REAL_TIME_FACTOR, STABLE_STEP, STEP, STEP_TIME, SUBSTEPS,
+    };
     let value = |path: &bevy::diagnostic::DiagnosticPath| {
         store.get(path).and_then(|d| d.value()).unwrap_or(-1.0)
     };
-    assert_eq!(value(&SUBSTEPS), 16.0);
+    // The default step: one per 64 Hz tick, within the stable step.
+    assert_eq!(value(&SUBSTEPS), 1.0);
+    assert!((value(&STEP) - 1e3 / 64.0).abs() < 1e-9, "{}", value(&STEP));
+    assert!(
+        value(&STABLE_STEP) > value(&STEP),
+        "{}",
+        value(&STABLE_STEP)
+    );
     assert_eq!(value(&PARTICLES), 21.0);
     assert!(value(&STEP_TIME) > 0.0);
     assert!(value(&REAL_TIME_FACTOR) > 0.0);

@@ -56,7 +56,7 @@ fn settle(n: usize, scaling: TorsionScaling) -> (f64, f64) {
         .resource::<airtens::plugin::SimulationClock>()
         .stable_dt;
     let substeps = ((0.02 / (0.5 * stable)).ceil() as u32).max(1);
-    app.world_mut().resource_mut::<PhysicsSettings>().substeps = substeps;
+    app.world_mut().resource_mut::<PhysicsSettings>().step = StepMode::Substeps(substeps);
     run(&mut app, 50 * 6);
     let mut nodes: Vec<(usize, Particle)> = named_particles(&mut app)
         .into_iter()

@@ -11,8 +11,7 @@ use common::{Flight, state_hash};
 #[test]
 fn the_engine_analyses_a_kite_on_a_copy_and_names_its_entities() {
     let mut f = Flight::new(common::reference_design(), 1.0);
-    f.dt = 4e-3;
-    f.substeps = 4;
+    f.set_steps(4e-3, 4);
     let (mut app, kite) = f.app();
     for _ in 0..20 {
         app.update();

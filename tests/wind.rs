@@ -26,8 +26,7 @@ fn small_turbulence(seed: u64) -> TurbulenceSpec {
 
 fn flight(shear: Shear, turbulence: Option<TurbulenceSpec>) -> Flight {
     let mut f = Flight::new(reference_design().with_nodes(6), 3.0);
-    f.dt = 1e-3;
-    f.substeps = 16;
+    f.set_steps(1e-3, 16);
     f.integrator = Integrator::ImplicitRods;
     f.shear = shear;
     f.turbulence = turbulence;

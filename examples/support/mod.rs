@@ -13,7 +13,6 @@ use bevy::render::view::screenshot::{Screenshot, ScreenshotCaptured, save_to_dis
 use bevy::window::WindowResolution;
 use bevy_airtens_render::{InterpolatedPosition, KiteCamera};
 use std::path::PathBuf;
-use std::time::Duration;
 
 /// The reference design, from the repository's assets.
 pub const REFERENCE_DESIGN: &str = concat!(
@@ -26,11 +25,6 @@ pub const SIZES: [f64; 4] = [2.9, 3.3, 3.9, 5.8];
 pub const WIND_SPEED: f64 = 6.0;
 /// Half-width of the report's uniform wind noise, m/s (5 to 7 m/s).
 pub const NOISE_HALF_RANGE: f64 = 1.0;
-/// Physics step, s (the implicit rods take it at any N; see the README's
-/// speed table).
-pub const DT: f64 = 4e-3;
-/// Physics steps per fixed tick (a 16 ms tick, about Bevy's default rate).
-pub const SUBSTEPS: u32 = 4;
 /// Seed of the wind noise.
 pub const SEED: u64 = 1;
 
@@ -71,19 +65,6 @@ pub fn wind(design: &KiteDesign, noisy: bool) -> Wind {
         .with_ramp_up(design.launch.wind_ramp);
     wind.set_uniform_noise(noisy.then_some(NOISE_HALF_RANGE));
     wind
-}
-
-/// Sets the fixed tick and substeps the examples fly with.
-pub fn physics_timing(app: &mut App) {
-    timing(app, DT, SUBSTEPS);
-}
-
-/// Sets a fixed tick of `substeps` physics steps of `dt` seconds.
-pub fn timing(app: &mut App, dt: f64, substeps: u32) {
-    app.insert_resource(Time::<Fixed>::from_duration(Duration::from_secs_f64(
-        dt * f64::from(substeps),
-    )));
-    app.world_mut().resource_mut::<PhysicsSettings>().substeps = substeps;
 }
 
 /// Spawns `design` at `size` with its tether anchored at `anchor`, in the
@@ -309,13 +290,15 @@ pub struct Options {
     /// Fly the panel's figure-eight from the start (the panel's
     /// "figure-eight").
     pub figure_eight: bool,
+    /// A given physics step, s, instead of the chosen one.
+    pub dt: Option<f64>,
 }
 
 impl Options {
     /// Reads `--screenshot PATH`, `--frames N`, `--speed X`, `--steer U`,
     /// `--wind steady|noise|gusts|turbulence`, `--shear EXPONENT`, `--wind-field`,
     /// `--design allround|reference|FILE`, `--show-mode FRAME`, `--hold DEGREES`,
-    /// `--figure-eight`.
+    /// `--figure-eight`, `--dt SECONDS`.
     pub fn from_args() -> Options {
         let mut options = Options {
             frames: 60,
@@ -356,12 +339,20 @@ impl Options {
                 "--show-mode" => options.show_mode = Some(parse(&arg, &value())),
                 "--hold" => options.hold = Some(parse(&arg, &value())),
                 "--figure-eight" => options.figure_eight = true,
+                "--dt" => {
+                    let dt: f64 = parse(&arg, &value());
+                    if !(dt > 0.0 && dt.is_finite()) {
+                        eprintln!("--dt {dt}: a step is a positive number of seconds");
+                        std::process::exit(2)
+                    }
+                    options.dt = Some(dt)
+                }
                 other => {
                     eprintln!(
                         "unknown option {other}; options: --screenshot PATH --frames N --speed X \
                          --steer U --wind steady|noise|gusts|turbulence --shear EXPONENT --wind-field \
                          --design allround|reference|FILE --show-mode FRAME --hold DEGREES \
-                         --figure-eight"
+                         --figure-eight --dt SECONDS"
                     );
                     std::process::exit(2)
                 }
@@ -380,7 +371,13 @@ fn parse<T: std::str::FromStr>(name: &str, text: &str) -> T {
 
 /// Applies the start speed and steering, and the screenshot mode if asked.
 pub fn apply_options(app: &mut App, options: &Options) {
-    app.world_mut().resource_mut::<PhysicsSettings>().time_scale = options.speed;
+    let mut settings = app.world_mut().resource_mut::<PhysicsSettings>();
+    settings.time_scale = options.speed;
+    // The step is chosen from the engine's stable step (one per 64 Hz tick
+    // for the reference kite, 1 ms steps in the report's noise) unless given.
+    if let Some(dt) = options.dt {
+        settings.step = StepMode::Fixed(dt);
+    }
     app.insert_resource(HeldSteering(options.steer));
     let panel = app
         .world()

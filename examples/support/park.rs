@@ -8,11 +8,10 @@ use airtens::physics::design::KiteDesign;
 use airtens::prelude::*;
 use bevy::prelude::*;
 
-/// Physics step of the park, s: the line is a chain of point masses, stable
-/// at steps up to `airtens::physics::sim::MAX_LINE_STEP`.
-pub const DT: f64 = 2e-3;
-/// Physics steps per fixed tick (16 ms).
-pub const SUBSTEPS: u32 = 8;
+/// The park's fixed tick, s: Bevy's default 64 Hz. The step is the
+/// plugin's default, chosen from the engine's stable step (one per tick: the
+/// line's chain is in the implicit step).
+pub const TICK: f64 = 1.0 / 64.0;
 /// The line's segments (its points sag, drag and catch on branches).
 pub const LINE_SEGMENTS: usize = 8;
 /// Mass per metre of the line, kg/m (a 2 mm braided line).

@@ -7,10 +7,16 @@ use std::time::Duration;
 
 /// A headless app (`MinimalPlugins` and [`AirtensPlugin`]) whose every
 /// `update()` runs exactly one fixed tick of `tick` seconds with `substeps`
-/// substeps (Bevy's 250 ms cap on a frame's time is raised to the tick, so a
+/// steps (Bevy's 250 ms cap on a frame's time is raised to the tick, so a
 /// long tick is not skipped). The first update has run: it only starts the
 /// clock.
 pub fn headless_app(tick: f64, substeps: u32) -> App {
+    stepped_app(tick, StepMode::Substeps(substeps))
+}
+
+/// [`headless_app`] with the step set by `step` (`StepMode::default()`: the
+/// plugin's default, chosen from the engine's stable step).
+pub fn stepped_app(tick: f64, step: StepMode) -> App {
     let mut app = App::new();
     let tick = Duration::from_secs_f64(tick);
     app.add_plugins((MinimalPlugins, AirtensPlugin::default()))
@@ -19,7 +25,7 @@ pub fn headless_app(tick: f64, substeps: u32) -> App {
     let mut virtual_time = app.world_mut().resource_mut::<Time<Virtual>>();
     let cap = virtual_time.max_delta().max(tick);
     virtual_time.set_max_delta(cap);
-    app.world_mut().resource_mut::<PhysicsSettings>().substeps = substeps;
+    app.world_mut().resource_mut::<PhysicsSettings>().step = step;
     app.update();
     app
 }

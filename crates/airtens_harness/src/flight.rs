@@ -1,6 +1,6 @@
 //! One headless kite flight through the plugin (`MinimalPlugins`), recorded.
 
-use crate::app::{headless_app, single_threaded_schedules};
+use crate::app::{single_threaded_schedules, stepped_app};
 use airtens_physics::design::KiteDesign;
 use airtens_physics::sim::Integrator;
 use airtens_physics::wind::iec::GustEvent;
@@ -32,10 +32,11 @@ pub struct Flight {
     pub gust: Option<GustEvent>,
     /// Seed of the wind noise.
     pub seed: u64,
-    /// Physics step, s.
-    pub dt: f64,
-    /// Substeps per fixed tick.
-    pub substeps: u32,
+    /// The fixed tick, s (Bevy's default 64 Hz unless set).
+    pub tick: f64,
+    /// How the physics step is set (the plugin's default: chosen from the
+    /// engine's stable step; see [`Flight::with_step`] for a given one).
+    pub step: StepMode,
     /// Simulated seconds.
     pub duration: f64,
     /// Extra sideways launch turn, degrees (added to the design's).
@@ -65,6 +66,75 @@ pub struct FlightRecord {
     /// The member nearest its limit over the whole flight, checked every
     /// tick (`None` if no member states a limit).
     pub smallest_margin: Option<MemberMargin>,
+    /// The steps the flight was taken in.
+    pub steps: StepsTaken,
+}
+
+/// The physics steps a flight was taken in, and why.
+#[derive(Clone, Debug, PartialEq)]
+pub struct StepsTaken {
+    /// The shortest and longest step, s.
+    pub shortest: f64,
+    /// The longest step, s.
+    pub longest: f64,
+    /// The shortest stable-step estimate the engine gave, s.
+    pub smallest_stable: f64,
+    /// What set the steps, each once, in the order first seen.
+    pub limits: Vec<StepLimit>,
+}
+
+impl Default for StepsTaken {
+    fn default() -> Self {
+        StepsTaken {
+            shortest: f64::INFINITY,
+            longest: 0.0,
+            smallest_stable: f64::INFINITY,
+            limits: Vec::new(),
+        }
+    }
+}
+
+impl StepsTaken {
+    /// Takes in one tick's clock.
+    pub fn note(&mut self, clock: &SimulationClock) {
+        self.note_step(clock.dt, clock.stable_dt, clock.step_limit);
+    }
+
+    /// Takes in one tick's step `dt`, the stable step then and what set the
+    /// step.
+    pub fn note_step(&mut self, dt: f64, stable: f64, limit: StepLimit) {
+        if dt > 0.0 {
+            self.shortest = self.shortest.min(dt);
+            self.longest = self.longest.max(dt);
+        }
+        self.smallest_stable = self.smallest_stable.min(stable);
+        if !self.limits.contains(&limit) {
+            self.limits.push(limit);
+        }
+    }
+
+    /// The steps and why, for tables and logs: "15.625 ms (the tick; stable
+    /// step at least 22.7 ms)".
+    pub fn describe(&self) -> String {
+        if self.longest <= 0.0 {
+            return "no step taken".to_owned();
+        }
+        let steps = if self.shortest < self.longest {
+            format!("{:.4} to {:.4} ms", self.shortest * 1e3, self.longest * 1e3)
+        } else {
+            format!("{:.4} ms", self.longest * 1e3)
+        };
+        let why: Vec<&str> = self.limits.iter().map(|l| l.words()).collect();
+        let stable = if self.smallest_stable.is_finite() {
+            format!(
+                "; stable step at least {:.1} ms",
+                self.smallest_stable * 1e3
+            )
+        } else {
+            String::new()
+        };
+        format!("{steps} ({}{stable})", why.join(", "))
+    }
 }
 
 impl FlightRecord {
@@ -74,9 +144,48 @@ impl FlightRecord {
     }
 }
 
+/// Bevy's default fixed tick, s (64 Hz).
+pub const DEFAULT_TICK: f64 = 1.0 / 64.0;
+
+/// Steps per tick of a flight given its step ([`Flight::with_step`]).
+pub const GIVEN_SUBSTEPS: u32 = 16;
+
 impl Flight {
-    /// The design in steady wind for `duration` seconds, with defaults.
+    /// The design in steady wind for `duration` seconds, with defaults (the
+    /// plugin's chosen step at 64 Hz).
     pub fn new(design: KiteDesign, duration: f64) -> Self {
+        Flight::new_with_defaults(design, duration)
+    }
+
+    /// The same flight at a given step `dt`, s: [`GIVEN_SUBSTEPS`] steps per
+    /// tick of `16 dt` (the lab's and the tests' given steps).
+    pub fn with_step(mut self, dt: f64) -> Self {
+        self.set_step(dt);
+        self
+    }
+
+    /// Sets a given step `dt`, s (see [`Flight::with_step`]).
+    pub fn set_step(&mut self, dt: f64) {
+        self.set_steps(dt, GIVEN_SUBSTEPS);
+    }
+
+    /// Sets a given step `dt`, s, `substeps` per tick (the tick `substeps
+    /// dt`).
+    pub fn set_steps(&mut self, dt: f64, substeps: u32) {
+        self.tick = dt * f64::from(substeps);
+        self.step = StepMode::Substeps(substeps);
+    }
+
+    /// The step when it is given, s (`None` when the plugin chooses it).
+    pub fn given_step(&self) -> Option<f64> {
+        match self.step {
+            StepMode::Auto(_) => None,
+            StepMode::Substeps(n) => Some(self.tick / f64::from(n.max(1))),
+            StepMode::Fixed(dt) => Some(dt),
+        }
+    }
+
+    fn new_with_defaults(design: KiteDesign, duration: f64) -> Self {
         Flight {
             design,
             wind: WindSpec::default(),
@@ -84,8 +193,8 @@ impl Flight {
             turbulence: None,
             gust: None,
             seed: 0,
-            dt: 2e-4,
-            substeps: 16,
+            tick: DEFAULT_TICK,
+            step: StepMode::default(),
             duration,
             yaw_kick: 0.0,
             steering: std::sync::Arc::new(|_| 0.0),
@@ -97,7 +206,7 @@ impl Flight {
     /// A headless app with the kite spawned, ready to tick (every update is
     /// one fixed tick); returns it and the kite.
     pub fn app(&self) -> (App, Entity) {
-        let mut app = headless_app(self.dt * f64::from(self.substeps), self.substeps);
+        let mut app = stepped_app(self.tick, self.step);
         let mut wind = Wind::from_spec(&self.wind, self.seed)
             .with_ramp_up(self.design.launch.wind_ramp)
             .with_shear(self.shear);
@@ -123,8 +232,7 @@ impl Flight {
     pub fn run_with_progress(&self, mut progress: impl FnMut(f64)) -> FlightRecord {
         let start = std::time::Instant::now();
         let (mut app, kite) = self.app();
-        let tick = self.dt * self.substeps as f64;
-        let ticks = (self.duration / tick).round() as usize;
+        let ticks = (self.duration / self.tick).round() as usize;
         let mut record = FlightRecord {
             cable_names: app
                 .world()
@@ -143,6 +251,7 @@ impl Flight {
                 s.input = input;
             }
             app.update();
+            record.steps.note(app.world().resource::<SimulationClock>());
             let sample = app.world().get::<KiteSample>(kite).cloned();
             if let Some(sample) = sample {
                 if let Some(m) = sample.smallest_margin()
@@ -175,8 +284,8 @@ impl Flight {
         record
     }
 
-    /// The plugin's estimate of the largest stable step for this kite at
-    /// launch, s (its explicit stability bound).
+    /// The engine's estimate of the largest stable step for this kite after
+    /// its first tick, s (see `Simulation::stable_step`).
     pub fn stable_dt(&self) -> f64 {
         let (mut app, _) = self.app();
         app.update();
@@ -210,8 +319,8 @@ pub struct Steady {
     pub tension: f64,
 }
 
-/// Flies `design` at `nodes` with full right input for `seconds` with
-/// `substeps` steps of `dt` per tick, and returns its steady angle and
+/// Flies `design` at `nodes` with full right input for `seconds` in steps of
+/// `dt` ([`crate::SUBSTEPS`] per tick), and returns its steady angle and
 /// tension, or `None` if it crashed or failed.
 pub fn steady_turn(
     design: &KiteDesign,
@@ -221,8 +330,8 @@ pub fn steady_turn(
     seconds: f64,
 ) -> Option<Steady> {
     let mut f = Flight::new(design.with_nodes(nodes), seconds);
-    f.dt = dt;
-    f.substeps = crate::workload::SUBSTEPS;
+    f.tick = dt * f64::from(crate::workload::SUBSTEPS);
+    f.step = StepMode::Substeps(crate::workload::SUBSTEPS);
     f.integrator = integrator;
     f.steering = turn(0.0, f64::INFINITY, 1.0);
     f.record_every = 8;

@@ -11,6 +11,9 @@ mod app;
 mod flight;
 mod workload;
 
-pub use app::{headless_app, run, single_threaded_schedules, state_bits, state_hash};
-pub use flight::{Flight, FlightRecord, Steady, SteeringProgram, healthy, steady_turn, turn};
+pub use app::{headless_app, run, single_threaded_schedules, state_bits, state_hash, stepped_app};
+pub use flight::{
+    DEFAULT_TICK, Flight, FlightRecord, GIVEN_SUBSTEPS, Steady, SteeringProgram, StepsTaken,
+    healthy, steady_turn, turn,
+};
 pub use workload::{SUBSTEPS, Workload, bench_app, bench_engine, many_kites_app};

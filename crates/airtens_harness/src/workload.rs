@@ -61,8 +61,8 @@ pub fn bench_app(workload: &Workload, nodes: usize, integrator: Integrator, dt: 
     match workload {
         Workload::Design(design) => {
             let mut f = Flight::new(design.with_nodes(nodes), 0.0);
-            f.dt = dt;
-            f.substeps = SUBSTEPS;
+            f.tick = dt * f64::from(SUBSTEPS);
+            f.step = StepMode::Substeps(SUBSTEPS);
             f.integrator = integrator;
             let (mut app, kite) = f.app();
             app.world_mut().get_mut::<KiteSteering>(kite).unwrap().input = 1.0;
@@ -130,8 +130,8 @@ pub fn many_kites_app(
     dt: f64,
 ) -> App {
     let mut f = Flight::new(design.with_nodes(nodes), 0.0);
-    f.dt = dt;
-    f.substeps = SUBSTEPS;
+    f.tick = dt * f64::from(SUBSTEPS);
+    f.step = StepMode::Substeps(SUBSTEPS);
     f.integrator = integrator;
     let (mut app, first) = f.app();
     app.world_mut()

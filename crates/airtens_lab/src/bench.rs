@@ -442,12 +442,11 @@ pub fn wind_table(
                     ..lab.turbulence
                 },
                 nodes,
-                dt,
+                dt: Some(dt),
                 integrator: Integrator::ImplicitRods,
                 ..lab.clone()
             };
-            let mut f = lab.flight(lab.design.size, case, 0.0);
-            f.substeps = SUBSTEPS;
+            let f = lab.flight(lab.design.size, case, 0.0);
             let (mut app, kite) = f.app();
             app.world_mut().get_mut::<KiteSteering>(kite).unwrap().input = 1.0;
             app.update();
@@ -578,12 +577,11 @@ pub fn obstacle_table(
         .map(|&count| {
             let lab = crate::experiments::Lab {
                 nodes,
-                dt,
+                dt: Some(dt),
                 integrator: Integrator::ImplicitRods,
                 ..lab.clone()
             };
-            let mut f = lab.flight(lab.design.size, crate::experiments::WindCase::Steady, 0.0);
-            f.substeps = SUBSTEPS;
+            let f = lab.flight(lab.design.size, crate::experiments::WindCase::Steady, 0.0);
             let (mut app, kite) = f.app();
             app.world_mut().get_mut::<KiteSteering>(kite).unwrap().input = 1.0;
             for k in 0..count {
@@ -634,7 +632,7 @@ pub fn line_table(
         .map(|&n| {
             let mut lab = crate::experiments::Lab {
                 nodes,
-                dt,
+                dt: Some(dt),
                 integrator: Integrator::ImplicitRods,
                 ..lab.clone()
             };
@@ -645,8 +643,7 @@ pub fn line_table(
                 t.diameter = crate::line::LINE_DIAMETER;
                 t.drag_coefficient = crate::line::LINE_DRAG_COEFFICIENT;
             }
-            let mut f = lab.flight(lab.design.size, crate::experiments::WindCase::Steady, 0.0);
-            f.substeps = SUBSTEPS;
+            let f = lab.flight(lab.design.size, crate::experiments::WindCase::Steady, 0.0);
             let (mut app, kite) = f.app();
             app.world_mut().get_mut::<KiteSteering>(kite).unwrap().input = 1.0;
             app.update();

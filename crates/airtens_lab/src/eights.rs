@@ -175,7 +175,7 @@ fn pilot(plan: &EightPlan, follower: FollowerKind) -> FigureEightPilot {
 fn fly(lab: &Lab, wind: WindCase, follower: FollowerKind, plan: &EightPlan) -> EightRun {
     let flight = lab.flight(lab.design.size, wind, plan.duration);
     let (mut app, kite) = flight.app();
-    let tick = flight.dt * f64::from(flight.substeps);
+    let tick = flight.tick;
     // About ten samples a second.
     let every = ((0.1 / tick).round() as usize).max(1);
     let mut run = EightRun {

@@ -33,8 +33,8 @@ pub struct EnvelopePlan {
     pub flight_duration: f64,
     /// Gust seeds per speed.
     pub seeds: usize,
-    /// The integrators flown, each with its step, s.
-    pub integrators: Vec<(Integrator, f64)>,
+    /// The integrators flown, each with its step, s (`None`: chosen).
+    pub integrators: Vec<(Integrator, Option<f64>)>,
     /// The launch's sideways offset, degrees (seeds the asymmetric modes
     /// in steady wind).
     pub yaw_kick: f64,

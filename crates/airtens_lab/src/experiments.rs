@@ -83,6 +83,15 @@ impl WindCase {
 /// equal steps.
 pub const NOISE_MAX_DT: f64 = 1e-3;
 
+/// How a command's step is set, in words: "step 0.001 s (given)", or
+/// "the step chosen from the engine's stable step at 64 Hz".
+pub fn step_words(dt: Option<f64>) -> String {
+    match dt {
+        Some(dt) => format!("step {dt} s (given)"),
+        None => "the step chosen from the engine's stable step at a 64 Hz tick".to_owned(),
+    }
+}
+
 /// A failed flight's message (it froze, or went non-finite), if it failed.
 pub fn failure(what: &str, record: &FlightRecord) -> Option<String> {
     let (time, message) = record.errors.first()?;
@@ -107,8 +116,10 @@ pub struct Lab {
     pub design: KiteDesign,
     /// Nodes per rod.
     pub nodes: usize,
-    /// Physics step, s.
-    pub dt: f64,
+    /// The physics step, s, when it is given (`--dt`); `None`: the plugin
+    /// chooses it from the engine's stable step ([`bevy_airtens::StepMode::Auto`],
+    /// at Bevy's 64 Hz tick; at most 1 ms in the report's per-step noise).
+    pub dt: Option<f64>,
     /// Seed of the wind noise.
     pub seed: u64,
     /// Mean wind speed, m/s.
@@ -226,11 +237,13 @@ impl Lab {
             )),
             _ => None,
         };
-        f.dt = self.dt;
+        if let Some(dt) = self.dt {
+            f.set_step(dt);
+        }
         f.integrator = self.integrator;
         f.yaw_kick = self.yaw_kick;
         // About 20 samples per simulated second.
-        f.record_every = ((0.05 / (self.dt * f.substeps as f64)).round() as usize).max(1);
+        f.record_every = ((0.05 / f.tick).round() as usize).max(1);
         f
     }
 
@@ -678,8 +691,9 @@ pub struct ConvergenceRun {
 }
 
 /// The same design at each N in `nodes`, full right input from launch for
-/// `duration` s in steady wind, each at 0.8 of its stable step (at most
-/// `lab.dt`): the held steering angle and tether tension should converge.
+/// `duration` s in steady wind, each at its chosen step (or, with a given
+/// `lab.dt`, at 0.8 of its stable step and at most `lab.dt`): the held
+/// steering angle and tether tension should converge.
 pub fn convergence(lab: &Lab, nodes: &[usize], duration: f64) -> Vec<ConvergenceRun> {
     let flights: Vec<Flight> = nodes
         .iter()
@@ -688,7 +702,9 @@ pub fn convergence(lab: &Lab, nodes: &[usize], duration: f64) -> Vec<Convergence
             f.integrator = lab.integrator;
             f.wind = lab.steady();
             f.steering = turn(0.0, f64::INFINITY, 1.0);
-            f.dt = (0.8 * f.stable_dt()).min(lab.dt);
+            if let Some(dt) = lab.dt {
+                f.set_step((0.8 * f.stable_dt()).min(dt));
+            }
             f.record_every = 50;
             f
         })
@@ -702,7 +718,7 @@ pub fn convergence(lab: &Lab, nodes: &[usize], duration: f64) -> Vec<Convergence
             let from = duration - 2.0;
             ConvergenceRun {
                 nodes: f.design.nodes_per_rod,
-                dt: f.dt,
+                dt: r.steps.longest,
                 angle: mean(
                     r.samples
                         .iter()

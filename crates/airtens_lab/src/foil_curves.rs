@@ -20,7 +20,7 @@ pub fn operating_points(lab: &Lab, seconds: f64) -> Vec<(String, f64, f64)> {
         seconds,
     );
     let (mut app, _) = f.app();
-    let tick = f.dt * f64::from(f.substeps);
+    let tick = f.tick;
     let ticks = (seconds / tick).ceil() as usize;
     let from = ticks.saturating_sub((10.0 / tick) as usize);
     let mut sums: Vec<(String, f64, f64)> = Vec::new();

@@ -584,9 +584,11 @@ pub fn impact_study(
     convergence_cases: usize,
 ) -> Result<(String, bool), String> {
     let g = 9.81;
+    // Its own converged step unless one is given.
+    let dt = lab.dt.unwrap_or(STEP);
     let kites = [
-        relax(&lab.design, lab.nodes, lab.dt, "tensegrity")?.stepping(lab.dt, lab.integrator),
-        relax(&rigid(&lab.design), lab.nodes, lab.dt, "rigid")?.stepping(lab.dt, lab.integrator),
+        relax(&lab.design, lab.nodes, dt, "tensegrity")?.stepping(dt, lab.integrator),
+        relax(&rigid(&lab.design), lab.nodes, dt, "rigid")?.stepping(dt, lab.integrator),
     ];
     let all = cases(count, lab.seed);
     let jobs: Vec<(usize, Case)> = (0..kites.len())
@@ -603,7 +605,7 @@ pub fn impact_study(
     // The same first cases at half the step.
     let halved = kites
         .each_ref()
-        .map(|k| k.stepping(lab.dt / 2.0, lab.integrator));
+        .map(|k| k.stepping(dt / 2.0, lab.integrator));
     let few: Vec<(usize, Case)> = (0..kites.len())
         .flat_map(|k| all.iter().take(convergence_cases).map(move |c| (k, *c)))
         .collect();
@@ -620,7 +622,7 @@ pub fn impact_study(
         lab.seed,
         lab.nodes,
         crate::envelope::integrator_name(lab.integrator),
-        lab.dt,
+        dt,
         WINDOW * 1e3,
         RIGID_FACTOR.sqrt()
     );
@@ -665,7 +667,7 @@ pub fn impact_study(
             );
         }
     }
-    let (table, converged) = convergence(&outcomes, &fine, convergence_cases, lab.dt);
+    let (table, converged) = convergence(&outcomes, &fine, convergence_cases, dt);
     md += &table;
     plot(lab, &outcomes)?;
     Ok((md, converged))

@@ -10,10 +10,11 @@
 
 use crate::experiments::Lab;
 use crate::plot::{Panel, Series, line_charts};
+use airtens_harness::{DEFAULT_TICK, StepsTaken};
 use airtens_physics::Vector3;
 use airtens_physics::design::KitePose;
 use airtens_physics::line::LineDrag;
-use airtens_physics::sim::{Point, Settings, Simulation};
+use airtens_physics::sim::{Point, Serial, Settings, Simulation, StepLimit, StepRule};
 use airtens_physics::wind::{WindSpec, WindState};
 use std::fmt::Write as _;
 
@@ -92,6 +93,8 @@ pub struct LineRow {
     /// The line's distance below the chord against the distance along it
     /// from the anchor, at the end, m.
     pub shape: Vec<(f64, f64)>,
+    /// The steps it was flown in.
+    pub steps: StepsTaken,
 }
 
 /// Flies the lab's design on a line of `length` modelled as `model`.
@@ -113,7 +116,7 @@ pub fn fly_line(lab: &Lab, length: f64, model: &LineModel) -> Result<LineRow, St
         .build(&KitePose::launch(&design, anchor, Vector3::x()), anchor)
         .map_err(|e| e.to_string())?;
     let mut sim = Simulation::new(Settings {
-        dt: lab.dt,
+        dt: lab.dt.unwrap_or(DEFAULT_TICK),
         integrator: lab.integrator,
         ..Default::default()
     });
@@ -130,11 +133,25 @@ pub fn fly_line(lab: &Lab, length: f64, model: &LineModel) -> Result<LineRow, St
     );
     let id = sim.add_kite(&kite);
     let tether = sim.kite(id).map(|k| k.parts().tether).ok_or("no kite")?;
-    let chunk = ((0.1 / lab.dt).round() as u64).max(1);
+    // A given step in chunks of 0.1 s; the chosen one tick by tick, as the
+    // plugin chooses it.
+    let chunk = lab.dt.map(|dt| ((0.1 / dt).round() as u64).max(1));
     let (mut n, mut sums) = (0.0, [0.0; 4]);
+    let mut steps = StepsTaken::default();
     let label = format!("{length} m line, {}", model.name);
     while sim.time() < FLY_SECONDS - 1e-9 {
-        let events = sim.advance(chunk);
+        let limit = match chunk {
+            Some(chunk) => {
+                sim.advance(chunk);
+                StepLimit::Given
+            }
+            None => {
+                sim.advance_by(DEFAULT_TICK, &StepRule::default(), &Serial)
+                    .limit
+            }
+        };
+        steps.note_step(sim.settings().dt, sim.stable_dt(), limit);
+        let events = sim.events();
         if let Some(e) = events.errors.first() {
             return Err(format!("{label}: at {:.2} s: {}", e.time, e.message));
         }
@@ -193,6 +210,7 @@ pub fn fly_line(lab: &Lab, length: f64, model: &LineModel) -> Result<LineRow, St
         anchor_angle: mean(3),
         sag,
         shape,
+        steps,
     })
 }
 
@@ -209,16 +227,16 @@ pub fn line_study(lab: &Lab, lengths: &[f64], segments: usize) -> Result<String,
             .collect::<Result<_, _>>()?;
     std::fs::create_dir_all(&lab.out).map_err(|e| e.to_string())?;
     let mut csv = String::from(
-        "length_m,model,segments,elevation_deg,kite_tension_n,anchor_tension_n,anchor_angle_deg,sag_m\n",
+        "length_m,model,segments,elevation_deg,kite_tension_n,anchor_tension_n,anchor_angle_deg,sag_m,step_ms\n",
     );
     let mut md = format!(
-        "Reference kite, N = {}, steady {} m/s, step {} s, {FLY_SECONDS} s flights averaged over \
+        "Reference kite, N = {}, steady {} m/s, {}, {FLY_SECONDS} s flights averaged over \
          the last {AVERAGE_SECONDS} s. Line: EA {:.0} N, {} g/m, {} mm, C_d {}.\n\n\
-         | line | model | segments | elevation (deg) | tension at the kite (N) | tension at the anchor (N) | angle at the anchor (deg) | sag (m) |\n\
-         |---|---|---|---|---|---|---|---|\n",
+         | line | model | segments | elevation (deg) | tension at the kite (N) | tension at the anchor (N) | angle at the anchor (deg) | sag (m) | step |\n\
+         |---|---|---|---|---|---|---|---|---|\n",
         lab.nodes,
         lab.wind_speed,
-        lab.dt,
+        crate::experiments::step_words(lab.dt),
         lab.design.tether.stiffness * lab.design.tether.length,
         LINE_DENSITY * 1e3,
         LINE_DIAMETER * 1e3,
@@ -227,7 +245,7 @@ pub fn line_study(lab: &Lab, lengths: &[f64], segments: usize) -> Result<String,
     for r in &rows {
         let _ = writeln!(
             csv,
-            "{},{},{},{:.4},{:.3},{:.3},{:.4},{:.4}",
+            "{},{},{},{:.4},{:.3},{:.3},{:.4},{:.4},{:.4}",
             r.length,
             r.model.name.replace(',', ";"),
             r.model.segments,
@@ -235,11 +253,12 @@ pub fn line_study(lab: &Lab, lengths: &[f64], segments: usize) -> Result<String,
             r.kite_tension,
             r.anchor_tension,
             r.anchor_angle,
-            r.sag
+            r.sag,
+            r.steps.longest * 1e3
         );
         let _ = writeln!(
             md,
-            "| {} m | {} | {} | {:.2} | {:.1} | {:.1} | {:.2} | {:.3} |",
+            "| {} m | {} | {} | {:.2} | {:.1} | {:.1} | {:.2} | {:.3} | {} |",
             r.length,
             r.model.name,
             r.model.segments,
@@ -247,7 +266,8 @@ pub fn line_study(lab: &Lab, lengths: &[f64], segments: usize) -> Result<String,
             r.kite_tension,
             r.anchor_tension,
             r.anchor_angle,
-            r.sag
+            r.sag,
+            r.steps.describe()
         );
     }
     std::fs::write(lab.out.join("line.csv"), csv).map_err(|e| e.to_string())?;

@@ -19,14 +19,15 @@
 //! ```
 
 use airtens_lab::experiments::{
-    Lab, NOISE_MAX_DT, WindCase, convergence, failure, fly_turn, stability, write_steer,
-    write_tensions,
+    Lab, WindCase, convergence, failure, fly_turn, stability, write_steer, write_tensions,
 };
 use airtens_lab::summary::summary;
 use airtens_physics::design::KiteDesign;
 use airtens_physics::foil::FoilModel;
 use airtens_physics::wind::iec::TurbulenceClass;
-use airtens_physics::wind::{Intensity, Shear, TurbulenceGrid, TurbulenceSpec};
+use airtens_physics::wind::{
+    Intensity, REPORT_NOISE_MAX_STEP, Shear, TurbulenceGrid, TurbulenceSpec,
+};
 use clap::{Args, Parser, Subcommand};
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -57,11 +58,11 @@ struct Common {
     /// Nodes per rod.
     #[arg(long, global = true, default_value_t = 10)]
     nodes: usize,
-    /// Physics step, s (default 1.25e-4, and for `impact` 1e-5, the step
-    /// its figures converge at; the same for every size, so the report's
-    /// per-step noise compares; runs in that noise need at most 1e-3 s, the
-    /// others take any stable step, such as the implicit integrator's
-    /// 0.016 s).
+    /// Physics step, s. Without it the step is chosen as the plugin chooses
+    /// it by default: the fewest steps per 64 Hz tick within the engine's
+    /// stable step and the 40 ms accuracy cap, at most 1 ms in the report's
+    /// per-step noise (whose effect depends on the step; given, it must be
+    /// at most 1e-3 s there); `impact` takes its own converged 1e-5 s.
     #[arg(long, global = true)]
     dt: Option<f64>,
     /// Winds to fly in (default: the report's noise and gusts for
@@ -435,12 +436,13 @@ struct EnvelopeArgs {
     /// Integrators to fly.
     #[arg(long, value_delimiter = ',', default_value = "implicit,explicit")]
     integrators: Vec<IntegratorArg>,
-    /// The implicit flights' step, s.
-    #[arg(long, default_value_t = 1e-3)]
-    implicit_dt: f64,
-    /// The explicit flights' step, s.
-    #[arg(long, default_value_t = 1.25e-4)]
-    explicit_dt: f64,
+    /// The implicit flights' step, s (default: chosen, as the plugin does).
+    #[arg(long)]
+    implicit_dt: Option<f64>,
+    /// The explicit flights' step, s (default: chosen, as the plugin does:
+    /// half its stability bound).
+    #[arg(long)]
+    explicit_dt: Option<f64>,
     /// Sideways launch offset, degrees (seeds the asymmetric modes).
     #[arg(long, default_value_t = 2.0)]
     yaw_kick: f64,
@@ -508,13 +510,15 @@ fn winds(c: &Common, default: &[WindCase]) -> Result<Vec<WindCase>, String> {
         Some(w) => w.iter().map(|&w| w.into()).collect(),
         None => default.to_vec(),
     };
-    if c.flight_dt() > NOISE_MAX_DT && winds.iter().any(|w| w.needs_small_step()) {
+    if let Some(dt) = c.dt
+        && dt > REPORT_NOISE_MAX_STEP
+        && winds.iter().any(|w| w.needs_small_step())
+    {
         return Err(format!(
-            "--dt {} s with the report's uniform noise: that noise is redrawn every step, so its \
+            "--dt {dt} s with the report's uniform noise: that noise is redrawn every step, so its \
              effect on the kite depends on the step (it shrinks as the step shrinks); its runs \
-             need --dt <= {NOISE_MAX_DT} s. For a larger step fly the other winds, e.g. \
-             --winds steady,gusts",
-            c.flight_dt()
+             need --dt <= {REPORT_NOISE_MAX_STEP} s (or no --dt: the chosen step keeps it). For \
+             a larger step fly the other winds, e.g. --winds steady,gusts"
         ));
     }
     Ok(winds)
@@ -559,34 +563,22 @@ fn check_flights(failures: Vec<String>, total: usize) -> Result<(), String> {
     ))
 }
 
-/// The step of every command but `impact` when `--dt` is not given, s.
-const DEFAULT_DT: f64 = 1.25e-4;
-
-impl Common {
-    /// `--dt`, or the default step of the flights.
-    fn flight_dt(&self) -> f64 {
-        self.dt.unwrap_or(DEFAULT_DT)
-    }
-}
-
 fn run(cli: Cli) -> Result<(), String> {
     let c = &cli.common;
-    let dt = match cli.command {
-        Command::Impact { .. } => c.dt.unwrap_or(airtens_lab::impact::STEP),
-        _ => c.flight_dt(),
-    };
     let design = KiteDesign::load(&c.design).map_err(|e| e.to_string())?;
     if c.nodes < 3 {
         return Err(format!("--nodes must be at least 3, got {}", c.nodes));
     }
-    if !(dt > 0.0 && dt <= 0.05) {
+    if let Some(dt) = c.dt
+        && !(dt > 0.0 && dt <= 0.05)
+    {
         return Err(format!("--dt must be in (0, 0.05] s, got {dt}"));
     }
     std::fs::create_dir_all(&c.out).map_err(|e| format!("{}: {e}", c.out.display()))?;
     let lab = Lab {
         design,
         nodes: c.nodes,
-        dt,
+        dt: c.dt,
         seed: c.seed,
         wind_speed: c.wind,
         noise: (c.noise_min, c.noise_max),
@@ -944,7 +936,7 @@ fn run(cli: Cli) -> Result<(), String> {
             let turn = turn_of(turn, &winds(c, &turn_winds)?);
             write_steer(&lab, &turn)?;
             write_tensions(&lab, &turn)?;
-            let md = summary(&runs, &turn, SETTLE, lab.dt)?;
+            let md = summary(&runs, &turn, SETTLE)?;
             std::fs::write(lab.out.join("summary.md"), &md).map_err(|e| e.to_string())?;
             print!("{md}");
             wrote(&[
@@ -1243,19 +1235,20 @@ fn bench(lab: &Lab, b: &BenchArgs) -> Result<(), String> {
         plan.repeats,
     );
     eprintln!("timing segmented tethers");
-    // A chain's light segments need short steps (sim::MAX_LINE_STEP): all
-    // three rows at the plugin's default step.
-    let line_dt = 1.0 / 64.0 / 16.0;
     md += &format!(
-        "\nThe tether as a chain ({}, N = {}, implicit, at the plugin's default {:.3} ms step \
-         (a chain is unstable above {:.0} ms), full right input, the `line` study's line: \
-         2.5 g/m, 2 mm, sagging and dragged), through the plugin:\n\n",
+        "\nThe tether as a chain ({}, N = {}, implicit, dt = {} ms, full right input, the `line` \
+         study's line: 2.5 g/m, 2 mm, sagging and dragged), through the plugin:\n\n",
         lab.design.name,
         b.scaling_nodes,
-        line_dt * 1e3,
-        airtens_physics::sim::MAX_LINE_STEP * 1e3
+        b.implicit_dt * 1e3,
     );
-    md += &airtens_lab::bench::line_table(lab, b.scaling_nodes, line_dt, plan.steps, plan.repeats);
+    md += &airtens_lab::bench::line_table(
+        lab,
+        b.scaling_nodes,
+        b.implicit_dt,
+        plan.steps,
+        plan.repeats,
+    );
     eprintln!("timing the trim and stability analysis");
     md += &format!(
         "\nTrim from launch and stability analysis ({}, steady 6 m/s, medians of {} runs, one core):\n\n",

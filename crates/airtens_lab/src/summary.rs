@@ -5,10 +5,16 @@ use std::fmt::Write;
 
 /// Markdown: the size study per wind model and size, then the comparison
 /// with the report (smallest stable size, steering angle with and without
-/// noise, peak cable tension), and where ours differs. `dt` is the step used,
-/// s. The turn must have been flown in steady wind, the report's noise and
-/// gusts; a flight that failed (froze or went non-finite) is marked.
-pub fn summary(runs: &[SizeRun], turn: &TurnRuns, settle: f64, dt: f64) -> Result<String, String> {
+/// noise, peak cable tension), and where ours differs. The turn must have
+/// been flown in steady wind, the report's noise and gusts; a flight that
+/// failed (froze or went non-finite) is marked.
+pub fn summary(runs: &[SizeRun], turn: &TurnRuns, settle: f64) -> Result<String, String> {
+    // The step the noise was flown at, s.
+    let dt = runs
+        .iter()
+        .filter(|r| r.wind == WindCase::Noise)
+        .map(|r| r.record.steps.longest)
+        .fold(0.0, f64::max);
     let flown = |w: WindCase| {
         turn.get(w)
             .ok_or_else(|| format!("the summary needs the turn in {}", w.name()))

@@ -80,7 +80,7 @@ fn fly(lab: &Lab, wind: WindCase, closed: bool, target: f64, tuning: Tuning) -> 
                 tuning.lag,
             ));
     }
-    let tick = flight.dt * f64::from(flight.substeps);
+    let tick = flight.tick;
     let mut run = TrackRun {
         wind,
         closed,

@@ -56,7 +56,9 @@ fn the_eigenvalue_onset_is_where_flights_stop_holding_the_middle() {
         .and_then(|s| s.split(" m/s").next())
         .and_then(|s| s.parse().ok())
         .unwrap_or_else(|| panic!("no onset in:\n{stdout}"));
-    // Steady wind, implicit rods, 2 minutes each, below and above.
+    // Steady wind, implicit rods at 1 ms (near the onset the least-damped
+    // mode grows or decays by a few thousandths per second, which the chosen
+    // 15.6 ms step moves by about as much), 2 minutes each, below and above.
     let below = [onset - 0.25, onset - 0.1];
     let above: Vec<f64> = (1..=5).map(|k| onset + 0.05 * k as f64).collect();
     let speeds: Vec<String> = below
@@ -74,6 +76,8 @@ fn the_eigenvalue_onset_is_where_flights_stop_holding_the_middle() {
         &speeds.join(","),
         "--integrators",
         "implicit",
+        "--implicit-dt",
+        "1e-3",
         "--seeds",
         "0",
     ]);

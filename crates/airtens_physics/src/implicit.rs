@@ -341,6 +341,25 @@ pub fn free_particle_matrix(inv_mass: f64, coupling: &NodeCoupling, dt: f64) -> 
 /// Steps between refactorisations of a rod's matrix by default.
 pub const REFACTOR_EVERY: u32 = 4;
 
+/// The longest a simulation reuses its matrices, s: a lagged Jacobian goes
+/// stale with the time the structure has turned in, not with the steps, so
+/// at steps longer than 16 ms they are refactorised more often than every
+/// [`REFACTOR_EVERY`] steps (the reference kite's largest stable step rose
+/// from 42 to about 60 ms with it; at 16 ms and below nothing changes).
+pub const REFACTOR_WITHIN: f64 = 0.064;
+
+/// Steps between refactorisations at a step of `dt`: [`REFACTOR_EVERY`],
+/// fewer when they would span more than [`REFACTOR_WITHIN`], at least one.
+pub fn refactor_steps(dt: f64) -> u32 {
+    // (The small allowance keeps exactly 16 ms at four steps.)
+    let within = (REFACTOR_WITHIN / dt * (1.0 + 1e-9)).floor();
+    if within.is_finite() {
+        (within.min(f64::from(REFACTOR_EVERY)) as u32).max(1)
+    } else {
+        REFACTOR_EVERY
+    }
+}
+
 /// Working storage of one rod's implicit step (allocated once per layout).
 ///
 /// The matrix depends on the segments' directions, which turn slowly next to
@@ -725,6 +744,17 @@ mod tests {
         for (got, want) in b.iter().zip(&x) {
             assert!((got - want).abs() < 1e-12);
         }
+    }
+
+    #[test]
+    fn matrices_are_reused_for_at_most_four_steps_and_64_ms() {
+        assert_eq!(refactor_steps(1e-3), 4);
+        assert_eq!(refactor_steps(0.016), 4);
+        assert_eq!(refactor_steps(1.0 / 64.0), 4);
+        assert_eq!(refactor_steps(0.02), 3);
+        assert_eq!(refactor_steps(0.032), 2);
+        assert_eq!(refactor_steps(0.05), 1);
+        assert_eq!(refactor_steps(0.5), 1);
     }
 
     #[test]

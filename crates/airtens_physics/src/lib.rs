@@ -38,6 +38,7 @@ pub mod analysis;
 pub mod attachment;
 pub mod bending;
 pub mod blueprint;
+pub mod chain;
 pub mod collide;
 pub mod control;
 pub mod design;

@@ -67,6 +67,44 @@ pub fn segment_drag(
     across * (0.5 * rho * drag.drag_coefficient * drag.diameter * length * across.norm())
 }
 
+/// The drag's damping, `-dF/dv` for the velocity `v` of the segment (the
+/// mean of its ends'), N s/m: with `a = v_n` the air's velocity across the
+/// segment and `P = I - t t^T`, `F = k |a| a` with `k = 1/2 rho C_d d L`, so
+/// `-dF/dv = k (|a| P + a a^T / |a|)`, symmetric and positive
+/// semi-definite (nothing along the line; twice as much along the crossflow
+/// as across it). Each end carries half of `F` and moves the mean by half
+/// its own velocity: its own share of the damping is a quarter of this, and
+/// so is its coupling with the other end.
+pub fn segment_drag_damping(
+    xa: &Vector3,
+    xb: &Vector3,
+    va: &Vector3,
+    vb: &Vector3,
+    wind: &Vector3,
+    rho: f64,
+    drag: &LineDrag,
+) -> nalgebra::Matrix3<f64> {
+    let zero = nalgebra::Matrix3::zeros();
+    if drag.is_none() {
+        return zero;
+    }
+    let d = xb - xa;
+    let length = d.norm();
+    if length <= 0.0 || !length.is_finite() {
+        return zero;
+    }
+    let t = d / length;
+    let relative = wind - (va + vb) * 0.5;
+    let across = relative - t * relative.dot(&t);
+    let speed = across.norm();
+    if speed <= 0.0 || !speed.is_finite() {
+        return zero;
+    }
+    let k = 0.5 * rho * drag.drag_coefficient * drag.diameter * length;
+    let p = nalgebra::Matrix3::identity() - t * t.transpose();
+    (p * speed + across * across.transpose() / speed) * k
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -113,6 +151,36 @@ mod tests {
         let full = 0.5 * 1.2 * 1.2 * 0.002 * length * 64.0;
         assert!((f.norm() - full / 2.0).abs() < 1e-12);
         assert!(f.dot(&(b - a)).abs() < 1e-15);
+    }
+
+    #[test]
+    fn the_drag_damping_is_the_derivative_of_the_drag() {
+        // Against central differences of the drag in the segment's velocity
+        // (both ends moved together), at an oblique wind.
+        let (a, b) = (Vector3::new(0.2, -0.1, 0.0), Vector3::new(1.0, 2.0, 0.5));
+        let (va, vb) = (Vector3::new(0.3, 0.1, -0.2), Vector3::new(-0.1, 0.4, 0.0));
+        let wind = Vector3::new(7.0, 1.0, -2.0);
+        let damping = segment_drag_damping(&a, &b, &va, &vb, &wind, 1.2, &DYNEEMA);
+        let h = 1e-6;
+        for k in 0..3 {
+            let mut e = Vector3::zeros();
+            e[k] = h;
+            let plus = segment_drag(&a, &b, &(va + e), &(vb + e), &wind, 1.2, &DYNEEMA);
+            let minus = segment_drag(&a, &b, &(va - e), &(vb - e), &wind, 1.2, &DYNEEMA);
+            let column = -(plus - minus) / (2.0 * h);
+            assert!(
+                (column - damping.column(k)).norm() < 1e-7,
+                "{column} vs {}",
+                damping.column(k)
+            );
+        }
+        // Symmetric, nothing along the line, positive across it.
+        assert!((damping - damping.transpose()).norm() < 1e-15);
+        let t = (b - a).normalize();
+        assert!((damping * t).norm() < 1e-12);
+        assert!(damping.symmetric_eigenvalues().iter().all(|&l| l > -1e-12));
+        let none = segment_drag_damping(&a, &b, &va, &vb, &wind, 1.2, &LineDrag::NONE);
+        assert_eq!(none, nalgebra::Matrix3::zeros());
     }
 
     #[test]

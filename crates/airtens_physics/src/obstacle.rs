@@ -425,10 +425,21 @@ impl Placement {
     }
 }
 
-/// The most a contact pushes a particle out in one step, m: a deep overlap
-/// (a kite launched inside a tree) is resolved over several steps instead
-/// of in one jump that would tear the structure.
+/// The most a contact pushes a particle out in one step of 1 ms or less, m:
+/// a deep overlap (a kite launched inside a tree) is resolved over several
+/// steps instead of in one jump that would tear the structure.
 pub const MAX_PUSH_PER_STEP: f64 = 0.02;
+
+/// Above 1 ms the push grows with the step, m/s: in a long step a line
+/// pulled over a branch sinks further into it than 2 cm, and must come out
+/// of it in that step.
+pub const MAX_PUSH_SPEED: f64 = 20.0;
+
+/// The most a contact pushes a particle out in a step of `dt`, m: the
+/// larger of [`MAX_PUSH_PER_STEP`] and [`MAX_PUSH_SPEED`] `dt`.
+pub fn max_push(dt: f64) -> f64 {
+    MAX_PUSH_PER_STEP.max(MAX_PUSH_SPEED * dt)
+}
 
 /// What one contact did.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -445,8 +456,9 @@ pub struct ObstacleHit {
 }
 
 /// Keeps a sphere of `radius` at `x` (velocity `v`) out of `shape` placed at
-/// `at`, like the ground: pushed out along the normal, its velocity relative
-/// to the obstacle's surface bounced and rubbed.
+/// `at`, like the ground: pushed out along the normal (by at most
+/// `max_push`, see [`max_push`]), its velocity relative to the obstacle's
+/// surface bounced and rubbed.
 pub fn resolve_particle(
     x: &mut Vector3,
     v: &mut Vector3,
@@ -454,6 +466,7 @@ pub fn resolve_particle(
     shape: &Shape,
     at: &Placement,
     material: &GroundMaterial,
+    max_push: f64,
 ) -> Option<ObstacleHit> {
     let (d, n) = at.distance(shape, x);
     let depth = radius - d;
@@ -461,7 +474,7 @@ pub fn resolve_particle(
     if depth.is_nan() || depth <= 0.0 {
         return None;
     }
-    *x += n * depth.min(MAX_PUSH_PER_STEP);
+    *x += n * depth.min(max_push);
     let surface = at.velocity_at(x);
     let rel = *v - surface;
     let approach = -rel.dot(&n);
@@ -697,14 +710,19 @@ mod tests {
             rest_speed: 0.1,
         };
         let (mut x, mut v) = (Vector3::new(0.085, 0.0, 0.0), Vector3::zeros());
-        let hit = resolve_particle(&mut x, &mut v, 0.1, &wall, &at, &m).unwrap();
+        let hit = resolve_particle(&mut x, &mut v, 0.1, &wall, &at, &m, max_push(1e-3)).unwrap();
         assert!(close(x.x, 0.1) && close(hit.depth, 0.015));
         assert!(close(v.x, 2.0 + 0.5 * 2.0), "{v:?}");
         assert!(close(hit.normal_speed_change, 3.0));
-        // A deep overlap comes out by at most MAX_PUSH_PER_STEP a step.
+        // A deep overlap comes out by at most MAX_PUSH_PER_STEP a step of
+        // 1 ms, and by 20 m/s times a longer step.
         let (mut x, mut v) = (Vector3::new(-0.3, 0.0, 0.0), Vector3::zeros());
-        resolve_particle(&mut x, &mut v, 0.1, &wall, &at, &m).unwrap();
+        resolve_particle(&mut x, &mut v, 0.1, &wall, &at, &m, max_push(1e-3)).unwrap();
         assert!(close(x.x, -0.3 + MAX_PUSH_PER_STEP), "{x:?}");
+        let (mut x, mut v) = (Vector3::new(-0.3, 0.0, 0.0), Vector3::zeros());
+        resolve_particle(&mut x, &mut v, 0.1, &wall, &at, &m, max_push(0.004)).unwrap();
+        assert!(close(x.x, -0.3 + 0.08), "{x:?}");
+        assert_eq!(max_push(1e-5), MAX_PUSH_PER_STEP);
     }
 
     #[test]

@@ -403,13 +403,23 @@ fn thrown_kite(velocity: Vector3, height: f64) -> (Simulation, airtens_physics::
 
 #[test]
 fn a_kite_thrown_at_20_metres_per_second_does_not_pass_through_a_thin_pole() {
+    // At 4 ms the kite moves 8 cm a step, more than the 5 cm pole and the
+    // nodes' 2 cm radius together; at the 16 ms a kite flies at, 32 cm. (In
+    // a vacuum: thrown at 20 m/s through still air the sail is a brake, and
+    // its stable step at that airspeed is well under 16 ms.)
+    for dt in [4e-3, 16e-3] {
+        thrown_at_a_pole(dt);
+    }
+}
+
+/// The reference kite thrown at 20 m/s at a 5 cm pole in steps of `dt`.
+fn thrown_at_a_pole(dt: f64) {
     use airtens_physics::obstacle::{Placement, Shape};
     use airtens_physics::sim::Obstacle;
-    // 4 ms steps: the kite moves 8 cm a step, more than the 5 cm pole and
-    // the nodes' 2 cm radius together.
     let (mut sim, id) = thrown_kite(Vector3::new(20.0, 0.0, 0.0), 25.0);
     sim.settings_mut().gravity = Vector3::zeros();
-    sim.settings_mut().dt = 4e-3;
+    sim.settings_mut().air_density = 0.0;
+    sim.settings_mut().dt = dt;
     let spar = sim.kite(id).unwrap().parts().spar;
     let spar_nodes: Vec<_> = sim.rod(spar).unwrap().nodes().to_vec();
     let centre = spar_nodes.iter().fold(Vector3::zeros(), |s, p| {
@@ -425,12 +435,12 @@ fn a_kite_thrown_at_20_metres_per_second_does_not_pass_through_a_thin_pole() {
         Placement::at(Vector3::new(pole_x, 25.0, centre.z + 0.5)),
     ));
     let mut touched = false;
-    for _ in 0..75 {
+    for _ in 0..(0.3 / dt).round() as usize {
         let events = sim.advance(1);
         touched |= events.obstacle_contacts.iter().any(|c| c.obstacle == pole);
         assert!(events.errors.is_empty(), "{:?}", events.errors);
     }
-    assert!(touched, "the kite never met the pole");
+    assert!(touched, "at {dt} s the kite never met the pole");
     // Where the spar crosses the pole's line across the path, it is still
     // short of the pole (it may swing around it, not pass through it).
     let pole_z = centre.z + 0.5;
@@ -446,7 +456,7 @@ fn a_kite_thrown_at_20_metres_per_second_does_not_pass_through_a_thin_pole() {
         .expect("the spar spans the pole's line");
     assert!(
         crossing < pole_x,
-        "the spar passed through the pole: {crossing} > {pole_x}"
+        "at {dt} s the spar passed through the pole: {crossing} > {pole_x}"
     );
 }
 
@@ -614,31 +624,42 @@ fn a_particle_sliding_on_a_box_keeps_its_speed() {
 fn a_ball_that_would_land_just_past_a_thin_pole_is_stopped_on_its_near_side() {
     use airtens_physics::obstacle::{Placement, Shape};
     use airtens_physics::sim::Obstacle;
-    // A 2 cm ball at 20 m/s, 4 ms steps (8 cm a step), at a 5 cm pole: from
-    // 5 cm before its axis the step ends 3 cm past it, overlapping the far
-    // face. Resolved where it ended it would come out on the far side.
-    let mut sim = Simulation::new(Settings {
-        dt: 4e-3,
-        ground: false,
-        gravity: Vector3::zeros(),
-        air_density: 0.0,
-        ..Default::default()
-    });
-    let mut ball = Particle::new(0.01, Vector3::new(-0.05, 1.0, 0.0)).with_radius(0.02);
-    ball.velocity = Vector3::new(20.0, 0.0, 0.0);
-    let ball = sim.add_particle(ball);
-    let pole = sim.add_obstacle(Obstacle::new(
-        Shape::Cylinder {
-            radius: 0.025,
-            half_length: 5.0,
-        },
-        Placement::at(Vector3::new(0.0, 1.0, 0.0)),
-    ));
-    let events = sim.advance(1);
-    assert!(events.obstacle_contacts.iter().any(|c| c.obstacle == pole));
-    let p = sim.particle(ball).unwrap();
-    assert!(p.position.x < -0.04, "came out at {:?}", p.position);
-    assert!(p.velocity.x < 1.0, "still moving on: {:?}", p.velocity);
+    // A 2 cm ball at 20 m/s at a 5 cm pole: at 4 ms steps (8 cm a step),
+    // from 5 cm before its axis the step ends 3 cm past it, overlapping the
+    // far face (resolved where it ended it would come out on the far side);
+    // at 16 ms (32 cm) it ends clear of the far side.
+    for dt in [4e-3, 16e-3] {
+        let mut sim = Simulation::new(Settings {
+            dt,
+            ground: false,
+            gravity: Vector3::zeros(),
+            air_density: 0.0,
+            ..Default::default()
+        });
+        let mut ball = Particle::new(0.01, Vector3::new(-0.05, 1.0, 0.0)).with_radius(0.02);
+        ball.velocity = Vector3::new(20.0, 0.0, 0.0);
+        let ball = sim.add_particle(ball);
+        let pole = sim.add_obstacle(Obstacle::new(
+            Shape::Cylinder {
+                radius: 0.025,
+                half_length: 5.0,
+            },
+            Placement::at(Vector3::new(0.0, 1.0, 0.0)),
+        ));
+        let events = sim.advance(1);
+        assert!(events.obstacle_contacts.iter().any(|c| c.obstacle == pole));
+        let p = sim.particle(ball).unwrap();
+        assert!(
+            p.position.x < -0.04,
+            "at {dt} s came out at {:?}",
+            p.position
+        );
+        assert!(
+            p.velocity.x < 1.0,
+            "at {dt} s still moving on: {:?}",
+            p.velocity
+        );
+    }
 }
 
 #[test]

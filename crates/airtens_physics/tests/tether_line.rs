@@ -62,11 +62,13 @@ fn line(
     )
 }
 
-#[test]
-fn a_hanging_line_is_a_catenary() {
-    // 20 m of line over a 16 m span, 10 g/m: the continuous catenary has
-    // L = 2a sinh(s / 2a), sag a (cosh(s / 2a) - 1) and tension at the ends
-    // w a cosh(s / 2a) (w the weight per metre).
+/// 20 m of line over a 16 m span, 10 g/m, in 40 segments, started taut
+/// along the catenary of a line 0.1% longer, and what the continuous
+/// catenary says it settles to: `L = 2a sinh(s / 2a)`, its sag
+/// `a (cosh(s / 2a) - 1)` and, an arc length `s` from the lowest point, its
+/// tension `w sqrt(a^2 + s^2)` (`w` the weight per metre; the chain's last
+/// segment, a quarter metre from the end, carries the tension there).
+fn hanging_line(dt: f64) -> (Simulation, TetherId, f64, f64) {
     let (span, length, density, g) = (16.0, 20.0, 0.01, 9.81);
     // The catenary's parameter for a length, by Newton.
     let parameter = |length: f64| {
@@ -81,20 +83,17 @@ fn a_hanging_line_is_a_catenary() {
     };
     let a = parameter(length);
     let sag = a * ((span / (2.0 * a)).cosh() - 1.0);
-    // The tension an arc length `s` from the lowest point is w sqrt(a^2 +
-    // s^2); a chain of 40 segments carries the last segment's, a quarter
-    // metre from the end.
     let segments = 40;
     let s = length / 2.0 - length / (2.0 * segments as f64);
     let end_tension = density * g * (a * a + s * s).sqrt();
 
     let mut sim = Simulation::new(Settings {
+        dt,
         ground: false,
         ..Default::default()
     });
     let end = Vector3::new(span, 0.0, 0.0);
-    // EA = 40 kN: it stretches by 0.003% under its own weight. Started
-    // taut, evenly along the catenary of a line 0.1% longer.
+    // EA = 40 kN: it stretches by 0.003% under its own weight.
     let start = parameter(length * 1.001);
     let id = line(&mut sim, end, length, segments, density, 2e3, |f| {
         let s = (f - 0.5) * length * 1.001;
@@ -102,39 +101,78 @@ fn a_hanging_line_is_a_catenary() {
         let y = start * ((x / start).cosh() - (span / (2.0 * start)).cosh());
         Vector3::new(span / 2.0 + x, y, 0.0)
     });
-    sim.trim(&TrimOptions::default())
-        .expect("the line hangs still");
+    (sim, id, sag, end_tension)
+}
+
+/// The line's sag below its ends and its end tension, checked against the
+/// catenary's within `tolerance` (a fraction).
+fn check_catenary(sim: &Simulation, id: TetherId, sag: f64, end_tension: f64, tolerance: f64) {
     let lowest = sim
         .particles()
         .map(|(_, p)| p.position.y)
         .fold(f64::INFINITY, f64::min);
     let tension = sim.tether(id).unwrap().tension;
-    // A chain of 40 lumped masses: within a quarter of a percent of the
-    // continuum.
+    eprintln!(
+        "sag {} against {sag}, tension {tension} against {end_tension}",
+        -lowest
+    );
     assert!(
-        ((-lowest) - sag).abs() < 0.0025 * sag,
+        ((-lowest) - sag).abs() < tolerance * sag,
         "sag {} against {sag}",
         -lowest
     );
     assert!(
-        (tension - end_tension).abs() < 0.0025 * end_tension,
+        (tension - end_tension).abs() < tolerance * end_tension,
         "tension {tension} against {end_tension}"
     );
     // The anchor holds the same tension, mirrored.
     let pull = sim.tether(id).unwrap().pull;
-    assert!((pull.norm() - end_tension).abs() < 0.0025 * end_tension);
+    assert!((pull.norm() - end_tension).abs() < tolerance * end_tension);
     assert!(pull.x > 0.0 && pull.y < 0.0, "{pull:?}");
-    assert!((sim.tether(id).unwrap().length - length).abs() < 2e-3);
 }
 
 #[test]
-fn a_line_across_the_wind_feels_the_cylinder_drag_shared_by_its_ends() {
+fn a_hanging_line_is_a_catenary() {
+    let (mut sim, id, sag, end_tension) = hanging_line(1e-3);
+    sim.trim(&TrimOptions::default())
+        .expect("the line hangs still");
+    // A chain of 40 lumped masses: within a quarter of a percent of the
+    // continuum.
+    check_catenary(&sim, id, sag, end_tension, 0.0025);
+    assert!((sim.tether(id).unwrap().length - 20.0).abs() < 2e-3);
+}
+
+#[test]
+fn a_line_swinging_at_a_kites_step_settles_into_the_catenary() {
+    // Released from the longer line's shape, it swings down, and at the
+    // 16 ms step a kite flies at (each point 5 g, its segments 80 kN/m:
+    // the explicit step would have to be more than 40 times shorter) the
+    // chain's implicit step brings it to rest in the catenary.
+    let (mut sim, id, sag, end_tension) = hanging_line(0.016);
+    for _ in 0..64 * 60 {
+        let events = sim.advance(1);
+        assert!(events.errors.is_empty(), "{:?}", events.errors);
+    }
+    let fastest = sim
+        .particles()
+        .map(|(_, p)| p.velocity.norm())
+        .fold(0.0, f64::max);
+    assert!(fastest < 1e-3, "still moving at {fastest} m/s");
+    eprintln!("fastest point {fastest} m/s");
+    check_catenary(&sim, id, sag, end_tension, 0.0025);
+}
+
+/// A line of 10 m across a 10 m/s wind (no weight), taut along Z at about
+/// 1 kN, stepped at `dt`; and the whole line's cylinder drag
+/// `1/2 rho C_d d L v^2`.
+fn line_across_the_wind(dt: f64) -> (Simulation, TetherId, f64) {
     let drag = LineDrag {
         diameter: 0.002,
         drag_coefficient: 1.2,
     };
     let (length, speed, rho) = (10.0, 10.0, 1.225);
     let mut sim = Simulation::new(Settings {
+        dt,
         ground: false,
         gravity: Vector3::zeros(),
         air_density: rho,
@@ -148,28 +186,48 @@ fn a_line_across_the_wind_feels_the_cylinder_drag_shared_by_its_ends() {
         },
         0,
     ));
-    // Taut along Z, across the wind; tension about 1 kN, so it barely bows.
     let end = Vector3::new(0.0, 0.0, length);
     let id = line(&mut sim, end, length - 0.01, 20, 0.003, 1e5, |f| end * f);
     sim.tether_mut(id).unwrap().drag = drag;
-    sim.trim(&TrimOptions::default())
-        .expect("the line finds its balance");
     let total = 0.5 * rho * drag.drag_coefficient * drag.diameter * length * speed * speed;
+    (sim, id, total)
+}
+
+/// By symmetry the anchor holds half the drag, downwind; each inner point
+/// is pushed downwind by its two half segments, a little.
+fn check_drag(sim: &Simulation, id: TetherId, total: f64, tolerance: f64) {
     let pull = sim.tether(id).unwrap().pull;
-    // By symmetry the anchor holds half the drag, downwind.
     assert!(
-        (pull.x - total / 2.0).abs() < 1e-3 * total,
+        (pull.x - total / 2.0).abs() < tolerance * total,
         "{} against {}",
         pull.x,
         total / 2.0
     );
     assert!(pull.z > 900.0, "{pull:?}");
-    // Each inner point is pushed downwind by its two half segments.
     let bowed = sim
         .particles()
         .map(|(_, p)| p.position.x)
         .fold(0.0, f64::max);
     assert!(bowed > 0.0 && bowed < 0.01, "{bowed}");
+}
+
+#[test]
+fn a_line_across_the_wind_feels_the_cylinder_drag_shared_by_its_ends() {
+    let (mut sim, id, total) = line_across_the_wind(1e-3);
+    sim.trim(&TrimOptions::default())
+        .expect("the line finds its balance");
+    check_drag(&sim, id, total, 1e-3);
+}
+
+#[test]
+fn a_line_in_the_wind_at_a_kites_step_bows_to_the_same_balance() {
+    // At 16 ms (each point 1.5 g, its segments 2 MN/m), from straight.
+    let (mut sim, id, total) = line_across_the_wind(0.016);
+    for _ in 0..64 * 10 {
+        let events = sim.advance(1);
+        assert!(events.errors.is_empty(), "{:?}", events.errors);
+    }
+    check_drag(&sim, id, total, 1e-3);
 }
 
 #[test]
@@ -231,7 +289,8 @@ fn a_kite_flies_on_a_sagging_line_of_thirty_segments() {
         design.tether.segments = segments;
         design.tether.line_density = 0.003;
         design.tether.diameter = 0.002;
-        let dt = 1.0 / 64.0 / 16.0;
+        // One step per 64 Hz tick.
+        let dt = 1.0 / 64.0;
         let mut sim = Simulation::new(Settings {
             dt,
             ..Default::default()
@@ -240,7 +299,7 @@ fn a_kite_flies_on_a_sagging_line_of_thirty_segments() {
         let pose = KitePose::launch(&design, Vector3::zeros(), Vector3::x());
         let kite = sim.add_kite(&design.build(&pose, Vector3::zeros()).unwrap());
         for _ in 0..64 * 30 {
-            let events = sim.advance(16);
+            let events = sim.advance(1);
             assert!(events.errors.is_empty(), "{:?}", events.errors);
         }
         let sample = sim.kite(kite).unwrap().sample().unwrap().clone();
@@ -298,27 +357,60 @@ fn bad_lines_are_named() {
 }
 
 #[test]
-fn a_segmented_line_at_a_long_step_is_warned_of_once() {
-    use airtens_physics::sim::{MAX_LINE_STEP, Warning};
-    let mut design = reference();
-    design.tether.segments = 10;
-    design.tether.line_density = 0.0025;
-    let mut sim = Simulation::new(Settings {
-        dt: 0.016,
-        ..Default::default()
-    });
-    let pose = KitePose::launch(&design, Vector3::zeros(), Vector3::x());
-    let kite = sim.add_kite(&design.build(&pose, Vector3::zeros()).unwrap());
-    let tether = sim.kite(kite).unwrap().parts().tether;
-    let warned = |sim: &mut Simulation| {
-        sim.advance(1)
-            .warnings
-            .iter()
-            .filter(|w| matches!(w, Warning::LineStepTooLong { tether: t, .. } if *t == tether))
-            .count()
+fn a_line_through_a_rod_node_or_twice_through_a_point_is_refused_by_name() {
+    use airtens_physics::rod::RodSpec;
+    use airtens_physics::sim::{ErrorKind, Rod};
+    let mut sim = Simulation::new(Settings::default());
+    let nodes: Vec<_> = (0..3)
+        .map(|i| sim.add_particle(Particle::new(0.1, Vector3::new(i as f64, 5.0, 0.0))))
+        .collect();
+    sim.add_rod(Rod::new(
+        nodes.clone(),
+        RodSpec::new(3, 0.3, 2.0, 1000.0, 1.0, 10.0),
+    ));
+    let point = sim.add_particle(Particle::new(0.01, Vector3::new(0.0, 2.0, 0.0)));
+    let tether = |via: Vec<Point>, label: &str| {
+        let mut t = Tether::new(
+            Vector3::zeros(),
+            Point::Particle(nodes[0]),
+            SpringParams {
+                rest_length: 5.0,
+                stiffness: 100.0,
+                damping: 1.0,
+            },
+            MotorLimits {
+                max_speed: 0.0,
+                min_length: 5.0,
+                max_length: 5.0,
+            },
+        )
+        .through(via);
+        t.label = label.to_owned();
+        t
     };
-    assert_eq!(warned(&mut sim), 1);
-    assert_eq!(warned(&mut sim), 0, "once per step");
-    sim.settings_mut().dt = MAX_LINE_STEP;
-    assert_eq!(warned(&mut sim), 0, "at the limit it is fine");
+    let on_rod = sim.add_tether(tether(vec![Point::Particle(nodes[1])], "'on the rod'"));
+    let twice = sim.add_tether(tether(
+        vec![Point::Particle(point), Point::Particle(point)],
+        "'twice'",
+    ));
+    let errors = sim.advance(1).errors.clone();
+    let message = |id: TetherId| {
+        errors
+            .iter()
+            .find(|e| e.element == airtens_physics::sim::ElementId::Tether(id))
+            .map(|e| (e.kind, e.message.clone()))
+            .expect("an error for the tether")
+    };
+    let (kind, m) = message(on_rod);
+    assert_eq!(kind, ErrorKind::InvalidTether);
+    assert!(
+        m.contains("'on the rod'") && m.contains("point 1") && m.contains("rod"),
+        "{m}"
+    );
+    let (kind, m) = message(twice);
+    assert_eq!(kind, ErrorKind::InvalidTether);
+    assert!(
+        m.contains("'twice'") && m.contains("point 2") && m.contains("twice"),
+        "{m}"
+    );
 }

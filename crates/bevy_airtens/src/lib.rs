@@ -67,7 +67,8 @@ pub use controller::{ControlSystems, FigureEightPilot, SteeringAngleHold};
 #[cfg(feature = "keyboard")]
 pub use controls::{KeyBindings, KeyboardSteered, KiteKeyboardPlugin, held_steering};
 pub use diagnostics::{
-    AirtensDiagnosticsPlugin, ISLANDS, PARTICLES, REAL_TIME_FACTOR, STEP_TIME, SUBSTEPS,
+    AirtensDiagnosticsPlugin, ISLANDS, PARTICLES, REAL_TIME_FACTOR, STABLE_STEP, STEP, STEP_TIME,
+    SUBSTEPS,
 };
 pub use engine::{KiteAnalysis, PhysicsEngine};
 pub use foil::{Foil, FoilState};
@@ -77,10 +78,11 @@ pub use obstacle::{Obstacle, ObstacleContact, ObstacleMotion, ObstacleShape};
 pub use particle::Particle;
 pub use plugin::{AirtensAppExt, AirtensPlugin, AirtensPlugins, PhysicsSystems};
 pub use reflect_remote::{
-    BendingLawReflect, IntegratorReflect, RodSpecReflect, TorsionScalingReflect, WindModelReflect,
+    BendingLawReflect, IntegratorReflect, RodSpecReflect, StepLimitReflect, StepRuleReflect,
+    TorsionScalingReflect, WindModelReflect,
 };
 pub use rod::Rod;
-pub use settings::{PhysicsSettings, SPEED_RANGE, next_speed};
+pub use settings::{PhysicsSettings, SPEED_RANGE, StepMode, next_speed};
 pub use spawn::{AirtensWorldExt, Structure, spawn_blueprint};
 pub use step::PhysicsTimings;
 pub use telemetry::{
@@ -91,7 +93,9 @@ pub use wind::Wind;
 
 /// Re-export of the physics core.
 pub use airtens_physics;
-pub use airtens_physics::sim::{ErrorKind, ForceContext, ForceLaw, Integrator};
+pub use airtens_physics::sim::{
+    ErrorKind, ForceContext, ForceLaw, Integrator, StepLimit, StepRule,
+};
 
 /// Registers every public component and resource for reflection.
 fn register_types(app: &mut bevy::prelude::App) {
@@ -117,6 +121,7 @@ fn register_types(app: &mut bevy::prelude::App) {
         .register_type::<FigureEightPilot>()
         .register_type::<KiteTelemetry>()
         .register_type::<PhysicsSettings>()
+        .register_type::<StepMode>()
         .register_type::<SimulationClock>()
         .register_type::<Wind>()
         .register_type::<PhysicsEngine>()
@@ -132,8 +137,8 @@ pub mod prelude {
         GroundContact, Integrator, Kite, KiteAssetPlugin, KiteCrashed, KiteDesignAsset, KiteSample,
         KiteSteering, KiteTelemetry, MarginKind, MemberMargin, Obstacle, ObstacleContact,
         ObstacleShape, Particle, PhysicsEngine, PhysicsSettings, PhysicsSystems, Rod, RodContact,
-        SimulationClock, SimulationError, SpawnKite, SteeringAngleHold, Structure, Tether, Wind,
-        spawn_blueprint, spawn_kite, spawn_kite_design,
+        SimulationClock, SimulationError, SpawnKite, SteeringAngleHold, StepLimit, StepMode,
+        StepRule, Structure, Tether, Wind, spawn_blueprint, spawn_kite, spawn_kite_design,
     };
     #[cfg(feature = "keyboard")]
     pub use crate::{KeyBindings, KeyboardSteered, KiteKeyboardPlugin};

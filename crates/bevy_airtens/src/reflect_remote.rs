@@ -4,7 +4,7 @@
 use airtens_physics::bending::{BendingLaw, TorsionScaling};
 use airtens_physics::foil::FoilModel;
 use airtens_physics::rod::RodSpec;
-use airtens_physics::sim::Integrator;
+use airtens_physics::sim::{Integrator, StepLimit, StepRule};
 use airtens_physics::wind::{Shear, WindModel};
 use bevy::reflect::reflect_remote;
 
@@ -127,4 +127,39 @@ pub enum FoilModelReflect {
     Report,
     /// A low-aspect-ratio flat plate that stalls.
     FlatPlate,
+}
+
+/// Reflection of [`StepRule`].
+#[reflect_remote(StepRule)]
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct StepRuleReflect {
+    /// The fraction of the stable step the step stays within (implicit rods).
+    pub fraction: f64,
+    /// The same with the explicit integrator.
+    pub explicit_fraction: f64,
+    /// The longest step, s.
+    pub accuracy_cap: f64,
+    /// The longest step in the report's per-step noise, s.
+    pub noise_cap: f64,
+    /// The most steps per tick.
+    pub max_substeps: u32,
+}
+
+/// Reflection of [`StepLimit`].
+#[reflect_remote(StepLimit)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum StepLimitReflect {
+    /// One step per tick.
+    #[default]
+    Tick,
+    /// The stable step.
+    Stability,
+    /// The accuracy cap.
+    Accuracy,
+    /// The cap of the report's per-step noise.
+    ReportNoise,
+    /// The most steps per tick.
+    MostSubsteps,
+    /// Given, not chosen.
+    Given,
 }

@@ -2,16 +2,40 @@
 
 use crate::convert::to_core;
 use airtens_physics::ground::GroundMaterial;
-use airtens_physics::sim::{Integrator, Settings};
+use airtens_physics::sim::{Integrator, Settings, StepRule};
 use bevy::math::DVec3;
 use bevy::prelude::*;
+
+/// How long the physics step is, set every fixed tick.
+#[derive(Reflect, Clone, Copy, Debug, PartialEq)]
+pub enum StepMode {
+    /// Chosen by the rule (the default): the fewest steps per tick that keep
+    /// the step within the rule's fraction of the engine's stable step
+    /// (`Simulation::stable_step`, taken again every quarter second of
+    /// simulated time and when elements change) and under its accuracy cap
+    /// (1 ms in the report's per-step noise). For the reference kite at
+    /// Bevy's 64 Hz that is one step per tick. The choice and what set it
+    /// are in [`crate::SimulationClock`].
+    Auto(#[reflect(remote = crate::reflect_remote::StepRuleReflect)] StepRule),
+    /// This many steps per tick: `dt = tick / substeps`.
+    Substeps(u32),
+    /// Steps of this length, s: as many per tick as fit, the remainder
+    /// carried to the next tick.
+    Fixed(f64),
+}
+
+impl Default for StepMode {
+    fn default() -> Self {
+        StepMode::Auto(StepRule::default())
+    }
+}
 
 /// Settings read every fixed tick.
 #[derive(Resource, Reflect, Clone, Debug, PartialEq)]
 #[reflect(Resource)]
 pub struct PhysicsSettings {
-    /// Physics steps per fixed tick: `dt = tick / substeps`.
-    pub substeps: u32,
+    /// How long the physics step is (chosen by default; see [`StepMode`]).
+    pub step: StepMode,
     /// How the step advances particles.
     #[reflect(remote = crate::reflect_remote::IntegratorReflect)]
     pub integrator: Integrator,
@@ -50,7 +74,7 @@ impl Default for PhysicsSettings {
     fn default() -> Self {
         let g = GroundMaterial::default();
         PhysicsSettings {
-            substeps: 16,
+            step: StepMode::default(),
             integrator: Integrator::default(),
             gravity: DVec3::new(0.0, -9.81, 0.0),
             air_density: 1.225,
@@ -70,6 +94,14 @@ impl Default for PhysicsSettings {
 }
 
 impl PhysicsSettings {
+    /// These settings with `substeps` steps per fixed tick.
+    pub fn with_substeps(self, substeps: u32) -> Self {
+        PhysicsSettings {
+            step: StepMode::Substeps(substeps),
+            ..self
+        }
+    }
+
     /// The engine's settings for a step of `dt`.
     pub fn engine_settings(&self, dt: f64) -> Settings {
         Settings {

@@ -1,11 +1,11 @@
-//! `PhysicsSystems::Step`: this tick's substeps on the engine, at the time
-//! scale asked for (the step itself never changes), with islands on Bevy's
-//! compute task pool.
+//! `PhysicsSystems::Step`: this tick's steps on the engine, the step chosen
+//! from the engine's stable step (or given), at the time scale asked for,
+//! with islands on Bevy's compute task pool.
 
 use crate::clock::SimulationClock;
 use crate::engine::PhysicsEngine;
-use crate::settings::PhysicsSettings;
-use airtens_physics::sim::{Parallel, Serial};
+use crate::settings::{PhysicsSettings, StepMode};
+use airtens_physics::sim::{Parallel, Serial, StableLimit, StepConditions, StepLimit};
 use bevy::prelude::*;
 use std::time::Instant;
 
@@ -16,7 +16,7 @@ use std::time::Instant;
 pub struct PhysicsTimings {
     /// Wall time of the engine's step, s.
     pub step_seconds: f64,
-    /// Substeps it ran.
+    /// Steps it ran.
     pub substeps: u64,
     /// Islands it used (0: the shared arrays).
     pub islands: usize,
@@ -57,10 +57,12 @@ fn pool() -> &'static dyn Parallel {
     return &Serial;
 }
 
-/// Runs this tick's substeps: `substeps` per tick at a time scale of 1, and
-/// proportionally more or fewer otherwise (the step stays the same).
+/// Runs this tick's steps: the step chosen (or given) by
+/// [`PhysicsSettings::step`], as many steps as fit the tick at a time scale
+/// of 1, and proportionally more or fewer otherwise (the step stays the same).
 pub(crate) fn step(
     time: Res<Time>,
+    wind: Res<crate::Wind>,
     mut settings: ResMut<PhysicsSettings>,
     mut clock: ResMut<SimulationClock>,
     mut engine: ResMut<PhysicsEngine>,
@@ -68,15 +70,39 @@ pub(crate) fn step(
 ) {
     let tick = time.delta_secs_f64();
     let steps = if tick > 0.0 {
-        let substeps = settings.substeps.max(1);
         let single = std::mem::take(&mut settings.single_step);
-        clock.dt = tick / substeps as f64;
+        let (per_tick, dt, limit) = match settings.step {
+            StepMode::Auto(rule) => {
+                let conditions = StepConditions {
+                    stable: engine.sim.stable_dt(),
+                    integrator: settings.integrator,
+                    per_step_noise: wind.model.depends_on_step(),
+                };
+                let choice = rule.choose(tick, &conditions, clock.chosen);
+                clock.chosen = Some(choice.substeps);
+                (f64::from(choice.substeps), choice.dt, choice.limit)
+            }
+            StepMode::Substeps(n) => {
+                let n = n.max(1);
+                (f64::from(n), tick / f64::from(n), StepLimit::Given)
+            }
+            StepMode::Fixed(dt) if dt > 0.0 && dt.is_finite() => (tick / dt, dt, StepLimit::Given),
+            StepMode::Fixed(_) => (1.0, tick, StepLimit::Given),
+        };
+        if !matches!(settings.step, StepMode::Auto(_)) {
+            clock.chosen = None;
+        }
+        clock.dt = dt;
+        clock.steps_per_tick = per_tick;
+        clock.step_limit = limit;
         if settings.paused {
-            if single { u64::from(substeps) } else { 0 }
+            if single { per_tick.ceil() as u64 } else { 0 }
         } else {
-            clock.pending_steps += settings.time_scale.max(0.0) * f64::from(substeps);
-            let whole = clock.pending_steps.floor();
-            clock.pending_steps -= whole;
+            clock.pending_steps += settings.time_scale.max(0.0) * per_tick;
+            // (A whole number of steps per tick stays whole: no rounding
+            // carried from one tick to the next.)
+            let whole = (clock.pending_steps + 1e-9).floor();
+            clock.pending_steps = (clock.pending_steps - whole).max(0.0);
             whole as u64
         }
     } else {
@@ -97,13 +123,23 @@ pub(crate) fn step(
     clock.steps = sim.steps();
     clock.time = sim.time();
     clock.islands = sim.islands_used();
-    clock.stable_dt = sim.stable_dt();
-    // Warn once per combination of step and structures that exceeds the bound.
-    let over = clock.dt > clock.stable_dt;
+    let stable = sim.stable_step();
+    clock.stable_dt = stable.step;
+    let foil = match stable.limit {
+        StableLimit::Foil(id) => Some(id),
+        _ => None,
+    };
+    if foil != clock.stable_foil_id {
+        clock.stable_foil_id = foil;
+        clock.stable_foil =
+            foil.and_then(|id| engine.maps.foils.iter().find(|f| f.1 == id).map(|f| f.0));
+    }
+    // Warn once per combination of a given step and estimate that exceeds it.
+    let over = clock.step_limit == StepLimit::Given && clock.dt > clock.stable_dt;
     if over && clock.warned_for != (clock.dt, clock.stable_dt) {
         warn!(
-            "physics step {:.3e} s exceeds the explicit stability estimate {:.3e} s: raise \
-             PhysicsSettings::substeps or the fixed rate",
+            "physics step {:.3e} s exceeds the engine's stable step {:.3e} s: use \
+             StepMode::Auto, more substeps or a shorter step",
             clock.dt, clock.stable_dt
         );
     }

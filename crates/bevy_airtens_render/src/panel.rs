@@ -426,6 +426,7 @@ fn draw_panel(
                 "{:.0} fps   physics {:.1}x real time   t = {:.1} s",
                 panel.fps, panel.real_time_factor, clock.time
             ));
+            ui.label(format!("step {}", clock.step_words()));
             ui.separator();
 
             let mut speed = wind.speed;

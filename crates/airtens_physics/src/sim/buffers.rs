@@ -7,6 +7,7 @@ use super::elements::{CableId, FoilId, ParticleId, RodId, TetherId};
 use super::settings::Integrator;
 use crate::Vector3;
 use crate::attachment::AttachPoint;
+use crate::chain::ChainSolver;
 use crate::foil::{FoilAero, FoilModel};
 use crate::implicit::{NodeCoupling, RodSolver};
 use crate::motor::MotorLimits;
@@ -55,9 +56,12 @@ pub(crate) struct TetherRuntime {
     pub end: AttachPoint,
     /// The points the line runs through, from the anchor's side.
     pub via: Vec<AttachPoint>,
-    /// Which of the segments between `via` points were taut when the
-    /// implicit step last took them in.
-    pub linked_taut: Vec<bool>,
+    /// The particles of `via`, and their implicit step (a segmented line).
+    pub chain_nodes: Vec<usize>,
+    pub chain: Option<ChainSolver>,
+    /// The wind at each segment's middle in the last substep (for the
+    /// drag's damping; zero for a line without drag).
+    pub segment_winds: Vec<Vector3>,
     pub params: SpringParams,
     pub drag: crate::line::LineDrag,
     pub reel_rate: f64,
@@ -108,6 +112,9 @@ impl TetherRuntime {
         self.end = f(self.end);
         for p in &mut self.via {
             *p = f(*p);
+        }
+        for (n, p) in self.chain_nodes.iter_mut().zip(&self.via) {
+            *n = p.i;
         }
     }
 }
@@ -183,6 +190,9 @@ pub(crate) struct Buffers {
     pub rod_pairs: Vec<(usize, usize)>,
     /// Scratch: the rod and line segments checked against obstacles.
     pub segment_scratch: Vec<(usize, usize)>,
+    /// Scratch: the fraction of its step each rod, then each particle, goes
+    /// back to.
+    pub rollback_scratch: Vec<f64>,
     /// Foils that felt a non-finite wind: the foil, where, what, and when.
     pub wind_failures: Vec<(FoilId, Vector3, Vector3, f64)>,
 }

@@ -52,6 +52,8 @@ pub(crate) struct CableLinks {
     touch: Vec<(usize, usize)>,
     /// Scratch: the column each row's entry was last computed for.
     seen: Vec<usize>,
+    /// Scratch: each particle's chain (tether index, place) or `usize::MAX`.
+    chain_of: Vec<(usize, usize)>,
     rhs: Vec<Vector3>,
     q: Vec<f64>,
     k: Vec<f64>,
@@ -78,6 +80,25 @@ pub(crate) fn taut_axis(
     (len.is_finite() && len > params.rest_length && len > 0.0).then_some((d, len))
 }
 
+/// A line segment's vector and length between `ends` when it is active
+/// (taut now or by the end of a step of `dt`, see
+/// [`crate::chain::segment_active`]).
+fn active_axis(
+    ends: &[AttachPoint; 2],
+    params: &crate::spring::SpringParams,
+    position: &[Vector3],
+    velocity: &[Vector3],
+    dt: f64,
+) -> Option<(Vector3, f64)> {
+    let d = ends[1].sample(position) - ends[0].sample(position);
+    let len = d.norm();
+    if !(len.is_finite() && len > 0.0) {
+        return None;
+    }
+    let rate = (ends[1].sample(velocity) - ends[0].sample(velocity)).dot(&(d / len));
+    crate::chain::segment_active(len, rate, params.rest_length, dt).then_some((d, len))
+}
+
 /// Above this many links in a structure, `W^T Y` is built from the links
 /// that touch each column's particles rather than row by row.
 const SPARSE_LINKS: usize = 32;
@@ -101,15 +122,17 @@ impl Buffers {
         let n = self.position.len();
         links.scatter.resize(n, Vector3::zeros());
         let mut count = 0;
-        // The cables, then the segments between the points of segmented
-        // tethers (their first segment, from the anchor, is a coupling). A
-        // line segment also takes its tension's transverse stiffness `T / l`
-        // in, across it in two directions: a light line under a kite's pull
-        // would otherwise whip (its waves are far faster than a step).
-        let chains = self.tethers.iter().flat_map(|t| {
-            let params = t.segment_params();
-            t.inner_segments().map(move |ends| (ends, params, true))
+        // The cables, then each segmented tether's last segment, from its
+        // chain's last point to its end on the kite (the others are in the
+        // chain's own step). A line segment also takes its tension's
+        // transverse stiffness `T / l` in, across it in two directions: a
+        // light line under a kite's pull would otherwise whip (its waves are
+        // far faster than a step).
+        let chains = self.tethers.iter().filter_map(|t| {
+            let last = t.via.last()?;
+            Some(([*last, t.end], t.segment_params(), true))
         });
+        let (position, velocity) = (&self.position, &self.velocity);
         let segments = self
             .cables
             .iter()
@@ -117,7 +140,14 @@ impl Buffers {
             .chain(chains);
         for (ends, params, line) in segments {
             let a = ends[0];
-            let Some((d, len)) = taut_axis(&ends, &params, &self.position) else {
+            // A line's segment is taken in as the chain takes its own (see
+            // `chain::segment_active`), a cable when it is taut.
+            let axis = if line {
+                active_axis(&ends, &params, position, velocity, dt)
+            } else {
+                taut_axis(&ends, &params, position)
+            };
+            let Some((d, len)) = axis else {
                 continue;
             };
             let u = d / len;
@@ -155,14 +185,15 @@ impl Buffers {
             }
         }
         links.links.truncate(count);
-        for t in &mut self.tethers {
-            let params = t.segment_params();
-            for k in 0..t.via.len() {
-                let ends = t.inner_segment(k);
-                t.linked_taut[k] = taut_axis(&ends, &params, &self.position).is_some();
+        self.links_stale = false;
+        // Which chain (tether, and place in it) each particle is a point of.
+        links.chain_of.clear();
+        links.chain_of.resize(n, (usize::MAX, 0));
+        for (k, t) in self.tethers.iter().enumerate() {
+            for (place, &i) in t.chain_nodes.iter().enumerate() {
+                links.chain_of[i] = (k, place);
             }
         }
-        self.links_stale = false;
         links.links.sort_by_key(|l| l.group);
         // Y = A0^-1 w, block by block (a rod, or a free particle).
         for li in 0..links.links.len() {
@@ -178,12 +209,16 @@ impl Buffers {
             let mut y = std::mem::take(&mut links.links[li].y);
             let mut done: [Option<usize>; 4] = [None; 4];
             for (e, &(p, _)) in entries.iter().enumerate() {
-                // A rod, or a free particle (keys past the rods).
+                // A rod, a chain (keys past the rods), or a free particle
+                // (keys past the chains).
                 let block = self.rod_of[p];
-                let key = if block == usize::MAX {
-                    self.rods.len() + p
-                } else {
+                let chain = links.chain_of[p].0;
+                let key = if block != usize::MAX {
                     block
+                } else if chain != usize::MAX {
+                    self.rods.len() + chain
+                } else {
+                    self.rods.len() + self.tethers.len() + p
                 };
                 if done[..e].contains(&Some(key)) {
                     continue;
@@ -202,6 +237,20 @@ impl Buffers {
                     r.solver
                         .solve(&mut links.rhs, &self.inv_mass[range], &r.constants, dt);
                     y.extend(links.rhs.iter().enumerate().map(|(k, v)| (r.first + k, *v)));
+                } else if chain != usize::MAX {
+                    let t = &self.tethers[chain];
+                    let nodes = &t.chain_nodes;
+                    links.rhs.clear();
+                    links.rhs.resize(nodes.len(), Vector3::zeros());
+                    for &(q, weight) in &entries {
+                        if links.chain_of[q].0 == chain {
+                            links.rhs[links.chain_of[q].1] += u * weight;
+                        }
+                    }
+                    if let Some(solver) = &t.chain {
+                        solver.solve(nodes, &self.inv_mass, &mut links.rhs);
+                        y.extend(nodes.iter().zip(&links.rhs).map(|(&i, v)| (i, *v)));
+                    }
                 } else if self.inv_mass[p] > 0.0 {
                     let weight: f64 = entries
                         .iter()

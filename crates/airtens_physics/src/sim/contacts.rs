@@ -43,12 +43,19 @@ impl Buffers {
         }
     }
 
-    /// Keeps every free particle and every rod segment out of the
+    /// Keeps every free particle and every rod and line segment out of the
     /// obstacles, looking along the step's path (each particle came from
     /// `x - v dt`) so that nothing passes through a thin obstacle; a moving
-    /// obstacle moves on by its velocity.
+    /// obstacle moves on by its velocity. In two passes: what came into an
+    /// obstacle from outside during the step first goes back to where its
+    /// path first touched, a rod all of it (its shape kept: moving some of its
+    /// nodes back and not their neighbours would stretch the rod by as much,
+    /// and at a long step release that as a blow), a free particle on its
+    /// own; then every overlap is resolved where it is, pushed out along the
+    /// normal with restitution and friction.
     pub(crate) fn resolve_obstacle_contacts(&mut self, events: &mut Events) {
         let dt = self.dt;
+        let max_push = crate::obstacle::max_push(dt);
         // Broad phase: the box the particles swept this step.
         let (mut lo, mut hi) = (Vector3::repeat(f64::MAX), Vector3::repeat(f64::MIN));
         let mut reach: f64 = 0.0;
@@ -78,56 +85,70 @@ impl Buffers {
         let mut obstacles = std::mem::take(&mut self.obstacles);
         for o in &mut obstacles {
             o.placement.position += o.placement.velocity * dt;
-            let bounds = o.bounds;
-            if let Some((olo, ohi)) = &bounds
-                && (0..3).any(|k| olo[k] > hi[k] + reach || ohi[k] < lo[k] - reach)
-            {
+        }
+        let in_reach = |o: &super::buffers::ObstacleRuntime| match &o.bounds {
+            Some((olo, ohi)) => (0..3).all(|k| olo[k] <= hi[k] + reach && ohi[k] >= lo[k] - reach),
+            None => true,
+        };
+        // First pass: how far back along its path each rod and each free
+        // particle goes (rods first in the list, then particles).
+        let rods = self.rods.len();
+        let mut back = std::mem::take(&mut self.rollback_scratch);
+        back.clear();
+        back.resize(rods + self.position.len(), 1.0);
+        let unit = |i: usize| match self.rod_of[i] {
+            usize::MAX => rods + i,
+            r => r,
+        };
+        for o in obstacles.iter().filter(|o| in_reach(o)) {
+            for i in 0..self.position.len() {
+                if !self.pinned[i]
+                    && let Some(f) = self.particle_came_in(i, o, dt)
+                {
+                    back[unit(i)] = back[unit(i)].min(f);
+                }
+            }
+            if !o.shape.is_convex_solid() {
                 continue;
             }
-            let near = |x: &Vector3, reach: f64| match &bounds {
+            for &(a, b) in &segments {
+                if !(self.pinned[a] && self.pinned[b])
+                    && let Some(f) = self.segment_came_in(a, b, o, dt)
+                {
+                    for end in [a, b] {
+                        back[unit(end)] = back[unit(end)].min(f);
+                    }
+                }
+            }
+        }
+        if back.iter().any(|&f| f < 1.0) {
+            for i in 0..self.position.len() {
+                let f = back[unit(i)];
+                if f < 1.0 && !self.pinned[i] {
+                    let from = self.position[i] - self.velocity[i] * dt;
+                    self.position[i] = from + (self.position[i] - from) * f;
+                }
+            }
+        }
+        self.rollback_scratch = back;
+        // Second pass: every overlap where it is now.
+        for o in obstacles.iter().filter(|o| in_reach(o)) {
+            let near = |x: &Vector3, reach: f64| match &o.bounds {
                 None => true,
                 Some((lo, hi)) => (0..3).all(|k| x[k] >= lo[k] - reach && x[k] <= hi[k] + reach),
             };
             for i in 0..self.position.len() {
-                if self.pinned[i] {
+                if self.pinned[i] || !near(&self.position[i], self.radius[i]) {
                     continue;
                 }
-                let (x, v, r) = (self.position[i], self.velocity[i], self.radius[i]);
-                let from = x - v * dt;
-                let travel = (x - from).norm();
-                if !(travel.is_finite() && near(&x, r + travel)) {
-                    continue;
-                }
-                // Overlapping at the end of the step with its centre outside,
-                // on the side it came from (the surface's normal there as at
-                // the start): resolved where it is. Otherwise (centre inside,
-                // clear at the end, or across a thin obstacle) it may have
-                // gone into or through the obstacle: back to where its path
-                // first touched. Going back only then keeps a resting or
-                // sliding contact from undoing the step's motion of some
-                // nodes and not of their neighbours.
-                let (end, n_end) = o.placement.distance(&o.shape, &x);
-                let same_side = || o.placement.distance(&o.shape, &from).1.dot(&n_end) > 0.5;
-                let f = if (0.0..r).contains(&end) && same_side() {
-                    1.0
-                } else {
-                    let samples =
-                        ((travel / r.max(1e-3)).ceil() as usize).clamp(1, MAX_PATH_SAMPLES);
-                    let Some(f) = first_touch(samples, |f| {
-                        o.placement.distance(&o.shape, &(from + (x - from) * f)).0 < r
-                    }) else {
-                        continue;
-                    };
-                    f
-                };
-                self.position[i] = from + (x - from) * f;
                 if let Some(hit) = resolve_particle(
                     &mut self.position[i],
                     &mut self.velocity[i],
-                    r,
+                    self.radius[i],
                     &o.shape,
                     &o.placement,
                     &o.material,
+                    max_push,
                 ) {
                     let impulse = hit.normal_speed_change * self.mass[i];
                     events.obstacle(ObstacleContact {
@@ -150,52 +171,22 @@ impl Buffers {
                     continue;
                 }
                 let (xa, xb) = (self.position[a], self.position[b]);
-                let (fa, fb) = (xa - self.velocity[a] * dt, xb - self.velocity[b] * dt);
                 let radius = self.radius[a].max(self.radius[b]);
-                let travel = (xa - fa).norm().max((xb - fb).norm());
                 let mid = (xa + xb) * 0.5;
-                if !(travel.is_finite() && near(&mid, radius + travel + 0.5 * (xb - xa).norm())) {
+                if !near(&mid, radius + 0.5 * (xb - xa).norm()) {
                     continue;
                 }
-                // Touches within a node's sphere of the ends are the nodes'.
-                let edge = (radius / (xb - xa).norm()).min(0.02);
-                let within = |t: f64| t > edge && t < 1.0 - edge;
-                // As for particles: an overlap at the end of the step with the
-                // axis outside, on the side it came from, is resolved in
-                // place; anything else goes back along the path to its first
-                // touch.
                 let (t, d, n) = deepest_on_segment(&xa, &xb, &o.shape, &o.placement);
-                let same_side = || {
-                    deepest_on_segment(&fa, &fb, &o.shape, &o.placement)
-                        .2
-                        .dot(&n)
-                        > 0.5
-                };
-                let mut found = (within(t) && (0.0..radius).contains(&d) && same_side())
-                    .then_some((1.0, t, d, n));
-                if found.is_none() && !(d >= radius && travel <= radius) {
-                    let samples =
-                        ((travel / radius.max(1e-3)).ceil() as usize).clamp(1, MAX_PATH_SAMPLES);
-                    first_touch(samples, |f| {
-                        let (sa, sb) = (fa + (xa - fa) * f, fb + (xb - fb) * f);
-                        let (t, d, n) = deepest_on_segment(&sa, &sb, &o.shape, &o.placement);
-                        let inside = d < radius && within(t);
-                        if inside {
-                            found = Some((f, t, d, n));
-                        }
-                        inside
-                    });
+                if !(d < radius && within(t, radius, &xa, &xb)) {
+                    continue;
                 }
-                let Some((f, t, d, n)) = found else { continue };
-                self.position[a] = fa + (xa - fa) * f;
-                self.position[b] = fb + (xb - fb) * f;
-                let c = self.position[a] + (self.position[b] - self.position[a]) * t;
+                let c = xa + (xb - xa) * t;
                 let mut surface = c - n * d;
                 let mut surface_velocity = o.placement.velocity_at(&surface);
                 let contact = crate::collide::SegmentContact {
                     t,
                     normal: -n,
-                    depth: (radius - d).min(crate::obstacle::MAX_PUSH_PER_STEP),
+                    depth: (radius - d).min(max_push),
                 };
                 let (xa, xb) = two_mut(&mut self.position, a, b);
                 let (va, vb) = two_mut(&mut self.velocity, a, b);
@@ -221,6 +212,90 @@ impl Buffers {
         }
         self.obstacles = obstacles;
         self.segment_scratch = segments;
+    }
+
+    /// The fraction of its step particle `i` goes back to, if it came into
+    /// obstacle `o` from outside (or through it) this step: where its path
+    /// first touched. An overlap at the end of the step with its centre
+    /// outside, on the side it came from (the surface's normal there as at
+    /// the start), or inside after starting the step in contact (pressed
+    /// in, as a line pulled over a branch is at a long step), is not: it is
+    /// resolved where it is. Going back only for what came in keeps a resting
+    /// or sliding contact from undoing the step's motion.
+    fn particle_came_in(
+        &self,
+        i: usize,
+        o: &super::buffers::ObstacleRuntime,
+        dt: f64,
+    ) -> Option<f64> {
+        let (x, v, r) = (self.position[i], self.velocity[i], self.radius[i]);
+        let from = x - v * dt;
+        let travel = (x - from).norm();
+        let near = match &o.bounds {
+            None => true,
+            Some((lo, hi)) => {
+                (0..3).all(|k| x[k] >= lo[k] - r - travel && x[k] <= hi[k] + r + travel)
+            }
+        };
+        if !(travel.is_finite() && near) {
+            return None;
+        }
+        let (end, n_end) = o.placement.distance(&o.shape, &x);
+        if end >= r && travel <= r {
+            return None;
+        }
+        let (start, n_start) = o.placement.distance(&o.shape, &from);
+        let same_side = n_start.dot(&n_end) > 0.5;
+        let pressed_in = end < 0.0 && start < r;
+        if ((0.0..r).contains(&end) || pressed_in) && same_side {
+            return None;
+        }
+        let samples = ((travel / r.max(1e-3)).ceil() as usize).clamp(1, MAX_PATH_SAMPLES);
+        first_touch(samples, |f| {
+            o.placement.distance(&o.shape, &(from + (x - from) * f)).0 < r
+        })
+        .filter(|&f| f < 1.0)
+    }
+
+    /// As [`Self::particle_came_in`], for the segment from `a` to `b`
+    /// touching a convex obstacle along its middle.
+    fn segment_came_in(
+        &self,
+        a: usize,
+        b: usize,
+        o: &super::buffers::ObstacleRuntime,
+        dt: f64,
+    ) -> Option<f64> {
+        let (xa, xb) = (self.position[a], self.position[b]);
+        let (fa, fb) = (xa - self.velocity[a] * dt, xb - self.velocity[b] * dt);
+        let radius = self.radius[a].max(self.radius[b]);
+        let travel = (xa - fa).norm().max((xb - fb).norm());
+        let mid = (xa + xb) * 0.5;
+        let reach = radius + travel + 0.5 * (xb - xa).norm();
+        let near = match &o.bounds {
+            None => true,
+            Some((lo, hi)) => (0..3).all(|k| mid[k] >= lo[k] - reach && mid[k] <= hi[k] + reach),
+        };
+        if !(travel.is_finite() && near) {
+            return None;
+        }
+        let (t, d, n) = deepest_on_segment(&xa, &xb, &o.shape, &o.placement);
+        if d >= radius && travel <= radius {
+            return None;
+        }
+        let (_, d_start, n_start) = deepest_on_segment(&fa, &fb, &o.shape, &o.placement);
+        let same_side = n_start.dot(&n) > 0.5;
+        let pressed_in = d < 0.0 && d_start < radius;
+        if within(t, radius, &xa, &xb) && ((0.0..radius).contains(&d) || pressed_in) && same_side {
+            return None;
+        }
+        let samples = ((travel / radius.max(1e-3)).ceil() as usize).clamp(1, MAX_PATH_SAMPLES);
+        first_touch(samples, |f| {
+            let (sa, sb) = (fa + (xa - fa) * f, fb + (xb - fb) * f);
+            let (t, d, _) = deepest_on_segment(&sa, &sb, &o.shape, &o.placement);
+            d < radius && within(t, radius, &sa, &sb)
+        })
+        .filter(|&f| f < 1.0)
     }
 
     /// Pushes every rod node out of every other rod's segments.
@@ -364,6 +439,13 @@ pub(crate) fn boxes_overlap(
     margin: f64,
 ) -> bool {
     (0..3).all(|k| !(alo[k] - margin > bhi[k] || blo[k] - margin > ahi[k]))
+}
+
+/// Whether the point at fraction `t` of the segment `a`-`b` of `radius` is
+/// clear of its ends' spheres (touches there are the nodes').
+fn within(t: f64, radius: f64, a: &Vector3, b: &Vector3) -> bool {
+    let edge = (radius / (b - a).norm()).min(0.02);
+    t > edge && t < 1.0 - edge
 }
 
 /// Two distinct elements of a slice, both mutable.

@@ -92,6 +92,10 @@ pub enum ErrorKind {
     /// turbulence grid too small for a structure): the wind is uniform until
     /// it is fixed.
     InvalidWind,
+    /// A tether cannot be simulated: a point of its line is a rod's node,
+    /// the line's end, or a point another line also runs through (a line's
+    /// points are particles of their own).
+    InvalidTether,
     /// An obstacle cannot be used (a size that is not positive and finite,
     /// a height field with a NaN or fewer than 2 x 2 samples): it is left
     /// out until it is fixed.
@@ -132,22 +136,7 @@ pub enum Warning {
     /// other during an advance: contacts between them were not resolved in
     /// it (reported once per simulation).
     IslandsMet,
-    /// A tether made of several segments is stepped with a step longer than
-    /// [`MAX_LINE_STEP`]: its light segments may whip and go non-finite
-    /// (reported once per tether and step).
-    LineStepTooLong {
-        /// The tether.
-        tether: TetherId,
-        /// The step, s.
-        step: f64,
-    },
 }
-
-/// The longest step, s, at which a segmented tether stays stable in the
-/// implicit step (measured: the reference kite on the `line` study's
-/// 2.5 g/m line of 30 segments flies at 3 ms and goes non-finite at 3.5 ms,
-/// on 10 segments it flies at 4 ms; lighter or finer lines need less).
-pub const MAX_LINE_STEP: f64 = 0.003;
 
 impl std::fmt::Display for Warning {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
@@ -156,13 +145,6 @@ impl std::fmt::Display for Warning {
                 f,
                 "structures stepped in parallel came within contact range of each other during \
                  an advance; contacts between them were not resolved in it"
-            ),
-            Warning::LineStepTooLong { tether, step } => write!(
-                f,
-                "tether {tether:?} has several segments and is stepped at {:.1} ms, longer than \
-                 the {:.0} ms its light segments stay stable at; use a shorter step or one segment",
-                step * 1e3,
-                MAX_LINE_STEP * 1e3
             ),
         }
     }

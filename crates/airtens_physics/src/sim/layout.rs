@@ -10,6 +10,7 @@ use super::ids::Slots;
 use super::settings::{Integrator, Settings};
 use crate::Vector3;
 use crate::attachment::AttachPoint;
+use crate::chain::ChainSolver;
 use crate::implicit::RodSolver;
 use crate::integrator::StabilityBound;
 use std::collections::HashMap;
@@ -115,6 +116,8 @@ pub(crate) fn compile(e: &Elements, time: f64, errors: &mut Vec<SimulationError>
             solver: RodSolver::new(nodes.len()),
         });
     }
+    // Rod nodes come first: a particle index below this is a rod's node.
+    let rod_nodes = ids.len();
     for &p in e.particles.ids() {
         if let std::collections::hash_map::Entry::Vacant(slot) = index.entry(p) {
             slot.insert(ids.len());
@@ -234,6 +237,8 @@ pub(crate) fn compile(e: &Elements, time: f64, errors: &mut Vec<SimulationError>
         }
     }
     let mut tethers = Vec::new();
+    // Particles some line already runs through.
+    let mut line_points: HashMap<usize, String> = HashMap::new();
     for (id, t) in e.tethers.iter() {
         let via: Result<Vec<_>, _> = t
             .via()
@@ -241,13 +246,24 @@ pub(crate) fn compile(e: &Elements, time: f64, errors: &mut Vec<SimulationError>
             .enumerate()
             .map(|(k, p)| resolve(&t.label, &format!("point {} of the line", k + 1), p))
             .collect();
-        match resolve(&t.label, "end", &t.end()).and_then(|end| Ok((end, via?))) {
+        let checked = resolve(&t.label, "end", &t.end())
+            .and_then(|end| Ok((end, via?)))
+            .and_then(|(end, via)| {
+                line_problem(&t.label, &end, &via, rod_nodes, &line_points)
+                    .map_or(Ok((end, via)), |m| Err((ErrorKind::InvalidTether, m)))
+            });
+        match checked {
             Ok((end, via)) => tethers.push(TetherRuntime {
                 id,
                 anchor: t.anchor,
                 anchor_velocity: t.anchor_velocity,
                 end,
-                linked_taut: vec![false; via.len()],
+                chain_nodes: {
+                    line_points.extend(via.iter().map(|p| (p.i, t.label.clone())));
+                    via.iter().map(|p| p.i).collect()
+                },
+                chain: (!via.is_empty()).then(|| ChainSolver::new(via.len())),
+                segment_winds: vec![Vector3::zeros(); via.len() + 1],
                 via,
                 params: t.spring,
                 drag: t.drag,
@@ -352,8 +368,10 @@ pub(crate) fn compile(e: &Elements, time: f64, errors: &mut Vec<SimulationError>
     }
     foils.sort_by_key(|f| group[f.corners[0].i]);
     for t in &mut tethers {
-        moved(&mut t.end);
-        t.via.iter_mut().for_each(moved);
+        t.shift_points(|mut p| {
+            moved(&mut p);
+            p
+        });
     }
     tethers.sort_by_key(|t| group[t.end.i]);
     let mut group_start = vec![0; groups + 1];
@@ -410,7 +428,15 @@ pub(crate) fn compile(e: &Elements, time: f64, errors: &mut Vec<SimulationError>
         group_start,
         group_names,
         group_frozen: vec![false; groups],
-        free: (0..n).filter(|&i| rod_of[i] == usize::MAX).collect(),
+        free: {
+            let on_lines: std::collections::HashSet<usize> = tethers
+                .iter()
+                .flat_map(|t| t.chain_nodes.iter().copied())
+                .collect();
+            (0..n)
+                .filter(|&i| rod_of[i] == usize::MAX && !on_lines.contains(&i))
+                .collect()
+        },
         rod_of,
         coupling: vec![Default::default(); n],
         coupling_age: u32::MAX,
@@ -421,6 +447,40 @@ pub(crate) fn compile(e: &Elements, time: f64, errors: &mut Vec<SimulationError>
         obstacles,
         ..Default::default()
     }
+}
+
+/// What is wrong with a segmented line's points, if anything: each must be
+/// a particle that is no rod's node (index at or past `rod_nodes`), not the
+/// line's end and not a point of another line (`taken`, with that line's
+/// name) or twice of this one.
+fn line_problem(
+    label: &str,
+    end: &AttachPoint,
+    via: &[AttachPoint],
+    rod_nodes: usize,
+    taken: &HashMap<usize, String>,
+) -> Option<String> {
+    for (k, p) in via.iter().enumerate() {
+        let what = format!("tether {label}: point {} of its line", k + 1);
+        if p.w != 0.0 || p.i != p.j || p.i < rod_nodes {
+            return Some(format!(
+                "{what} is on a rod; a line's points must be particles of their own, \
+                 it is not simulated"
+            ));
+        }
+        if p.i == end.i || p.i == end.j {
+            return Some(format!("{what} is its end; it is not simulated"));
+        }
+        if via[..k].iter().any(|q| q.i == p.i) {
+            return Some(format!("{what} is listed twice; it is not simulated"));
+        }
+        if let Some(other) = taken.get(&p.i) {
+            return Some(format!(
+                "{what} is also a point of the line of tether {other}; it is not simulated"
+            ));
+        }
+    }
+    None
 }
 
 /// What is wrong with an obstacle, if anything: its shape's sizes, or a

@@ -46,6 +46,8 @@ mod layout;
 pub mod margins;
 mod parallel;
 mod settings;
+mod stable_step;
+mod step_rule;
 mod substep;
 mod validate;
 
@@ -55,8 +57,8 @@ pub use elements::{
 };
 pub use equations::{Equations, ForceTerm, JACOBIAN_STEP};
 pub use events::{
-    ElementId, ErrorKind, Events, GroundContact, KiteCrash, MAX_LINE_STEP, ObstacleContact,
-    RodContact, SimulationError, Warning,
+    ElementId, ErrorKind, Events, GroundContact, KiteCrash, ObstacleContact, RodContact,
+    SimulationError, Warning,
 };
 pub use force_law::{ForceContext, ForceLaw, ForceLawId};
 pub use ids::{Id, Slots};
@@ -64,6 +66,11 @@ pub use islands::{ISLAND_GAP, PARALLEL_MIN_WORK};
 pub use kite::{CRASH_HOLD, FlightState, Kite, KiteId, KiteParts, KiteSample, SteeredCable, Touch};
 pub use parallel::{Parallel, ScopedThreads, Serial};
 pub use settings::{Integrator, Settings};
+pub use stable_step::{ESTIMATE_EVERY, StableLimit, StableStep};
+pub use step_rule::{
+    ACCURACY_CAP, EXPLICIT_FRACTION, HYSTERESIS, MAX_SUBSTEPS, STABLE_FRACTION, StepChoice,
+    StepConditions, StepLimit, StepRule,
+};
 
 use crate::blueprint::{Blueprint, BlueprintPoint};
 use crate::design::KiteBlueprint;
@@ -108,12 +115,16 @@ pub struct Simulation {
     time: f64,
     /// Where the current `dt` took over (see [`Simulation::time`]).
     clock: clock::StepClock,
-    stable_dt: f64,
+    /// The last stable-step estimate, when it was taken, and whether the
+    /// next advance must take it again (the layout changed).
+    stable: StableStep,
+    stable_at: f64,
+    stable_due: bool,
+    /// The steps per tick [`Simulation::advance_by`] chose last.
+    chosen_substeps: Option<u32>,
     islands_used: usize,
     /// Obstacles left out, as they were then.
     refused_obstacles: Vec<(ObstacleId, Obstacle)>,
-    /// Segmented tethers warned of a long step, and the step's bits.
-    line_step_warned: Vec<(TetherId, u64)>,
 }
 
 impl std::fmt::Debug for Simulation {
@@ -222,10 +233,30 @@ impl Simulation {
         self.steps
     }
 
-    /// The explicit integrator's stability bound at the last advance, s
-    /// (infinite with [`Integrator::ImplicitRods`]).
+    /// The engine's estimate of its longest stable step and what sets it
+    /// (see [`StableStep`]): taken at the end of an advance, again every
+    /// [`ESTIMATE_EVERY`] simulated seconds, after elements were added or
+    /// removed and when the integrator changed.
+    pub fn stable_step(&self) -> StableStep {
+        self.stable
+    }
+
+    /// [`Self::stable_step`]'s step, s (infinite when nothing limits it).
     pub fn stable_dt(&self) -> f64 {
-        self.stable_dt
+        self.stable.step
+    }
+
+    /// Advances by `tick` seconds in the fewest steps `rule` allows at the
+    /// engine's stable step (what the Bevy plugin's default step does each
+    /// fixed tick), on `pool`; returns the choice. The steps per tick chosen
+    /// last are kept while fewer would only just fit (see
+    /// [`StepRule::choose`]).
+    pub fn advance_by(&mut self, tick: f64, rule: &StepRule, pool: &dyn Parallel) -> StepChoice {
+        let choice = rule.choose(tick, &StepConditions::of(self), self.chosen_substeps);
+        self.chosen_substeps = Some(choice.substeps);
+        self.settings.dt = choice.dt;
+        self.advance_in(u64::from(choice.substeps), pool);
+        choice
     }
 
     /// Islands the last advance used: 0 when it stepped the shared arrays.
@@ -544,7 +575,11 @@ impl Simulation {
         self.events.clear();
         if self.dirty {
             self.dirty = false;
+            self.stable_due = true;
             self.buffers = compile(&self.elements, self.time, &mut self.events.errors);
+        }
+        if self.buffers.integrator != self.settings.integrator {
+            self.stable_due = true;
         }
         for (_, kite) in self.kites.iter() {
             kite.steer(&mut self.elements);
@@ -574,21 +609,8 @@ impl Simulation {
         if !self.wind.is_uniform() {
             self.check_wind();
         }
-        self.stable_dt = self.buffers.stability_limit();
         let dt = self.settings.dt;
         self.clock.take(dt, self.steps, self.time);
-        if dt > MAX_LINE_STEP && self.settings.integrator == Integrator::ImplicitRods {
-            for t in self.buffers.tethers.iter().filter(|t| !t.via.is_empty()) {
-                let key = (t.id, dt.to_bits());
-                if !self.line_step_warned.contains(&key) {
-                    self.line_step_warned.push(key);
-                    self.events.warnings.push(Warning::LineStepTooLong {
-                        tether: t.id,
-                        step: dt,
-                    });
-                }
-            }
-        }
         let mut frozen = Vec::new();
         self.islands_used = if steps > 0 {
             self.islands.run(
@@ -635,6 +657,12 @@ impl Simulation {
             }
         }
         self.report_wind_failures();
+        let since = self.time - self.stable_at;
+        if self.stable_due || since >= ESTIMATE_EVERY || since.is_nan() {
+            self.stable = self.buffers.stable_step();
+            self.stable_at = self.time;
+            self.stable_due = false;
+        }
         self.buffers.store(&mut self.elements);
         let mean_wind = self.wind.spec.mean();
         let (elements, time) = (&self.elements, self.time);

@@ -7,9 +7,10 @@ use super::force_law::{ForceContext, ForceLaw};
 use super::settings::{Integrator, Settings};
 use crate::Vector3;
 use crate::attachment::AttachPoint;
+use crate::chain::segment_force;
 use crate::foil::{foil_aero_with, split_onto_anchors};
 use crate::implicit::NodeCoupling;
-use crate::line::segment_drag;
+use crate::line::{segment_drag, segment_drag_damping};
 use crate::rod_forces::{add_bending_forces, add_segment_forces};
 use crate::spring::cable_force;
 use crate::wind::Air;
@@ -98,11 +99,26 @@ impl Buffers {
                 }
             }
         };
+        let rho = b.air_density;
         for t in &b.tethers {
-            // The first segment, from the anchor (the others are cable terms).
-            let first = t.via.first().unwrap_or(&t.end);
+            // The drag's share on the end of its segment (the line's last,
+            // or its only one); a chain's own points are in its step.
+            if !t.drag.is_none() {
+                let from = t.via.last().map_or((t.anchor, t.anchor_velocity), |p| {
+                    (p.sample(&b.position), p.sample(&b.velocity))
+                });
+                let (x, v) = (t.end.sample(&b.position), t.end.sample(&b.velocity));
+                let wind = t.segment_winds.last().copied().unwrap_or_default();
+                let damping = segment_drag_damping(&from.0, &x, &from.1, &v, &wind, rho, &t.drag);
+                add(&mut b.coupling, &t.end, &Mat3::zeros(), &(damping * 0.25));
+            }
+            // A one-segment tether's spring, from the anchor (a chain's is in
+            // its step, the one to the end with the cables).
+            if t.chain.is_some() {
+                continue;
+            }
             let params = t.segment_params();
-            let d = first.sample(&b.position) - t.anchor;
+            let d = t.end.sample(&b.position) - t.anchor;
             let len = d.norm();
             if !len.is_finite() || len <= params.rest_length {
                 continue;
@@ -111,13 +127,12 @@ impl Buffers {
             let k = axial_stiffness(&u, len, params.rest_length, params.stiffness);
             add(
                 &mut b.coupling,
-                first,
+                &t.end,
                 &k,
                 &(u * u.transpose() * params.damping),
             );
         }
         const EPS: f64 = 1e-2;
-        let rho = b.air_density;
         for f in &b.foils {
             let Some(aero) = &f.aero else { continue };
             let wind = f.wind;
@@ -137,6 +152,55 @@ impl Buffers {
             let d = n * n.transpose() * (gamma / 3.0);
             for c in &f.corners {
                 add(&mut b.coupling, c, &Mat3::zeros(), &d);
+            }
+        }
+    }
+
+    /// Each segmented line's points by its chain's implicit step (its
+    /// matrix factorised when it is due), into `dv`; a chain whose matrix
+    /// cannot be factorised (a non-finite state) gets NaN, for the
+    /// validation to freeze its structure.
+    fn step_chains(&mut self, dt: f64) {
+        use crate::chain::{ChainArrays, ChainLine};
+        let Buffers {
+            tethers,
+            position,
+            velocity,
+            inv_mass,
+            coupling,
+            force,
+            dv,
+            air_density,
+            ..
+        } = self;
+        let arrays = ChainArrays {
+            position,
+            velocity,
+            inv_mass,
+            coupling,
+        };
+        for t in tethers.iter_mut() {
+            let segment = t.segment_params();
+            let Some(chain) = &mut t.chain else { continue };
+            if !chain.is_factorised() {
+                let line = ChainLine {
+                    anchor: (t.anchor, t.anchor_velocity),
+                    end: (t.end.sample(position), t.end.sample(velocity)),
+                    segment,
+                    drag: t.drag,
+                    air_density: *air_density,
+                    winds: &t.segment_winds,
+                };
+                if chain.factorise(&t.chain_nodes, &arrays, &line, dt).is_err() {
+                    for &i in &t.chain_nodes {
+                        dv[i] = Vector3::repeat(f64::NAN);
+                    }
+                    continue;
+                }
+            }
+            chain.velocity_change(&t.chain_nodes, &arrays, force, &t.anchor_velocity, dt);
+            for (&i, d) in t.chain_nodes.iter().zip(chain.dv()) {
+                dv[i] = *d;
             }
         }
     }
@@ -269,11 +333,19 @@ impl Buffers {
                 let from = k.checked_sub(1).map(|j| t.via[j]);
                 let x = p.sample(&b.position);
                 let v = p.sample(&b.velocity);
-                let s = cable_force(&x, &from_x, &v, &from_v, &params);
-                let mut on_p = s.on_a;
-                let mut on_from = -s.on_a;
+                let (pull, active, s) = match &t.chain {
+                    // A chain's segments as its step takes them.
+                    Some(_) => segment_force(&x, &from_x, &v, &from_v, &params, b.dt),
+                    None => {
+                        let s = cable_force(&x, &from_x, &v, &from_v, &params);
+                        (s.on_a, false, s)
+                    }
+                };
+                let mut on_p = pull;
+                let mut on_from = -pull;
                 if !t.drag.is_none() {
                     let wind = air.at(&((x + from_x) * 0.5));
+                    t.segment_winds[k] = wind;
                     let drag = segment_drag(&from_x, &x, &from_v, &v, &wind, rho, &t.drag);
                     on_p += drag * 0.5;
                     on_from += drag * 0.5;
@@ -281,12 +353,23 @@ impl Buffers {
                 p.apply(&mut b.force, on_p);
                 match from {
                     None => t.pull = on_from,
-                    Some(a) => {
-                        a.apply(&mut b.force, on_from);
-                        if (s.length > params.rest_length) != t.linked_taut[k - 1] {
-                            b.links_stale = true;
-                        }
-                    }
+                    Some(a) => a.apply(&mut b.force, on_from),
+                }
+                // A segment of a chain that went taut or slack since the
+                // chain's matrix was built (see `chain::segment_active`):
+                // build it again in this substep (a stiff segment left out
+                // of the implicit step, or a slack one left in, would be
+                // unstable).
+                if let Some(chain) = &t.chain
+                    && !chain.still_holds(
+                        k,
+                        active,
+                        &((x - from_x) / s.length),
+                        s.length,
+                        params.rest_length,
+                    )
+                {
+                    b.links_stale = true;
                 }
                 length += s.length;
                 t.tension = s.tension;
@@ -308,15 +391,18 @@ impl Buffers {
                 dt,
             ),
             Integrator::ImplicitRods => {
-                use crate::implicit::{REFACTOR_EVERY, apply_velocity_change, free_particle_dv};
+                use crate::implicit::{apply_velocity_change, free_particle_dv, refactor_steps};
                 let refresh =
-                    b.coupling_age >= REFACTOR_EVERY || b.coupling_dt != dt || b.links_stale;
+                    b.coupling_age >= refactor_steps(dt) || b.coupling_dt != dt || b.links_stale;
                 if refresh {
                     b.refresh_couplings();
                     b.coupling_age = 0;
                     b.coupling_dt = dt;
                     for r in &mut b.rods {
                         r.solver.invalidate();
+                    }
+                    for chain in b.tethers.iter_mut().filter_map(|t| t.chain.as_mut()) {
+                        chain.invalidate();
                     }
                 }
                 b.coupling_age += 1;
@@ -344,6 +430,7 @@ impl Buffers {
                         dt,
                     );
                 }
+                b.step_chains(dt);
                 // The cables, across rods.
                 if refresh {
                     b.build_cable_links(dt);

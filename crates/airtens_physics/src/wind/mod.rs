@@ -67,6 +67,12 @@ impl fmt::Display for WindError {
 
 impl std::error::Error for WindError {}
 
+/// The longest step the report's per-step noise ([`WindModel::UniformSpeed`])
+/// is flown at, s: a speed redrawn every step is white noise whose effect on
+/// the kite shrinks as the step shrinks, so its runs compare only at small,
+/// equal steps (the report's figures are reproduced at steps up to this).
+pub const REPORT_NOISE_MAX_STEP: f64 = 1e-3;
+
 /// How the wind varies about its mean.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum WindModel {
@@ -109,6 +115,14 @@ impl Default for WindSpec {
             direction: Vector3::x(),
             model: WindModel::Steady,
         }
+    }
+}
+
+impl WindModel {
+    /// Whether its effect depends on the step (the report's per-step noise:
+    /// flown at steps of at most [`REPORT_NOISE_MAX_STEP`]).
+    pub fn depends_on_step(&self) -> bool {
+        matches!(self, WindModel::UniformSpeed { .. })
     }
 }
 

@@ -1,0 +1,135 @@
+//! The engine's stable step: its estimate of the longest step its integrator
+//! takes without going unstable, and what sets it. With the explicit
+//! integrator that is the bound of every spring, cable and tether (see
+//! [`crate::integrator::StabilityBound`]) and of the foils' aerodynamic
+//! damping. With the implicit rods the rods, cables, tethers and lines are in
+//! the step's matrices, and what stays explicit is the foils' aerodynamic
+//! damping outside their normal (the normal's is in the matrices too): a
+//! foil's force changes with the air's speed relative to it, and an explicit
+//! damping `lambda` on the foil's mass `m` is stable for steps below
+//! `2 m / lambda`. The estimate is taken at the state the simulation is in;
+//! it falls as the airspeed rises.
+
+use super::buffers::Buffers;
+use super::elements::FoilId;
+use super::settings::Integrator;
+use crate::Vector3;
+use crate::foil::foil_aero_with;
+use crate::implicit::Mat3;
+
+/// Simulated seconds between two estimates (and at the first advance after
+/// elements were added or removed): the foils' damping changes with the
+/// flight, slowly next to a step.
+pub const ESTIMATE_EVERY: f64 = 0.25;
+
+/// What sets the stable step.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum StableLimit {
+    /// Nothing: no element limits the step (no foil in the air yet).
+    #[default]
+    Nothing,
+    /// The explicit integrator's bound on the rods, cables and tethers.
+    Springs,
+    /// A foil's aerodynamic damping that the step leaves explicit.
+    Foil(FoilId),
+}
+
+/// The engine's estimate of its longest stable step.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct StableStep {
+    /// The step, s (infinite when nothing limits it).
+    pub step: f64,
+    /// What sets it.
+    pub limit: StableLimit,
+}
+
+impl Default for StableStep {
+    fn default() -> Self {
+        StableStep {
+            step: f64::INFINITY,
+            limit: StableLimit::Nothing,
+        }
+    }
+}
+
+impl StableStep {
+    /// The shorter of the two.
+    fn min(self, other: StableStep) -> StableStep {
+        if other.step < self.step { other } else { self }
+    }
+}
+
+/// The difference step of the foils' damping, m/s (as in the implicit
+/// step's own linearisation).
+const VELOCITY_STEP: f64 = 1e-2;
+
+impl Buffers {
+    /// The stable step at the current state (see the module's doc).
+    pub(crate) fn stable_step(&self) -> StableStep {
+        let springs = match self.integrator {
+            Integrator::SymplecticEuler => StableStep {
+                step: self.stability_limit(),
+                limit: StableLimit::Springs,
+            },
+            Integrator::ImplicitRods => StableStep::default(),
+        };
+        self.foils_stable_step().min(springs)
+    }
+
+    /// The shortest `2 m / lambda` of the foils: `lambda` the largest
+    /// damping (eigenvalue of the symmetric part of `-dF/dv`, `v` the foil's
+    /// velocity, by central differences) that the integrator leaves
+    /// explicit, `m` the masses the foil's force is shared by.
+    fn foils_stable_step(&self) -> StableStep {
+        let b = self;
+        let mut best = StableStep::default();
+        for f in &b.foils {
+            // A foil held still (frozen, its structure gone non-finite, or
+            // pinned) steps nothing.
+            let held = |c: &crate::attachment::AttachPoint| b.pinned[c.i] && b.pinned[c.j];
+            if f.corners.iter().all(held) {
+                continue;
+            }
+            let x = f.corners.map(|c| c.sample(&b.position));
+            let v = f.corners.map(|c| c.sample(&b.velocity));
+            let wind = f.wind;
+            let force =
+                |dv: Vector3| foil_aero_with(&x, &v.map(|v| v + dv), &wind, b.air_density, f.model);
+            let Some(aero) = force(Vector3::zeros()) else {
+                continue;
+            };
+            let mut jacobian = Mat3::zeros();
+            for axis in 0..3 {
+                let mut e = Vector3::zeros();
+                e[axis] = VELOCITY_STEP;
+                let (Some(plus), Some(minus)) = (force(e), force(-e)) else {
+                    continue;
+                };
+                jacobian.set_column(axis, &(-(plus.force - minus.force) / (2.0 * VELOCITY_STEP)));
+            }
+            let mut damping = (jacobian + jacobian.transpose()) * 0.5;
+            if b.integrator == Integrator::ImplicitRods {
+                // The normal's damping is in the matrices.
+                let n = aero.frame.normal;
+                let gamma = n.dot(&(damping * n)).max(0.0);
+                damping -= n * n.transpose() * gamma;
+            }
+            let lambda = damping
+                .symmetric_eigenvalues()
+                .iter()
+                .copied()
+                .fold(0.0, f64::max);
+            let masses = f
+                .split_masses
+                .unwrap_or_else(|| f.corners.map(|c| c.sample_scalar(&b.mass)));
+            let mass: f64 = masses.iter().sum();
+            if lambda > 0.0 && mass > 0.0 && lambda.is_finite() {
+                best = best.min(StableStep {
+                    step: 2.0 * mass / lambda,
+                    limit: StableLimit::Foil(f.id),
+                });
+            }
+        }
+        best
+    }
+}
