@@ -113,6 +113,28 @@ impl StepsTaken {
         }
     }
 
+    /// Takes in another flight's steps (for a command's summary of all its
+    /// flights).
+    pub fn merge(&mut self, other: &StepsTaken) {
+        self.shortest = self.shortest.min(other.shortest);
+        self.longest = self.longest.max(other.longest);
+        self.smallest_stable = self.smallest_stable.min(other.smallest_stable);
+        for l in &other.limits {
+            if !self.limits.contains(l) {
+                self.limits.push(*l);
+            }
+        }
+    }
+
+    /// The steps of all of `records`, merged.
+    pub fn of_all<'a>(records: impl IntoIterator<Item = &'a FlightRecord>) -> StepsTaken {
+        let mut all = StepsTaken::default();
+        for r in records {
+            all.merge(&r.steps);
+        }
+        all
+    }
+
     /// The steps and why, for tables and logs: "15.625 ms (the tick; stable
     /// step at least 22.7 ms)".
     pub fn describe(&self) -> String {

@@ -145,11 +145,27 @@ pub struct BenchPlan {
     pub accuracy_seconds: f64,
 }
 
-/// The engine's explicit stability estimate for a workload at launch, s.
+/// The engine's stable step for a workload, s: the smallest it gave at
+/// launch and over the first 5 s of flight (the foils' damping, which sets
+/// it with the implicit rods, needs the wind: at launch it is still ramping
+/// up), flown at 1 ms with the implicit rods and at half the launch figure
+/// with the explicit scheme.
 pub fn stability_estimate(workload: &Workload, nodes: usize, integrator: Integrator) -> f64 {
     let mut sim = bench_engine(workload, nodes, integrator, 1e-4);
     sim.advance(0);
-    sim.stable_dt()
+    let launch = sim.stable_dt();
+    let dt = match integrator {
+        Integrator::ImplicitRods => 1e-3,
+        Integrator::SymplecticEuler => 0.5 * launch,
+    };
+    let mut sim = bench_engine(workload, nodes, integrator, dt);
+    let per_quarter = (0.25 / dt).ceil() as u64;
+    let mut smallest = launch;
+    for _ in 0..20 {
+        sim.advance(per_quarter);
+        smallest = smallest.min(sim.stable_dt());
+    }
+    smallest
 }
 
 /// Times one configuration: medians of `repeats` runs of `steps` steps,
@@ -243,7 +259,7 @@ pub fn step_table(plan: &BenchPlan, mut progress: impl FnMut(&str)) -> Vec<StepR
 /// The step table as markdown, with each steady turn against `reference`.
 pub fn step_table_markdown(rows: &[StepRow], reference: Option<(usize, f64, Steady)>) -> String {
     let mut md = String::from(
-        "| kite | integrator | N | dt (ms) | largest stable dt (ms) | plugin us/step | plugin RTF | engine us/step | engine RTF | plugin / engine | steering angle (deg) | tether tension (N) |\n|---|---|---|---|---|---|---|---|---|---|---|---|\n",
+        "| kite | integrator | N | dt (ms) | stable step estimate (ms) | largest stable dt (ms) | plugin us/step | plugin RTF | engine us/step | engine RTF | plugin / engine | steering angle (deg) | tether tension (N) |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|\n",
     );
     for r in rows {
         let integrator = match r.integrator {
@@ -266,11 +282,12 @@ pub fn step_table_markdown(rows: &[StepRow], reference: Option<(usize, f64, Stea
             (None, _) => ("-".to_owned(), "-".to_owned()),
         };
         md += &format!(
-            "| {} | {integrator} | {} | {:.4}{} | {stable} | {:.2} | {:.0}x | {:.2} | {:.0}x | {:.2} | {angle} | {tension} |\n",
+            "| {} | {integrator} | {} | {:.4}{} | {:.2} | {stable} | {:.2} | {:.0}x | {:.2} | {:.0}x | {:.2} | {angle} | {tension} |\n",
             r.kite,
             r.nodes,
             r.dt * 1e3,
             if r.healthy { "" } else { " (went unhealthy)" },
+            r.estimate * 1e3,
             r.plugin_us,
             r.dt * 1e6 / r.plugin_us,
             r.engine_us,
@@ -614,35 +631,45 @@ pub fn obstacle_table(
     )
 }
 
+/// The lab's design with its tether as the `line` study's line of
+/// `segments` segments (the massless spring for one).
+pub fn line_design(lab: &crate::experiments::Lab, segments: usize) -> KiteDesign {
+    let mut design = lab.design.clone();
+    if segments > 1 {
+        let t = &mut design.tether;
+        t.segments = segments;
+        t.line_density = crate::line::LINE_DENSITY;
+        t.diameter = crate::line::LINE_DIAMETER;
+        t.drag_coefficient = crate::line::LINE_DRAG_COEFFICIENT;
+    }
+    design
+}
+
 /// Times the reference kite at `nodes` per rod and step `dt` (full right
 /// input, implicit rods, steady wind) on its massless one-segment tether
 /// and on a line of 10 and 30 segments that sags and drags (the `line`
 /// study's line). Medians of `repeats` runs of `steps` steps, taking turns;
-/// markdown against the single segment.
+/// markdown against the single segment, with each line's largest stable
+/// step when `search_stability` (bisection over 60 s flights of full input,
+/// as the step table's).
 pub fn line_table(
     lab: &crate::experiments::Lab,
     nodes: usize,
     dt: f64,
-    steps: usize,
-    repeats: usize,
+    (steps, repeats): (usize, usize),
+    search_stability: bool,
 ) -> String {
     let segments = [1usize, 10, 30];
     let mut apps: Vec<App> = segments
         .iter()
         .map(|&n| {
-            let mut lab = crate::experiments::Lab {
+            let lab = crate::experiments::Lab {
                 nodes,
                 dt: Some(dt),
                 integrator: Integrator::ImplicitRods,
+                design: line_design(lab, n),
                 ..lab.clone()
             };
-            if n > 1 {
-                let t = &mut lab.design.tether;
-                t.segments = n;
-                t.line_density = crate::line::LINE_DENSITY;
-                t.diameter = crate::line::LINE_DIAMETER;
-                t.drag_coefficient = crate::line::LINE_DRAG_COEFFICIENT;
-            }
             let f = lab.flight(lab.design.size, crate::experiments::WindCase::Steady, 0.0);
             let (mut app, kite) = f.app();
             app.world_mut().get_mut::<KiteSteering>(kite).unwrap().input = 1.0;
@@ -650,13 +677,23 @@ pub fn line_table(
             app
         })
         .collect();
-    compare_apps(
+    let mut md = compare_apps(
         &mut apps,
         &segments,
         steps,
         repeats,
         ("tether segments", "one segment"),
-    )
+    );
+    if search_stability {
+        md += "\nLargest stable step (60 s of full right input, bisected to 5%; 50 ms is the top of the search):\n\n| tether segments | largest stable dt (ms) |\n|---|---|\n";
+        for &n in &segments {
+            let w = Workload::Design(Box::new(line_design(lab, n)));
+            let largest =
+                largest_stable_dt(&w, nodes, Integrator::ImplicitRods, (1e-3, 5e-2), 60.0);
+            md += &format!("| {n} | {:.2} |\n", largest * 1e3);
+        }
+    }
+    md
 }
 
 /// Times each app (labelled by `labels`) `repeats` times for `steps` steps,

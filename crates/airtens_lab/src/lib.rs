@@ -22,3 +22,4 @@ pub mod summary;
 pub mod sweep;
 pub mod track;
 pub mod turbulence;
+pub mod world;

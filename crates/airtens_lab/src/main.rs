@@ -410,6 +410,20 @@ struct BenchArgs {
     /// Skip the table of step cost per wind model.
     #[arg(long)]
     no_wind_table: bool,
+    /// Only the game's world table: the reference kite through the plugin at
+    /// its defaults on one core, plain and with a 30-segment line, IEC
+    /// turbulence with shear and 100 static obstacles, each row's turn
+    /// against a 1 ms run; the last line is `world: <factor>x real time at
+    /// dt <ms> ms`.
+    #[arg(long)]
+    world: bool,
+    /// Simulated seconds per timing run of the world table.
+    #[arg(long, default_value_t = 40.0)]
+    world_seconds: f64,
+    /// Seconds of full right input for the world table's turns (the turn
+    /// settles slowly: 90 s puts the steady wind's within 0.1% of its end).
+    #[arg(long, default_value_t = 90.0)]
+    world_turn_seconds: f64,
 }
 
 #[derive(Args, Clone)]
@@ -632,6 +646,12 @@ fn run(cli: Cli) -> Result<(), String> {
             .filter_map(|(w, r)| failure(&format!("the turn in {}", w.name()), r))
             .collect::<Vec<_>>()
     };
+    let steps_of = |records: Vec<&airtens_harness::FlightRecord>| {
+        println!(
+            "steps: {}",
+            airtens_harness::StepsTaken::of_all(records).describe()
+        );
+    };
     let wrote = |names: &[&str]| {
         for n in names {
             println!("wrote {}", lab.out.join(n).display());
@@ -660,6 +680,7 @@ fn run(cli: Cli) -> Result<(), String> {
                     airtens_lab::summary::margin_note(r.record.smallest_margin.as_ref())
                 );
             }
+            steps_of(runs.iter().map(|r| &r.record).collect());
             wrote(&["stability.csv", "stability.png"]);
             if s.seeds > 1 {
                 print!(
@@ -676,12 +697,14 @@ fn run(cli: Cli) -> Result<(), String> {
         Command::Steer(t) => {
             let runs = turn_of(t, &winds(c, &turn_winds)?);
             write_steer(&lab, &runs)?;
+            steps_of(runs.runs.iter().map(|(_, r)| r).collect());
             wrote(&["steer.csv", "steer.png"]);
             check_flights(turn_failures(&runs), runs.runs.len())?;
         }
         Command::Tensions(t) => {
             let runs = turn_of(t, &winds(c, &turn_winds)?);
             write_tensions(&lab, &runs)?;
+            steps_of(runs.runs.iter().map(|(_, r)| r).collect());
             wrote(&["tensions.csv", "tensions.png"]);
             check_flights(turn_failures(&runs), runs.runs.len())?;
         }
@@ -939,6 +962,12 @@ fn run(cli: Cli) -> Result<(), String> {
             let md = summary(&runs, &turn, SETTLE)?;
             std::fs::write(lab.out.join("summary.md"), &md).map_err(|e| e.to_string())?;
             print!("{md}");
+            steps_of(
+                runs.iter()
+                    .map(|r| &r.record)
+                    .chain(turn.runs.iter().map(|(_, r)| r))
+                    .collect(),
+            );
             wrote(&[
                 "stability.csv",
                 "stability.png",
@@ -1141,6 +1170,56 @@ fn live_bytes() -> usize {
     LIVE_BYTES.load(std::sync::atomic::Ordering::Relaxed)
 }
 
+/// `bench --world`: the game's world table, written to `world.md`; fails
+/// when a world went unhealthy or did not fly its turn.
+fn world_bench(lab: &Lab, b: &BenchArgs) -> Result<(), String> {
+    use airtens_lab::world::*;
+    if !(b.world_seconds > 0.0 && b.world_turn_seconds > 0.0) {
+        return Err("--world-seconds and --world-turn-seconds must be positive".to_owned());
+    }
+    let rows = world_table(
+        lab,
+        (10.0, b.world_seconds, b.repeats.max(1)),
+        b.world_turn_seconds,
+        |what| eprintln!("world: {what}"),
+    );
+    let mut md = format!(
+        "The game's world ({}, N = {WORLD_NODES}, through the plugin at its default settings \
+         (the step chosen), Bevy's 64 Hz tick, one core: single-threaded schedules, no islands; \
+         medians of {} runs of {} s after 10 s of warm-up, full right input; the line: {WORLD_SEGMENTS} \
+         segments of the `line` study's line; the wind: IEC turbulence at {} % with power-law \
+         shear 0.2 at 25 m; the obstacles: poles and boxes 6 m apart around the anchor, clear of \
+         the line. Plugin: the plugin's systems per tick; whole frame: `App::update`, Bevy's own \
+         frame included. Turns: mean over the last third of {} s, against the same world at a \
+         fixed 1 ms step):\n\n",
+        lab.design.name,
+        b.repeats.max(1),
+        b.world_seconds,
+        100.0 * WORLD_TURBULENCE_INTENSITY,
+        b.world_turn_seconds,
+    );
+    md += &world_markdown(&rows);
+    std::fs::write(lab.out.join("world.md"), &md).map_err(|e| e.to_string())?;
+    print!("{md}");
+    println!("wrote {}", lab.out.join("world.md").display());
+    let failed: Vec<&str> = rows
+        .iter()
+        .filter(|r| !r.healthy || r.turn.is_none() || r.reference.is_none())
+        .map(|r| r.case.name)
+        .collect();
+    if let Some(line) = world_line(&rows) {
+        println!("{line}");
+    }
+    if failed.is_empty() {
+        Ok(())
+    } else {
+        Err(format!(
+            "these worlds went unhealthy or did not fly their turn: {}",
+            failed.join(", ")
+        ))
+    }
+}
+
 fn bench(lab: &Lab, b: &BenchArgs) -> Result<(), String> {
     use airtens_harness::{SUBSTEPS, Workload, steady_turn};
     use airtens_lab::bench::*;
@@ -1154,6 +1233,9 @@ fn bench(lab: &Lab, b: &BenchArgs) -> Result<(), String> {
         return Err(format!(
             "--resolutions: a rod needs at least 3 nodes, got {n}"
         ));
+    }
+    if b.world {
+        return world_bench(lab, b);
     }
     let plan = BenchPlan {
         design: lab.design.clone(),
@@ -1246,8 +1328,8 @@ fn bench(lab: &Lab, b: &BenchArgs) -> Result<(), String> {
         lab,
         b.scaling_nodes,
         b.implicit_dt,
-        plan.steps,
-        plan.repeats,
+        (plan.steps, plan.repeats),
+        plan.search_stability,
     );
     eprintln!("timing the trim and stability analysis");
     md += &format!(

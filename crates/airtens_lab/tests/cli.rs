@@ -262,3 +262,51 @@ fn the_collision_study_runs_at_its_own_step_and_refuses_too_few_cases() {
     assert_ne!(code, 0);
     assert!(stderr.contains("--cases must be at least 3"), "{stderr}");
 }
+
+#[test]
+fn the_world_bench_writes_its_table_and_ends_on_the_machine_readable_line() {
+    let dir = scratch("world");
+    let out = Command::new(env!("CARGO_BIN_EXE_airtens_lab"))
+        .args([
+            "--out",
+            dir.to_str().unwrap(),
+            "--turbulence-cells",
+            "256,16,16",
+            "bench",
+            "--world",
+            "--repeats",
+            "1",
+            "--world-seconds",
+            "0.25",
+            "--world-turn-seconds",
+            "1.5",
+        ])
+        .current_dir(concat!(env!("CARGO_MANIFEST_DIR"), "/../.."))
+        .output()
+        .expect("the lab runs");
+    let (stdout, stderr) = (
+        String::from_utf8_lossy(&out.stdout),
+        String::from_utf8_lossy(&out.stderr),
+    );
+    assert!(out.status.success(), "{stderr}");
+    let last = stdout.lines().last().unwrap_or_default();
+    // `world: <factor>x real time at dt <step> ms`, the step the chosen one.
+    let rest = last.strip_prefix("world: ").expect(last);
+    let (factor, step) = rest.split_once("x real time at dt ").expect(last);
+    assert!(factor.parse::<f64>().unwrap() > 0.0, "{last}");
+    assert_eq!(step, "15.625 ms", "{last}");
+    let md = std::fs::read_to_string(dir.join("world.md")).unwrap();
+    for row in [
+        "| plain kite |",
+        "| + 30-segment line |",
+        "| + IEC turbulence and shear |",
+        "| + 100 static obstacles |",
+    ] {
+        let line = md.lines().find(|l| l.starts_with(row)).expect(row);
+        assert!(line.contains("one step per tick"), "{line}");
+        assert!(
+            line.contains(" vs "),
+            "each turn against the 1 ms run: {line}"
+        );
+    }
+}

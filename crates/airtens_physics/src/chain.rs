@@ -14,8 +14,9 @@
 //! (its axial stiffness and the geometric term `T / l (I - u u^T)`, see
 //! [`axial_stiffness`]) and `D` their damping along the line and the line's
 //! cross-flow drag ([`crate::line::segment_drag_damping`]). Each segment
-//! couples only neighbouring points, so the matrix is block-tridiagonal and
-//! its factorisation and solve cost is linear in the segments. The segment
+//! couples only neighbouring points, so the matrix is block-tridiagonal
+//! ([`BlockTridiagonal`]) and its factorisation and solve cost is linear in
+//! the segments. The segment
 //! from the last point to the line's end is not in the chain (its end is on
 //! the kite, in another block): the engine takes it in with the kite's cables
 //! (see `sim::cable_coupling`), and only its drag's share on the last point
@@ -23,7 +24,7 @@
 //! velocity relative to the anchor's.
 
 use crate::Vector3;
-use crate::implicit::{BlockBand, Mat3, NodeCoupling, NotPositiveDefinite, axial_stiffness};
+use crate::implicit::{BlockTridiagonal, Mat3, NodeCoupling, NotPositiveDefinite, axial_stiffness};
 use crate::line::{LineDrag, segment_drag_damping};
 use crate::spring::{LinkForce, SpringParams, cable_force};
 
@@ -64,7 +65,7 @@ pub struct ChainArrays<'a> {
 /// Working storage of one chain's implicit step.
 #[derive(Clone, Debug, Default)]
 pub struct ChainSolver {
-    matrix: BlockBand,
+    matrix: BlockTridiagonal,
     /// The anchor segment's stiffness block at the factorisation.
     anchor_stiffness: Mat3,
     /// Each inner segment's stiffness block (point `k` to `k + 1`).
@@ -75,8 +76,10 @@ pub struct ChainSolver {
     /// and each one's direction and stretch then.
     taut: Vec<bool>,
     built_on: Vec<(Vector3, f64)>,
-    /// The largest turn of a segment, rad, the matrix stays valid for.
+    /// The largest turn of a segment, rad, the matrix stays valid for, and
+    /// its cosine.
     max_turn: f64,
+    max_turn_cos: f64,
     rhs: Vec<Vector3>,
     any_held: bool,
     factorised: bool,
@@ -121,6 +124,77 @@ pub fn segment_force(
     (u * tension, true, cable)
 }
 
+/// One segment of a chain in a step, from its end `a` to its end `b`: the
+/// forces on its ends (its spring as [`segment_force`] takes it, and its
+/// cross-flow drag in `wind`, half on each end, see
+/// [`crate::line::segment_drag`]), whether it is active, and the
+/// tension-only law's tension and its length (for reports). The same as
+/// those two functions, with the segment's axis found once.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SegmentStep {
+    /// Force on `a`, N.
+    pub on_a: Vector3,
+    /// Force on `b`, N.
+    pub on_b: Vector3,
+    /// Whether it is in the step's implicit solve (see [`segment_active`]).
+    pub active: bool,
+    /// The tension it carries now, N (zero when slack).
+    pub tension: f64,
+    /// Its length, m.
+    pub length: f64,
+    /// Unit vector from `a` to `b` (zero for a segment of no length).
+    pub direction: Vector3,
+}
+
+/// See [`SegmentStep`].
+#[allow(clippy::too_many_arguments)]
+pub fn segment_step(
+    (xa, va): (&Vector3, &Vector3),
+    (xb, vb): (&Vector3, &Vector3),
+    p: &SpringParams,
+    drag: &LineDrag,
+    wind: &Vector3,
+    rho: f64,
+    dt: f64,
+) -> SegmentStep {
+    let d = xb - xa;
+    let length = d.norm();
+    if !(length > 0.0 && length.is_finite()) {
+        return SegmentStep {
+            on_a: Vector3::zeros(),
+            on_b: Vector3::zeros(),
+            active: false,
+            tension: 0.0,
+            length,
+            direction: Vector3::zeros(),
+        };
+    }
+    let u = d / length;
+    let rate = (vb - va).dot(&u);
+    let stretch = length - p.rest_length;
+    let spring = p.stiffness * stretch + p.damping * rate;
+    let tension = if stretch > 0.0 { spring.max(0.0) } else { 0.0 };
+    let active = segment_active(length, rate, p.rest_length, dt);
+    let pull = if active { u * spring } else { Vector3::zeros() };
+    let mut step = SegmentStep {
+        on_a: pull,
+        on_b: -pull,
+        active,
+        tension,
+        length,
+        direction: u,
+    };
+    if !drag.is_none() {
+        let relative = wind - (va + vb) * 0.5;
+        let across = relative - u * relative.dot(&u);
+        let force =
+            across * (0.5 * rho * drag.drag_coefficient * drag.diameter * length * across.norm());
+        step.on_a += force * 0.5;
+        step.on_b += force * 0.5;
+    }
+    step
+}
+
 /// A segment's unit vector and length when it is active.
 fn active(
     a: (Vector3, Vector3),
@@ -141,13 +215,14 @@ impl ChainSolver {
     /// Storage for a chain of `points` points.
     pub fn new(points: usize) -> Self {
         ChainSolver {
-            matrix: BlockBand::new(points),
+            matrix: BlockTridiagonal::new(points),
             anchor_stiffness: Mat3::zeros(),
             stiffness: vec![Mat3::zeros(); points.saturating_sub(1)],
             coupling_stiffness: vec![Mat3::zeros(); points],
             taut: vec![false; points + 1],
             built_on: vec![(Vector3::zeros(), 0.0); points + 1],
             max_turn: 0.0,
+            max_turn_cos: 1.0,
             rhs: vec![Vector3::zeros(); points],
             any_held: false,
             factorised: false,
@@ -184,7 +259,7 @@ impl ChainSolver {
             return true;
         }
         let (built_u, built_stretch) = self.built_on[k];
-        let turned = u.dot(&built_u) < self.max_turn.cos();
+        let turned = u.dot(&built_u) < self.max_turn_cos;
         let stretched = length - rest > 1.2 * built_stretch.max(0.0) + 1e-6 * rest;
         !(turned || stretched)
     }
@@ -276,6 +351,7 @@ impl ChainSolver {
             .map(|w| 1.0 / w)
             .fold(f64::INFINITY, f64::min);
         self.max_turn = (0.5 * (lightest / (params.stiffness * dt * dt)).sqrt()).clamp(1e-3, 0.1);
+        self.max_turn_cos = self.max_turn.cos();
         self.any_held = false;
         for (k, &i) in nodes.iter().enumerate() {
             if arrays.inv_mass[i] == 0.0 {
@@ -498,6 +574,35 @@ mod tests {
                 (lhs - rhs).abs() < 1e-6 * rhs.abs().max(1e-3),
                 "row {row}: {lhs} vs {rhs}"
             );
+        }
+    }
+
+    #[test]
+    fn a_segments_step_is_its_spring_and_its_drag() {
+        // Against segment_force and segment_drag, taut, slack, and slack but
+        // pulled taut within the step.
+        let p = SpringParams {
+            rest_length: 1.0,
+            stiffness: 3000.0,
+            damping: 2.0,
+        };
+        let wind = Vector3::new(6.0, 0.5, -1.0);
+        let (xa, va) = (Vector3::new(0.1, 0.2, 0.0), Vector3::new(0.3, -0.1, 0.2));
+        for (stretch, vb) in [
+            (1.02, Vector3::new(-0.2, 0.4, 0.1)),
+            (0.95, Vector3::new(0.0, 0.1, 0.0)),
+            (0.999, Vector3::new(0.9, 0.8, 0.0)),
+        ] {
+            let xb = xa + Vector3::new(0.6, 0.8, 0.0) * stretch;
+            let dt = 0.016;
+            let s = segment_step((&xa, &va), (&xb, &vb), &p, &DRAG, &wind, 1.2, dt);
+            let (spring, active, cable) = segment_force(&xa, &xb, &va, &vb, &p, dt);
+            let drag = segment_drag(&xa, &xb, &va, &vb, &wind, 1.2, &DRAG);
+            assert!((s.on_a - (spring + drag * 0.5)).norm() < 1e-9, "{stretch}");
+            assert!((s.on_b - (-spring + drag * 0.5)).norm() < 1e-9, "{stretch}");
+            assert_eq!(s.active, active);
+            assert!((s.tension - cable.tension).abs() < 1e-9);
+            assert!((s.length - cable.length).abs() < 1e-15);
         }
     }
 

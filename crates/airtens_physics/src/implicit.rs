@@ -255,6 +255,91 @@ impl BlockBand {
     }
 }
 
+/// A symmetric positive definite block-tridiagonal matrix of 3x3 blocks
+/// (block row `j` couples only with `j - 1`: a chain of point masses),
+/// factorised in place as `L L^T`; a third less work than [`BlockBand`].
+#[derive(Clone, Debug, Default)]
+pub struct BlockTridiagonal {
+    /// `blocks[j] = [A(j, j), A(j, j - 1)]`; after factorising,
+    /// `[L(j, j)^-1, L(j, j - 1)]`.
+    blocks: Vec<[Mat3; 2]>,
+}
+
+impl BlockTridiagonal {
+    /// A zero matrix of `n` block rows.
+    pub fn new(n: usize) -> Self {
+        BlockTridiagonal {
+            blocks: vec![[Mat3::zeros(); 2]; n],
+        }
+    }
+
+    /// Number of block rows.
+    pub fn len(&self) -> usize {
+        self.blocks.len()
+    }
+
+    /// Whether there are no block rows.
+    pub fn is_empty(&self) -> bool {
+        self.blocks.is_empty()
+    }
+
+    /// Sets every block to zero.
+    pub fn clear(&mut self) {
+        self.blocks.fill([Mat3::zeros(); 2]);
+    }
+
+    /// Adds `m` to block `(i, j)` (and its transpose to `(j, i)`), `i - j` in `0..=1`.
+    #[inline]
+    pub fn add(&mut self, i: usize, j: usize, m: &Mat3) {
+        self.blocks[i][i - j] += m;
+    }
+
+    /// Makes block row and column `j` those of the identity (fixed unknowns).
+    pub fn pin(&mut self, j: usize) {
+        self.blocks[j] = [Mat3::identity(), Mat3::zeros()];
+        if let Some(row) = self.blocks.get_mut(j + 1) {
+            row[1] = Mat3::zeros();
+        }
+    }
+
+    /// Factorises in place (`A = L L^T`).
+    pub fn factor(&mut self) -> Result<(), NotPositiveDefinite> {
+        let n = self.blocks.len();
+        for j in 0..n {
+            let [ajj, lj1] = self.blocks[j];
+            let s = ajj - lj1 * lj1.transpose();
+            let inv = inverse_cholesky(&s).ok_or(NotPositiveDefinite(j))?;
+            self.blocks[j][0] = inv;
+            if j + 1 < n {
+                // L(j+1, j) = A(j+1, j) L(j, j)^-T
+                let a = self.blocks[j + 1][1];
+                self.blocks[j + 1][1] = a * inv.transpose();
+            }
+        }
+        Ok(())
+    }
+
+    /// Solves `A x = b` in place after [`Self::factor`].
+    pub fn solve(&self, b: &mut [Vector3]) {
+        let n = self.blocks.len();
+        for j in 0..n {
+            let [inv, l1] = &self.blocks[j];
+            let mut t = b[j];
+            if j >= 1 {
+                t -= l1 * b[j - 1];
+            }
+            b[j] = inv * t;
+        }
+        for j in (0..n).rev() {
+            let mut t = b[j];
+            if j + 1 < n {
+                t -= self.blocks[j + 1][1].tr_mul(&b[j + 1]);
+            }
+            b[j] = self.blocks[j][0].tr_mul(&t);
+        }
+    }
+}
+
 /// Where a dense factor's non-zeros are: each row's first non-zero column,
 /// and for each column the rows below the diagonal that reach it (in
 /// order), for the back substitution.
@@ -665,20 +750,66 @@ mod tests {
         let x_true: Vec<Vector3> = (0..n)
             .map(|i| Vector3::new((i as f64).sin(), (2.0 * i as f64).cos(), i as f64 * 0.1))
             .collect();
-        let mut b: Vec<Vector3> = (0..n)
-            .map(|i| {
-                Vector3::from_fn(|r, _| {
-                    (0..3 * n)
-                        .map(|c| full(3 * i + r, c) * x_true[c / 3][c % 3])
-                        .sum()
-                })
-            })
-            .collect();
+        let mut b = dense_product(n, full, &x_true);
         a.factor().unwrap();
         a.solve(&mut b);
         for (x, t) in b.iter().zip(&x_true) {
             assert!((x - t).norm() < 1e-12, "{x} vs {t}");
         }
+    }
+
+    /// `A x` for a block matrix of `n` block rows given entry by entry.
+    fn dense_product(n: usize, full: impl Fn(usize, usize) -> f64, x: &[Vector3]) -> Vec<Vector3> {
+        (0..n)
+            .map(|i| {
+                Vector3::from_fn(|r, _| {
+                    (0..3 * n)
+                        .map(|c| full(3 * i + r, c) * x[c / 3][c % 3])
+                        .sum()
+                })
+            })
+            .collect()
+    }
+
+    #[test]
+    fn block_tridiagonal_solves_against_a_dense_product_and_refuses_indefinite() {
+        let n = 6;
+        let mut a = BlockTridiagonal::new(n);
+        let entry = |r: usize, c: usize| ((r * 5 + c * 7) % 9) as f64 * 0.2 - 0.8;
+        let mut blocks = vec![[Mat3::zeros(); 2]; n];
+        for (i, row) in blocks.iter_mut().enumerate() {
+            for (k, block) in row.iter_mut().enumerate().take(i.min(1) + 1) {
+                let mut m = Mat3::from_fn(|r, c| entry(3 * i + r, 3 * (i - k) + c));
+                if k == 0 {
+                    m = (m + m.transpose()) / 2.0 + Mat3::from_diagonal_element(12.0);
+                }
+                *block = m;
+                a.add(i, i - k, &m);
+            }
+        }
+        let full = |r: usize, c: usize| -> f64 {
+            let (i, j) = (r / 3, c / 3);
+            match i as isize - j as isize {
+                0 => blocks[i][0][(r % 3, c % 3)],
+                1 => blocks[i][1][(r % 3, c % 3)],
+                -1 => blocks[j][1][(c % 3, r % 3)],
+                _ => 0.0,
+            }
+        };
+        let x_true: Vec<Vector3> = (0..n)
+            .map(|i| Vector3::new((i as f64).cos(), 0.3 * i as f64, -(i as f64).sin()))
+            .collect();
+        let mut b = dense_product(n, full, &x_true);
+        a.factor().unwrap();
+        a.solve(&mut b);
+        for (x, t) in b.iter().zip(&x_true) {
+            assert!((x - t).norm() < 1e-12, "{x} vs {t}");
+        }
+        let mut bad = BlockTridiagonal::new(2);
+        bad.add(0, 0, &Mat3::identity());
+        bad.add(1, 1, &Mat3::identity());
+        bad.add(1, 0, &Mat3::from_diagonal_element(2.0));
+        assert_eq!(bad.factor(), Err(NotPositiveDefinite(1)));
     }
 
     #[test]

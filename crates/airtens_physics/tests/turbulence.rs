@@ -143,6 +143,53 @@ fn the_same_seed_gives_the_same_field_and_another_seed_another() {
 }
 
 #[test]
+fn the_sample_is_the_trilinear_blend_of_the_eight_cells_around_it() {
+    // Against the blend written out from the cells, at points across the
+    // grid's periodic edges and on cell boundaries (bit for bit).
+    let small = TurbulenceSpec {
+        grid: TurbulenceGrid {
+            cells: [64, 8, 8],
+            spacing: [2.0, 2.0, 2.0],
+        },
+        ..spec(3)
+    };
+    let f = TurbulenceField::generate(&small).unwrap();
+    for i in 0..200 {
+        let p = [
+            -150.0 + i as f64 * 1.731,
+            -20.0 + i as f64 * 0.377,
+            -5.0 + (i % 17) as f64 * 1.25,
+        ];
+        let mut cell = [0isize; 3];
+        let mut frac = [0.0; 3];
+        for k in 0..3 {
+            let x = p[k] / 2.0;
+            cell[k] = x.floor() as isize;
+            frac[k] = x - x.floor();
+        }
+        let mut blend = [0.0; 3];
+        for corner in 0..8 {
+            let o = [corner & 1, (corner >> 1) & 1, (corner >> 2) & 1];
+            let w: f64 = (0..3)
+                .map(|k| if o[k] == 1 { frac[k] } else { 1.0 - frac[k] })
+                .product();
+            if w == 0.0 {
+                continue;
+            }
+            let v = f.cell(
+                cell[0] + o[0] as isize,
+                cell[1] + o[1] as isize,
+                cell[2] + o[2] as isize,
+            );
+            for c in 0..3 {
+                blend[c] += w * v[c];
+            }
+        }
+        assert_eq!(f.sample(p[0], p[1], p[2]), blend, "at {p:?}");
+    }
+}
+
+#[test]
 fn bad_turbulence_and_shear_are_refused() {
     let mut bad = spec(0);
     bad.intensity = Intensity::Given(-0.1);

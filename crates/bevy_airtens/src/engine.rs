@@ -70,6 +70,7 @@ pub(crate) struct EntityMaps {
     pub tethers: Vec<(Entity, TetherId, Entity)>,
     pub kites: Vec<(Entity, KiteId)>,
     pub obstacles: Vec<(Entity, ObstacleId)>,
+    pub obstacle: HashMap<Entity, ObstacleId>,
 }
 
 impl PhysicsEngine {
@@ -352,6 +353,7 @@ impl PhysicsEngine {
             obstacle.user_data = e.to_bits();
             let id = self.sim.add_obstacle(obstacle);
             self.maps.obstacles.push((e, id));
+            self.maps.obstacle.insert(e, id);
         }
         for &e in &registry.kites {
             let Some(kite) = world.get::<Kite>(e) else {
@@ -467,6 +469,14 @@ fn reel(t: &Tether) -> MotorLimits {
     }
 }
 
+/// The obstacles that moved or changed since the last tick.
+type ChangedObstacles<'w, 's> = Query<
+    'w,
+    's,
+    (Entity, Ref<'static, Obstacle>, &'static ObstacleMotion),
+    Or<(Changed<Obstacle>, Changed<ObstacleMotion>)>,
+>;
+
 /// Copies this tick's component state, the kites' inputs and the wind into
 /// the engine.
 #[allow(clippy::too_many_arguments)]
@@ -480,11 +490,16 @@ pub(crate) fn sync_in(
     tethers: Query<&Tether>,
     anchors: Query<&GroundAnchor>,
     kites: Query<(&KiteSteering, &FlightState)>,
-    obstacles: Query<(Ref<Obstacle>, &ObstacleMotion)>,
+    obstacles: ChangedObstacles,
 ) {
     let PhysicsEngine { sim, maps, .. } = &mut *engine;
-    for &(e, id) in &maps.obstacles {
-        if let (Ok((o, motion)), Some(r)) = (obstacles.get(e), sim.obstacle_mut(id)) {
+    // Only the obstacles that moved or changed (the engine takes in only
+    // those it hands out).
+    for (e, o, motion) in &obstacles {
+        let Some(&id) = maps.obstacle.get(&e) else {
+            continue;
+        };
+        if let Some(r) = sim.obstacle_mut(id) {
             r.placement = motion.placement();
             r.material.restitution = o.restitution;
             r.material.friction = o.friction;

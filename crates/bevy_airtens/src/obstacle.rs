@@ -182,6 +182,7 @@ pub struct ObstacleContact {
 
 /// Reads every obstacle's transform before a tick: where it is, and its
 /// velocity from where it was.
+#[allow(clippy::type_complexity)]
 pub(crate) fn track_obstacles(
     time: Res<Time>,
     mut obstacles: Query<(
@@ -190,9 +191,26 @@ pub(crate) fn track_obstacles(
         Has<ChildOf>,
         &mut ObstacleMotion,
     )>,
+    changed: Query<
+        Entity,
+        (
+            With<ObstacleMotion>,
+            Or<(Changed<Transform>, Changed<GlobalTransform>)>,
+        ),
+    >,
+    mut moving: Local<Vec<Entity>>,
 ) {
     let dt = time.delta_secs_f64();
-    for (local, global, child, mut motion) in &mut obstacles {
+    // Only obstacles whose transform changed, or that moved at the last tick
+    // (and may have stopped): a still obstacle costs nothing per tick.
+    let mut candidates: Vec<Entity> = changed.iter().collect();
+    candidates.append(&mut moving);
+    candidates.sort_unstable();
+    candidates.dedup();
+    for e in candidates {
+        let Ok((local, global, child, mut motion)) = obstacles.get_mut(e) else {
+            continue;
+        };
         let (translation, rotation) = match (child, global) {
             (true, Some(g)) => {
                 let (_, r, t) = g.to_scale_rotation_translation();
@@ -204,21 +222,26 @@ pub(crate) fn track_obstacles(
         if !(position.is_finite() && rotation.is_finite()) {
             continue;
         }
+        let mut next = *motion;
         if motion.ready && dt > 0.0 {
-            motion.velocity = (position - motion.position) / dt;
+            next.velocity = (position - motion.position) / dt;
             let (axis, angle) = (rotation * motion.rotation.inverse()).to_axis_angle();
             let angle = if angle > std::f64::consts::PI {
                 angle - std::f64::consts::TAU
             } else {
                 angle
             };
-            motion.angular_velocity = axis * (angle / dt);
+            next.angular_velocity = axis * (angle / dt);
         } else {
-            motion.velocity = DVec3::ZERO;
-            motion.angular_velocity = DVec3::ZERO;
+            next.velocity = DVec3::ZERO;
+            next.angular_velocity = DVec3::ZERO;
         }
-        motion.position = position;
-        motion.rotation = rotation;
-        motion.ready = true;
+        next.position = position;
+        next.rotation = rotation;
+        next.ready = true;
+        if next.velocity != DVec3::ZERO || next.angular_velocity != DVec3::ZERO {
+            moving.push(e);
+        }
+        motion.set_if_neq(next);
     }
 }

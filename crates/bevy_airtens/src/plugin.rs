@@ -68,6 +68,7 @@ impl Plugin for AirtensPlugin {
             .init_resource::<SimulationClock>()
             .init_resource::<PhysicsEngine>()
             .init_resource::<PhysicsTimings>()
+            .init_resource::<crate::step::TickStart>()
             .init_resource::<Wind>()
             .init_resource::<KiteTelemetry>()
             .add_message::<SimulationError>()
@@ -77,7 +78,8 @@ impl Plugin for AirtensPlugin {
             .add_message::<KiteSample>()
             .add_message::<KiteCrashed>();
         crate::register_types(app);
-        app.register_type::<Registry>();
+        app.register_type::<Registry>()
+            .register_type::<crate::step::TickStart>();
         app.configure_sets(
             self.schedule,
             (
@@ -90,6 +92,15 @@ impl Plugin for AirtensPlugin {
         .configure_sets(
             self.schedule,
             crate::controller::ControlSystems.before(PhysicsSystems::Prepare),
+        )
+        .add_systems(
+            self.schedule,
+            (
+                crate::step::start_tick_clock
+                    .before(crate::controller::ControlSystems)
+                    .before(PhysicsSystems::Prepare),
+                crate::step::stop_tick_clock.after(PhysicsSystems::Writeback),
+            ),
         )
         .add_systems(
             self.schedule,

@@ -10,12 +10,17 @@ use bevy::prelude::*;
 use std::time::Instant;
 
 /// What the last tick's step cost and did (the diagnostics plugin reports
-/// it; always measured, a clock read on each side of the step).
+/// it; always measured, a clock read on each side of the step and of the
+/// plugin's systems).
 #[derive(Resource, Reflect, Clone, Debug, Default, PartialEq)]
 #[reflect(Resource)]
 pub struct PhysicsTimings {
     /// Wall time of the engine's step, s.
     pub step_seconds: f64,
+    /// Wall time of all the plugin's systems in the tick (controllers,
+    /// preparing, the step, the copy back and the messages), s: what the
+    /// physics costs a game per tick.
+    pub plugin_seconds: f64,
     /// Steps it ran.
     pub substeps: u64,
     /// Islands it used (0: the shared arrays).
@@ -119,6 +124,7 @@ pub(crate) fn step(
         islands: sim.islands_used(),
         particles: sim.simulated_particles(),
         ticks: timings.ticks + 1,
+        plugin_seconds: timings.plugin_seconds,
     };
     clock.steps = sim.steps();
     clock.time = sim.time();
@@ -148,4 +154,22 @@ pub(crate) fn step(
     } else {
         (0.0, 0.0)
     };
+}
+
+/// When this tick's plugin systems began (not reflected: a moment of the
+/// wall clock).
+#[derive(Resource, Reflect, Default)]
+#[reflect(Resource)]
+pub(crate) struct TickStart(#[reflect(ignore)] Option<Instant>);
+
+/// Starts the clock of the plugin's systems (before the controllers).
+pub(crate) fn start_tick_clock(mut start: ResMut<TickStart>) {
+    start.0 = Some(Instant::now());
+}
+
+/// Stops it (after the messages): [`PhysicsTimings::plugin_seconds`].
+pub(crate) fn stop_tick_clock(start: Res<TickStart>, mut timings: ResMut<PhysicsTimings>) {
+    if let Some(at) = start.0 {
+        timings.plugin_seconds = at.elapsed().as_secs_f64();
+    }
 }

@@ -119,7 +119,7 @@ impl TetherRuntime {
     }
 }
 
-/// An obstacle that passed its checks.
+/// An obstacle as the step sees it.
 #[derive(Clone, Debug)]
 pub(crate) struct ObstacleRuntime {
     pub id: super::elements::ObstacleId,
@@ -128,6 +128,28 @@ pub(crate) struct ObstacleRuntime {
     pub material: crate::ground::GroundMaterial,
     /// A world box around it over the whole advance (`None`: unbounded).
     pub bounds: Option<(Vector3, Vector3)>,
+    /// Whether it passed its checks (one that did not is left out until it
+    /// is fixed).
+    pub active: bool,
+    /// Whether it moves or turns (its box is then taken at every advance).
+    pub moving: bool,
+}
+
+impl ObstacleRuntime {
+    /// Takes `from`'s shape, placement and material, and its box if it is
+    /// still (the box over the advance of a moving one is the advance's).
+    pub fn take(&mut self, from: &super::elements::Obstacle) {
+        self.placement.clone_from(&from.placement);
+        self.material = from.material;
+        if self.shape != from.shape {
+            self.shape.clone_from(&from.shape);
+        }
+        let p = &self.placement;
+        self.moving = p.velocity != Vector3::zeros() || p.angular_velocity != Vector3::zeros();
+        if !self.moving {
+            self.bounds = p.world_bounds(&self.shape, 0.0);
+        }
+    }
 }
 
 /// The arrays.
@@ -160,6 +182,8 @@ pub(crate) struct Buffers {
     pub foils: Vec<FoilRuntime>,
     pub tethers: Vec<TetherRuntime>,
     pub obstacles: Vec<ObstacleRuntime>,
+    /// Where each obstacle is in `obstacles`.
+    pub obstacle_index: std::collections::HashMap<super::elements::ObstacleId, usize>,
     pub dt: f64,
     pub wind: Vector3,
     pub gravity: Vector3,
@@ -190,6 +214,12 @@ pub(crate) struct Buffers {
     pub rod_pairs: Vec<(usize, usize)>,
     /// Scratch: the rod and line segments checked against obstacles.
     pub segment_scratch: Vec<(usize, usize)>,
+    /// Scratch: the boxes of runs of particles, and which of them an
+    /// obstacle meets (the obstacles' broad phase).
+    pub chunk_scratch: Vec<(Vector3, Vector3)>,
+    pub chunk_hits: Vec<bool>,
+    /// Scratch: the obstacles within the particles' box this step.
+    pub reached_scratch: Vec<usize>,
     /// Scratch: the fraction of its step each rod, then each particle, goes
     /// back to.
     pub rollback_scratch: Vec<f64>,
@@ -201,6 +231,12 @@ impl Buffers {
     /// Number of particles.
     pub fn len(&self) -> usize {
         self.ids.len()
+    }
+
+    /// Whether every given position, velocity and mass is finite (a quick
+    /// test before [`Self::freeze_groups`] looks particle by particle).
+    pub fn given_finite(&self) -> bool {
+        self.all_finite() && self.mass.iter().sum::<f64>().is_finite()
     }
 
     /// Whether every particle's state is finite (one sum per coordinate: a

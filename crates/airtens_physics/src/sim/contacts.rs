@@ -13,6 +13,9 @@ use crate::collide::{ContactBodies, resolve_segment_contact, sphere_segment};
 use crate::ground::{GroundMaterial, resolve_ground};
 use crate::obstacle::{deepest_on_segment, resolve_particle};
 
+/// Particles per chunk of the obstacles' broad phase.
+const CHUNK: usize = 8;
+
 /// Most path samples per contact test (a node moving this many radii in a
 /// step is still caught).
 const MAX_PATH_SAMPLES: usize = 32;
@@ -56,17 +59,30 @@ impl Buffers {
     pub(crate) fn resolve_obstacle_contacts(&mut self, events: &mut Events) {
         let dt = self.dt;
         let max_push = crate::obstacle::max_push(dt);
-        // Broad phase: the box the particles swept this step.
+        // Broad phase: the box the particles swept this step, and the box of
+        // each run of CHUNK particles (neighbours in the arrays are
+        // neighbours on a rod or a line), grown by their largest radius.
+        let n = self.position.len();
+        let mut chunks = std::mem::take(&mut self.chunk_scratch);
+        chunks.clear();
         let (mut lo, mut hi) = (Vector3::repeat(f64::MAX), Vector3::repeat(f64::MIN));
-        let mut reach: f64 = 0.0;
-        for i in 0..self.position.len() {
-            if self.pinned[i] {
-                continue;
+        for start in (0..n).step_by(CHUNK) {
+            let (mut clo, mut chi) = (Vector3::repeat(f64::MAX), Vector3::repeat(f64::MIN));
+            let mut reach: f64 = 0.0;
+            for i in start..(start + CHUNK).min(n) {
+                if self.pinned[i] {
+                    continue;
+                }
+                let (x, from) = (self.position[i], self.position[i] - self.velocity[i] * dt);
+                clo = clo.inf(&x).inf(&from);
+                chi = chi.sup(&x).sup(&from);
+                reach = reach.max(self.radius[i]);
             }
-            let (x, from) = (self.position[i], self.position[i] - self.velocity[i] * dt);
-            lo = lo.inf(&x).inf(&from);
-            hi = hi.sup(&x).sup(&from);
-            reach = reach.max(self.radius[i]);
+            let grow = Vector3::repeat(reach);
+            let (clo, chi) = (clo - grow, chi + grow);
+            lo = lo.inf(&clo);
+            hi = hi.sup(&chi);
+            chunks.push((clo, chi));
         }
         // The segments: every rod's, and every line segment between two
         // particles (a line's end on a rod point is held by the rod's).
@@ -83,13 +99,28 @@ impl Buffers {
             );
         }
         let mut obstacles = std::mem::take(&mut self.obstacles);
-        for o in &mut obstacles {
+        for o in obstacles.iter_mut().filter(|o| o.moving) {
             o.placement.position += o.placement.velocity * dt;
         }
-        let in_reach = |o: &super::buffers::ObstacleRuntime| match &o.bounds {
-            Some((olo, ohi)) => (0..3).all(|k| olo[k] <= hi[k] + reach && ohi[k] >= lo[k] - reach),
-            None => true,
+        let in_reach = |o: &super::buffers::ObstacleRuntime| {
+            o.active
+                && match &o.bounds {
+                    Some(b) => boxes_overlap(*b, (lo, hi), 0.0),
+                    None => true,
+                }
         };
+        // The chunks an obstacle's box meets (all for an unbounded one).
+        let mut near_chunks = std::mem::take(&mut self.chunk_hits);
+        let meets = |o: &super::buffers::ObstacleRuntime, hits: &mut Vec<bool>| {
+            hits.clear();
+            hits.extend(chunks.iter().map(|c| match &o.bounds {
+                Some(b) => boxes_overlap(*b, *c, 0.0),
+                None => true,
+            }));
+        };
+        // A segment within one chunk swept inside its box; one across two
+        // (a line's end on a rod) is looked at whenever either is met.
+        let segment_near = |hits: &[bool], a: usize, b: usize| hits[a / CHUNK] || hits[b / CHUNK];
         // First pass: how far back along its path each rod and each free
         // particle goes (rods first in the list, then particles).
         let rods = self.rods.len();
@@ -100,19 +131,26 @@ impl Buffers {
             usize::MAX => rods + i,
             r => r,
         };
-        for o in obstacles.iter().filter(|o| in_reach(o)) {
-            for i in 0..self.position.len() {
-                if !self.pinned[i]
-                    && let Some(f) = self.particle_came_in(i, o, dt)
-                {
-                    back[unit(i)] = back[unit(i)].min(f);
+        let mut reached = std::mem::take(&mut self.reached_scratch);
+        reached.clear();
+        reached.extend((0..obstacles.len()).filter(|&k| in_reach(&obstacles[k])));
+        for o in reached.iter().map(|&k| &obstacles[k]) {
+            meets(o, &mut near_chunks);
+            for (c, _) in near_chunks.iter().enumerate().filter(|(_, hit)| **hit) {
+                for i in c * CHUNK..((c + 1) * CHUNK).min(n) {
+                    if !self.pinned[i]
+                        && let Some(f) = self.particle_came_in(i, o, dt)
+                    {
+                        back[unit(i)] = back[unit(i)].min(f);
+                    }
                 }
             }
             if !o.shape.is_convex_solid() {
                 continue;
             }
             for &(a, b) in &segments {
-                if !(self.pinned[a] && self.pinned[b])
+                if segment_near(&near_chunks, a, b)
+                    && !(self.pinned[a] && self.pinned[b])
                     && let Some(f) = self.segment_came_in(a, b, o, dt)
                 {
                     for end in [a, b] {
@@ -132,12 +170,18 @@ impl Buffers {
         }
         self.rollback_scratch = back;
         // Second pass: every overlap where it is now.
-        for o in obstacles.iter().filter(|o| in_reach(o)) {
+        for o in reached.iter().map(|&k| &obstacles[k]) {
+            meets(o, &mut near_chunks);
             let near = |x: &Vector3, reach: f64| match &o.bounds {
                 None => true,
                 Some((lo, hi)) => (0..3).all(|k| x[k] >= lo[k] - reach && x[k] <= hi[k] + reach),
             };
-            for i in 0..self.position.len() {
+            let candidates = near_chunks
+                .iter()
+                .enumerate()
+                .filter(|(_, hit)| **hit)
+                .flat_map(|(c, _)| c * CHUNK..((c + 1) * CHUNK).min(n));
+            for i in candidates {
                 if self.pinned[i] || !near(&self.position[i], self.radius[i]) {
                     continue;
                 }
@@ -167,7 +211,7 @@ impl Buffers {
             // Rod and line segments whose middle touches (a pole between
             // two nodes).
             for &(a, b) in &segments {
-                if self.pinned[a] && self.pinned[b] {
+                if !segment_near(&near_chunks, a, b) || (self.pinned[a] && self.pinned[b]) {
                     continue;
                 }
                 let (xa, xb) = (self.position[a], self.position[b]);
@@ -212,6 +256,9 @@ impl Buffers {
         }
         self.obstacles = obstacles;
         self.segment_scratch = segments;
+        self.chunk_scratch = chunks;
+        self.chunk_hits = near_chunks;
+        self.reached_scratch = reached;
     }
 
     /// The fraction of its step particle `i` goes back to, if it came into

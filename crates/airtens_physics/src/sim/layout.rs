@@ -386,26 +386,35 @@ pub(crate) fn compile(e: &Elements, time: f64, errors: &mut Vec<SimulationError>
         rod_of[r.first..r.first + r.count].fill(k);
     }
     let mut obstacles = Vec::new();
+    let mut obstacle_index = HashMap::new();
     for (id, o) in e.obstacles.iter() {
+        let mut runtime = super::buffers::ObstacleRuntime {
+            id,
+            shape: o.shape.clone(),
+            placement: o.placement.clone(),
+            material: o.material,
+            bounds: None,
+            active: true,
+            moving: false,
+        };
         match obstacle_problem(o) {
-            None => obstacles.push(super::buffers::ObstacleRuntime {
-                id,
-                shape: o.shape.clone(),
-                placement: o.placement.clone(),
-                material: o.material,
-                bounds: None,
-            }),
-            Some(why) => refuse(
-                errors,
-                time,
-                ErrorKind::InvalidObstacle,
-                ElementId::Obstacle(id),
-                format!(
-                    "obstacle {}: {why}; it is left out until it is fixed",
-                    o.label
-                ),
-            ),
+            None => runtime.take(o),
+            Some(why) => {
+                runtime.active = false;
+                refuse(
+                    errors,
+                    time,
+                    ErrorKind::InvalidObstacle,
+                    ElementId::Obstacle(id),
+                    format!(
+                        "obstacle {}: {why}; it is left out until it is fixed",
+                        o.label
+                    ),
+                );
+            }
         }
+        obstacle_index.insert(id, obstacles.len());
+        obstacles.push(runtime);
     }
     let zeros = vec![Vector3::zeros(); n];
     Buffers {
@@ -445,6 +454,7 @@ pub(crate) fn compile(e: &Elements, time: f64, errors: &mut Vec<SimulationError>
         foils,
         tethers,
         obstacles,
+        obstacle_index,
         ..Default::default()
     }
 }

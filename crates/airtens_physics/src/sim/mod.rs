@@ -123,8 +123,8 @@ pub struct Simulation {
     /// The steps per tick [`Simulation::advance_by`] chose last.
     chosen_substeps: Option<u32>,
     islands_used: usize,
-    /// Obstacles left out, as they were then.
-    refused_obstacles: Vec<(ObstacleId, Obstacle)>,
+    /// Obstacles handed out to change since the last advance.
+    touched_obstacles: Vec<ObstacleId>,
 }
 
 impl std::fmt::Debug for Simulation {
@@ -337,16 +337,42 @@ impl Simulation {
         tether_mut,
         tethers
     );
-    element_access!(
-        Obstacle,
-        obstacles,
-        ObstacleId,
-        add_obstacle,
-        remove_obstacle,
-        obstacle,
-        obstacle_mut,
-        obstacles
-    );
+    /// Adds an obstacle (simulated from the next advance).
+    pub fn add_obstacle(&mut self, mut element: Obstacle) -> ObstacleId {
+        let id = self.elements.obstacles.insert(element.clone());
+        if element.label.is_empty() {
+            element.label = format!("{id:?}");
+            *self.elements.obstacles.get_mut(id).expect("just added") = element;
+        }
+        self.dirty = true;
+        id
+    }
+
+    /// Removes an obstacle, returning it if it was there.
+    pub fn remove_obstacle(&mut self, id: ObstacleId) -> Option<Obstacle> {
+        let removed = self.elements.obstacles.remove(id);
+        self.dirty |= removed.is_some();
+        removed
+    }
+
+    /// The obstacle, if the handle is live.
+    pub fn obstacle(&self, id: ObstacleId) -> Option<&Obstacle> {
+        self.elements.obstacles.get(id)
+    }
+
+    /// The obstacle, to move it or change its shape or surface between
+    /// advances: the next advance takes it in again (and only the obstacles
+    /// handed out here: a still obstacle left alone costs nothing).
+    pub fn obstacle_mut(&mut self, id: ObstacleId) -> Option<&mut Obstacle> {
+        let o = self.elements.obstacles.get_mut(id)?;
+        self.touched_obstacles.push(id);
+        Some(o)
+    }
+
+    /// Every obstacle in the order they were added.
+    pub fn obstacles(&self) -> impl Iterator<Item = (ObstacleId, &Obstacle)> {
+        self.elements.obstacles.iter()
+    }
 
     /// Removes every element and kite (the wind, settings, clock and force
     /// laws stay).
@@ -585,7 +611,12 @@ impl Simulation {
             kite.steer(&mut self.elements);
         }
         self.buffers.load_particles(&self.elements.particles);
-        for f in self.buffers.freeze_groups() {
+        let given = if self.buffers.given_finite() {
+            Vec::new()
+        } else {
+            self.buffers.freeze_groups()
+        };
+        for f in given {
             self.report_frozen(
                 f,
                 self.time,
@@ -596,7 +627,7 @@ impl Simulation {
         self.buffers.load_elements(&self.elements, &self.settings);
         self.refresh_obstacles();
         let sweep = self.settings.dt * steps as f64;
-        for o in &mut self.buffers.obstacles {
+        for o in self.buffers.obstacles.iter_mut().filter(|o| o.moving) {
             let p = &o.placement;
             // Its box over the advance: grown by how far it moves, and by
             // its spin's reach for a rotating one (no box then).
@@ -704,68 +735,43 @@ impl Simulation {
         }
     }
 
-    /// Takes each obstacle's placement, material and shape for this advance;
-    /// one that became unusable is left out with an error (once: it is
-    /// taken back when it is fixed).
+    /// Takes in the obstacles handed out by [`Simulation::obstacle_mut`]
+    /// since the last advance (their placement, material and shape): one
+    /// that became unusable is left out with an error (once: it is taken
+    /// back when it is fixed).
     fn refresh_obstacles(&mut self) {
-        let (b, e) = (&mut self.buffers, &self.elements);
-        let mut refused = Vec::new();
-        b.obstacles.retain_mut(|o| match e.obstacles.get(o.id) {
-            None => false,
-            Some(from) => match layout::obstacle_problem(from) {
+        let mut touched = std::mem::take(&mut self.touched_obstacles);
+        // (Live handles of one kind have distinct indices.)
+        touched.sort_unstable_by_key(|id| id.index());
+        touched.dedup();
+        for id in touched.drain(..) {
+            let (b, e) = (&mut self.buffers, &self.elements);
+            let (Some(&k), Some(from)) = (b.obstacle_index.get(&id), e.obstacles.get(id)) else {
+                continue;
+            };
+            let o = &mut b.obstacles[k];
+            match layout::obstacle_problem(from) {
                 None => {
-                    o.placement.clone_from(&from.placement);
-                    o.material = from.material;
-                    if o.shape != from.shape {
-                        o.shape.clone_from(&from.shape);
-                    }
-                    true
+                    o.active = true;
+                    o.take(from);
                 }
                 Some(why) => {
-                    refused.push((
-                        o.id,
-                        format!(
-                            "obstacle {}: {why}; it is left out until it is fixed",
-                            from.label
-                        ),
-                    ));
-                    false
+                    if o.active {
+                        self.events.errors.push(SimulationError {
+                            kind: ErrorKind::InvalidObstacle,
+                            element: ElementId::Obstacle(id),
+                            time: self.time,
+                            message: format!(
+                                "obstacle {}: {why}; it is left out until it is fixed",
+                                from.label
+                            ),
+                        });
+                    }
+                    o.active = false;
                 }
-            },
-        });
-        for (id, message) in refused {
-            self.events.errors.push(SimulationError {
-                kind: ErrorKind::InvalidObstacle,
-                element: ElementId::Obstacle(id),
-                time: self.time,
-                message,
-            });
-        }
-        // Remember what was refused (now or by the layout), to take it back
-        // at the next layout once it has changed.
-        for error in &self.events.errors {
-            if let (ErrorKind::InvalidObstacle, ElementId::Obstacle(id)) =
-                (error.kind, error.element)
-                && let Some(o) = self.elements.obstacles.get(id)
-                && !self.refused_obstacles.iter().any(|(r, _)| *r == id)
-            {
-                self.refused_obstacles.push((id, o.clone()));
             }
         }
-        let elements = &self.elements;
-        // Compared by their Debug text, so that a NaN matches itself.
-        let changed = self.refused_obstacles.iter().any(|(id, was)| {
-            elements
-                .obstacles
-                .get(*id)
-                .is_some_and(|now| format!("{now:?}") != format!("{was:?}"))
-        });
-        self.refused_obstacles
-            .retain(|(id, _)| elements.obstacles.get(*id).is_some());
-        if changed {
-            self.refused_obstacles.clear();
-            self.dirty = true;
-        }
+        self.touched_obstacles = touched;
     }
 
     /// Measures every kite where its particles are now (after the

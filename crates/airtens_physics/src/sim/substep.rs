@@ -7,7 +7,7 @@ use super::force_law::{ForceContext, ForceLaw};
 use super::settings::{Integrator, Settings};
 use crate::Vector3;
 use crate::attachment::AttachPoint;
-use crate::chain::segment_force;
+use crate::chain::segment_step;
 use crate::foil::{foil_aero_with, split_onto_anchors};
 use crate::implicit::NodeCoupling;
 use crate::line::{segment_drag, segment_drag_damping};
@@ -23,6 +23,65 @@ struct RodParts<'a> {
     inv_mass: &'a [f64],
     coupling: &'a [NodeCoupling],
     dv: &'a mut [Vector3],
+}
+
+/// A segmented line's segments in a step: each segment's spring and drag
+/// onto its ends (the anchor's share into the tether's pull), the line's
+/// tension at its end and its length; `stale` is set when a segment no
+/// longer matches the chain's matrix (see [`crate::chain::ChainSolver::still_holds`]).
+#[allow(clippy::too_many_arguments)]
+fn chain_forces(
+    t: &mut super::buffers::TetherRuntime,
+    position: &[Vector3],
+    velocity: &[Vector3],
+    force: &mut [Vector3],
+    air: &Air<'_>,
+    rho: f64,
+    dt: f64,
+    stale: &mut bool,
+) {
+    let params = t.segment_params();
+    let (mut from_x, mut from_v) = (t.anchor, t.anchor_velocity);
+    let mut length = 0.0;
+    let segments = t.segments();
+    for k in 0..segments {
+        let p = if k + 1 < segments { t.via[k] } else { t.end };
+        let x = p.sample(position);
+        let v = p.sample(velocity);
+        let wind = if t.drag.is_none() {
+            Vector3::zeros()
+        } else {
+            let wind = air.at(&((x + from_x) * 0.5));
+            t.segment_winds[k] = wind;
+            wind
+        };
+        let s = segment_step(
+            (&x, &v),
+            (&from_x, &from_v),
+            &params,
+            &t.drag,
+            &wind,
+            rho,
+            dt,
+        );
+        p.apply(force, s.on_a);
+        match k.checked_sub(1) {
+            None => t.pull = s.on_b,
+            Some(j) => t.via[j].apply(force, s.on_b),
+        }
+        // A segment of a chain that went taut or slack since the chain's
+        // matrix was built, or turned or stretched too far (see
+        // `chain::ChainSolver::still_holds`): build it again in this substep.
+        if let Some(chain) = &t.chain
+            && !chain.still_holds(k, s.active, &(-s.direction), s.length, params.rest_length)
+        {
+            *stale = true;
+        }
+        length += s.length;
+        t.tension = s.tension;
+        (from_x, from_v) = (x, v);
+    }
+    t.length = length;
 }
 
 impl Buffers {
@@ -325,57 +384,39 @@ impl Buffers {
         let b = self;
         let rho = b.air_density;
         for t in &mut b.tethers {
-            let params = t.segment_params();
-            let (mut from_x, mut from_v) = (t.anchor, t.anchor_velocity);
-            let mut length = 0.0;
-            for k in 0..t.segments() {
-                let p = t.via.get(k).copied().unwrap_or(t.end);
-                let from = k.checked_sub(1).map(|j| t.via[j]);
-                let x = p.sample(&b.position);
-                let v = p.sample(&b.velocity);
-                let (pull, active, s) = match &t.chain {
-                    // A chain's segments as its step takes them.
-                    Some(_) => segment_force(&x, &from_x, &v, &from_v, &params, b.dt),
-                    None => {
-                        let s = cable_force(&x, &from_x, &v, &from_v, &params);
-                        (s.on_a, false, s)
-                    }
-                };
-                let mut on_p = pull;
-                let mut on_from = -pull;
-                if !t.drag.is_none() {
-                    let wind = air.at(&((x + from_x) * 0.5));
-                    t.segment_winds[k] = wind;
-                    let drag = segment_drag(&from_x, &x, &from_v, &v, &wind, rho, &t.drag);
-                    on_p += drag * 0.5;
-                    on_from += drag * 0.5;
-                }
-                p.apply(&mut b.force, on_p);
-                match from {
-                    None => t.pull = on_from,
-                    Some(a) => a.apply(&mut b.force, on_from),
-                }
-                // A segment of a chain that went taut or slack since the
-                // chain's matrix was built (see `chain::segment_active`):
-                // build it again in this substep (a stiff segment left out
-                // of the implicit step, or a slack one left in, would be
-                // unstable).
-                if let Some(chain) = &t.chain
-                    && !chain.still_holds(
-                        k,
-                        active,
-                        &((x - from_x) / s.length),
-                        s.length,
-                        params.rest_length,
-                    )
-                {
-                    b.links_stale = true;
-                }
-                length += s.length;
-                t.tension = s.tension;
-                (from_x, from_v) = (x, v);
+            if t.chain.is_some() {
+                chain_forces(
+                    t,
+                    &b.position,
+                    &b.velocity,
+                    &mut b.force,
+                    air,
+                    rho,
+                    b.dt,
+                    &mut b.links_stale,
+                );
+                continue;
             }
-            t.length = length;
+            // A one-segment line, from the anchor to its end.
+            let params = t.segment_params();
+            let p = t.end;
+            let x = p.sample(&b.position);
+            let v = p.sample(&b.velocity);
+            let (from_x, from_v) = (t.anchor, t.anchor_velocity);
+            let s = cable_force(&x, &from_x, &v, &from_v, &params);
+            let mut on_p = s.on_a;
+            let mut on_from = -s.on_a;
+            if !t.drag.is_none() {
+                let wind = air.at(&((x + from_x) * 0.5));
+                t.segment_winds[0] = wind;
+                let drag = segment_drag(&from_x, &x, &from_v, &v, &wind, rho, &t.drag);
+                on_p += drag * 0.5;
+                on_from += drag * 0.5;
+            }
+            p.apply(&mut b.force, on_p);
+            t.pull = on_from;
+            t.tension = s.tension;
+            t.length = s.length;
         }
     }
 

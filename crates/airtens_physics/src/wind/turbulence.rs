@@ -356,31 +356,32 @@ impl TurbulenceField {
     /// in space, and in time as the field is carried along).
     pub fn sample(&self, along: f64, across: f64, up: f64) -> [f64; 3] {
         let g = &self.spec.grid;
+        let cells = g.cells;
         let coords = [along, across, up];
-        let mut base = [0isize; 3];
-        let mut frac = [0.0; 3];
+        // Each axis's two cells (wrapped once, not at every corner) and
+        // weights.
+        let mut index = [[0usize; 2]; 3];
+        let mut weight = [[0.0; 2]; 3];
         for k in 0..3 {
             let x = coords[k] / g.spacing[k];
-            let f = x.floor();
-            base[k] = f as isize;
-            frac[k] = x - f;
+            let f = fast_floor(x);
+            let low = (f as isize).rem_euclid(cells[k] as isize) as usize;
+            let high = if low + 1 == cells[k] { 0 } else { low + 1 };
+            index[k] = [low, high];
+            let frac = x - f;
+            weight[k] = [1.0 - frac, frac];
         }
         let mut out = [0.0; 3];
         for corner in 0..8 {
             let o = [corner & 1, (corner >> 1) & 1, (corner >> 2) & 1];
-            let w: f64 = (0..3)
-                .map(|k| if o[k] == 1 { frac[k] } else { 1.0 - frac[k] })
-                .product();
+            let w = weight[0][o[0]] * weight[1][o[1]] * weight[2][o[2]];
             if w == 0.0 {
                 continue;
             }
-            let v = self.cell(
-                base[0] + o[0] as isize,
-                base[1] + o[1] as isize,
-                base[2] + o[2] as isize,
-            );
+            let at = (index[0][o[0]] * cells[1] + index[1][o[1]]) * cells[2] + index[2][o[2]];
+            let v = self.data[at];
             for c in 0..3 {
-                out[c] += w * v[c];
+                out[c] += w * f64::from(v[c]);
             }
         }
         out
@@ -514,4 +515,53 @@ pub fn model_cross_wind_correlation(spec: &TurbulenceSpec, r: f64, k_max: f64) -
         den += f;
     }
     num / den
+}
+
+/// `x.floor()` without the library call (these targets have no rounding
+/// instruction by default): the same value for every `x` within 2^52 of
+/// zero, `floor` itself beyond.
+fn fast_floor(x: f64) -> f64 {
+    if x.abs() < 4.5e15 {
+        let t = x as i64 as f64;
+        if t > x {
+            t - 1.0
+        } else if t == x {
+            // (Whole, or -0: itself, as `floor` gives.)
+            x
+        } else {
+            t
+        }
+    } else {
+        x.floor()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::fast_floor;
+
+    #[test]
+    fn the_fast_floor_is_the_floor() {
+        let mut values = vec![
+            0.0,
+            -0.0,
+            0.5,
+            -0.5,
+            1.0,
+            -1.0,
+            2_047.999_999_999,
+            -2_048.000_000_001,
+            4.4e15,
+            -4.4e15,
+            1e300,
+            -1e300,
+            f64::MIN_POSITIVE,
+            -f64::MIN_POSITIVE,
+        ];
+        values.extend((-2000..2000).map(|k| k as f64 * 0.37 + 1e-9));
+        for x in values {
+            assert_eq!(fast_floor(x).to_bits(), x.floor().to_bits(), "{x}");
+        }
+        assert!(fast_floor(f64::NAN).is_nan() || f64::NAN.floor().is_nan());
+    }
 }
