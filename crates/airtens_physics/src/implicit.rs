@@ -160,6 +160,27 @@ fn inverse_cholesky(a: &Mat3) -> Option<Mat3> {
     Some(Mat3::new(i00, 0.0, 0.0, i10, i11, 0.0, i20, i21, i22))
 }
 
+/// `l v` for a lower-triangular `l` (an [`inverse_cholesky`]), the zeros
+/// left out: the same sums, in the same order, as the full product.
+#[inline]
+fn lower_mul(l: &Mat3, v: &Vector3) -> Vector3 {
+    Vector3::new(
+        l[(0, 0)] * v.x,
+        l[(1, 0)] * v.x + l[(1, 1)] * v.y,
+        l[(2, 0)] * v.x + l[(2, 1)] * v.y + l[(2, 2)] * v.z,
+    )
+}
+
+/// `l^T v` for a lower-triangular `l`, the zeros left out.
+#[inline]
+fn lower_tr_mul(l: &Mat3, v: &Vector3) -> Vector3 {
+    Vector3::new(
+        l[(0, 0)] * v.x + l[(1, 0)] * v.y + l[(2, 0)] * v.z,
+        l[(1, 1)] * v.y + l[(2, 1)] * v.z,
+        l[(2, 2)] * v.z,
+    )
+}
+
 impl BlockBand {
     /// A zero matrix of `n` block rows.
     pub fn new(n: usize) -> Self {
@@ -240,7 +261,7 @@ impl BlockBand {
             if j >= 2 {
                 t -= l2 * b[j - 2];
             }
-            b[j] = inv * t;
+            b[j] = lower_mul(inv, &t);
         }
         for j in (0..n).rev() {
             let mut t = b[j];
@@ -250,7 +271,7 @@ impl BlockBand {
             if j + 2 < n {
                 t -= self.blocks[j + 2][2].tr_mul(&b[j + 2]);
             }
-            b[j] = self.blocks[j][0].tr_mul(&t);
+            b[j] = lower_tr_mul(&self.blocks[j][0], &t);
         }
     }
 }
@@ -328,14 +349,14 @@ impl BlockTridiagonal {
             if j >= 1 {
                 t -= l1 * b[j - 1];
             }
-            b[j] = inv * t;
+            b[j] = lower_mul(inv, &t);
         }
         for j in (0..n).rev() {
             let mut t = b[j];
             if j + 1 < n {
                 t -= self.blocks[j + 1][1].tr_mul(&b[j + 1]);
             }
-            b[j] = self.blocks[j][0].tr_mul(&t);
+            b[j] = lower_tr_mul(&self.blocks[j][0], &t);
         }
     }
 }
