@@ -1177,6 +1177,16 @@ fn world_bench(lab: &Lab, b: &BenchArgs) -> Result<(), String> {
     if !(b.world_seconds > 0.0 && b.world_turn_seconds > 0.0) {
         return Err("--world-seconds and --world-turn-seconds must be positive".to_owned());
     }
+    if lab.dt.is_some() {
+        return Err(
+            "bench --world measures the plugin's default (chosen) step: drop --dt".to_owned(),
+        );
+    }
+    eprintln!(
+        "world: the design of --design at N = {WORLD_NODES}, the implicit rods, the chosen step \
+         and the worlds' own winds (--nodes, --integrator, --winds, --shear and the turbulence \
+         intensity are not used; the turbulence grid and seed are)"
+    );
     let rows = world_table(
         lab,
         (10.0, b.world_seconds, b.repeats.max(1)),
@@ -1204,7 +1214,9 @@ fn world_bench(lab: &Lab, b: &BenchArgs) -> Result<(), String> {
     println!("wrote {}", lab.out.join("world.md").display());
     let failed: Vec<&str> = rows
         .iter()
-        .filter(|r| !r.healthy || r.turn.is_none() || r.reference.is_none())
+        .filter(|r| {
+            !r.healthy || r.turn.is_none() || r.reference.is_none() || r.cost.obstacle_contacts > 0
+        })
         .map(|r| r.case.name)
         .collect();
     if let Some(line) = world_line(&rows) {
@@ -1214,7 +1226,7 @@ fn world_bench(lab: &Lab, b: &BenchArgs) -> Result<(), String> {
         Ok(())
     } else {
         Err(format!(
-            "these worlds went unhealthy or did not fly their turn: {}",
+            "these worlds went unhealthy, touched an obstacle or did not fly their turn: {}",
             failed.join(", ")
         ))
     }

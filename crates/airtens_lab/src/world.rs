@@ -9,7 +9,7 @@ use airtens_harness::{DEFAULT_TICK, Steady, healthy};
 use airtens_physics::wind::{Intensity, Shear, TurbulenceSpec};
 use bevy::prelude::*;
 use bevy_airtens::prelude::*;
-use bevy_airtens::{Obstacle, ObstacleShape, PhysicsTimings};
+use bevy_airtens::{Obstacle, ObstacleContact, ObstacleShape, PhysicsTimings};
 use std::time::Instant;
 
 /// Nodes per rod of the world's kite.
@@ -143,6 +143,10 @@ pub struct TickCost {
     pub engine: f64,
     /// The whole `App::update` (Bevy's own frame included).
     pub frame: f64,
+    /// Obstacle contacts over the run (the worlds' obstacles stand clear of
+    /// the kite and its line: any contact means the table timed something
+    /// else).
+    pub obstacle_contacts: usize,
 }
 
 /// Runs `ticks` ticks and returns their mean costs.
@@ -155,12 +159,18 @@ pub fn time_ticks(app: &mut App, ticks: usize) -> TickCost {
         let t = app.world().resource::<PhysicsTimings>();
         sum.plugin += t.plugin_seconds;
         sum.engine += t.step_seconds;
+        sum.obstacle_contacts += app
+            .world()
+            .resource::<Messages<ObstacleContact>>()
+            .iter_current_update_messages()
+            .len();
     }
     let n = ticks.max(1) as f64;
     TickCost {
         plugin: sum.plugin / n,
         engine: sum.engine / n,
         frame: sum.frame / n,
+        obstacle_contacts: sum.obstacle_contacts,
     }
 }
 
@@ -274,6 +284,7 @@ pub fn world_table(
                     plugin: median_of(runs, |c| c.plugin),
                     engine: median_of(runs, |c| c.engine),
                     frame: median_of(runs, |c| c.frame),
+                    obstacle_contacts: runs.iter().map(|c| c.obstacle_contacts).sum(),
                 },
                 healthy: fine,
                 turn,
@@ -304,7 +315,11 @@ pub fn world_markdown(rows: &[WorldRow]) -> String {
         md += &format!(
             "| {}{} | {} | {:.2} | {:.0}x | {:.2} | {:.2} | {:.0}x | {} | {} |\n",
             r.case.name,
-            if r.healthy { "" } else { " (went unhealthy)" },
+            match (r.healthy, r.cost.obstacle_contacts) {
+                (true, 0) => String::new(),
+                (true, n) => format!(" ({n} obstacle contacts)"),
+                (false, _) => " (went unhealthy)".to_owned(),
+            },
             r.step.1,
             r.cost.plugin * 1e6,
             r.real_time_factor(),

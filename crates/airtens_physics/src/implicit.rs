@@ -252,7 +252,13 @@ impl BlockBand {
     /// Solves `A x = b` in place after [`Self::factor`].
     pub fn solve(&self, b: &mut [Vector3]) {
         let n = self.blocks.len();
-        for j in 0..n {
+        // The forward pass leaves leading zero rows zero (a coupling term's
+        // right side is often non-zero only near a rod's far end).
+        let first = b
+            .iter()
+            .position(|v| v.x != 0.0 || v.y != 0.0 || v.z != 0.0)
+            .unwrap_or(n);
+        for j in first..n {
             let [inv, l1, l2] = &self.blocks[j];
             let mut t = b[j];
             if j >= 1 {
@@ -758,24 +764,40 @@ mod tests {
                 a.add(i, j, &m);
             }
         }
-        let full = |r: usize, c: usize| -> f64 {
-            let (i, j) = (r / 3, c / 3);
-            if i >= j && i - j <= 2 {
-                a.block(i, j)[(r % 3, c % 3)]
-            } else if j > i && j - i <= 2 {
-                a.block(j, i)[(c % 3, r % 3)]
-            } else {
-                0.0
-            }
-        };
+        let full = |r: usize, c: usize| band_entry(&a, r, c);
         let x_true: Vec<Vector3> = (0..n)
             .map(|i| Vector3::new((i as f64).sin(), (2.0 * i as f64).cos(), i as f64 * 0.1))
             .collect();
         let mut b = dense_product(n, full, &x_true);
+        let original = a.clone();
         a.factor().unwrap();
         a.solve(&mut b);
         for (x, t) in b.iter().zip(&x_true) {
             assert!((x - t).norm() < 1e-12, "{x} vs {t}");
+        }
+        // A right side zero in its leading rows (the forward pass starts at
+        // its first non-zero row): still A x = b.
+        let mut rhs = vec![Vector3::zeros(); n];
+        rhs[n - 2] = Vector3::new(0.0, 1.5, -2.0);
+        rhs[n - 1] = Vector3::new(0.5, 0.0, 1.0);
+        let mut x = rhs.clone();
+        a.solve(&mut x);
+        let full = |r: usize, c: usize| band_entry(&original, r, c);
+        for (got, want) in dense_product(n, full, &x).iter().zip(&rhs) {
+            assert!((got - want).norm() < 1e-12, "{got} vs {want}");
+        }
+        assert!(x[0].norm() > 0.0, "the solution reaches the first row");
+    }
+
+    /// Entry `(r, c)` of the symmetric matrix a (not factorised) band holds.
+    fn band_entry(a: &BlockBand, r: usize, c: usize) -> f64 {
+        let (i, j) = (r / 3, c / 3);
+        if i >= j && i - j <= 2 {
+            a.block(i, j)[(r % 3, c % 3)]
+        } else if j > i && j - i <= 2 {
+            a.block(j, i)[(c % 3, r % 3)]
+        } else {
+            0.0
         }
     }
 

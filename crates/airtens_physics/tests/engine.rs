@@ -686,3 +686,48 @@ fn a_new_step_carries_the_time_on_in_one_piece_and_in_islands() {
         assert!((sim.time() - 2.5).abs() < 1e-12, "{}", sim.time());
     }
 }
+
+#[test]
+fn a_rod_whose_pole_stands_between_two_far_apart_nodes_is_still_stopped() {
+    use airtens_physics::obstacle::{Placement, Shape};
+    use airtens_physics::sim::Obstacle;
+    // Ten nodes 1 m apart along x, thrown at 20 m/s across a 5 cm pole that
+    // stands between nodes 7 and 8 (the contacts' broad phase groups the
+    // particles eight by eight: neither group's box holds that segment's
+    // middle). One 16 ms step carries the rod 32 cm, past the pole.
+    let mut sim = Simulation::new(Settings {
+        dt: 16e-3,
+        ground: false,
+        gravity: Vector3::zeros(),
+        air_density: 0.0,
+        integrator: Integrator::ImplicitRods,
+        ..Default::default()
+    });
+    let nodes: Vec<_> = (0..10)
+        .map(|i| {
+            let mut p = Particle::new(0.05, Vector3::new(i as f64, 1.0, -0.1));
+            p.velocity = Vector3::new(0.0, 0.0, 20.0);
+            sim.add_particle(p)
+        })
+        .collect();
+    sim.add_rod(Rod::new(
+        nodes.clone(),
+        airtens_physics::rod::RodSpec::new(10, 0.5, 9.0, 2e4, 2.0, 50.0),
+    ));
+    let pole = sim.add_obstacle(Obstacle::new(
+        Shape::Cylinder {
+            radius: 0.025,
+            half_length: 5.0,
+        },
+        Placement::at(Vector3::new(7.5, 1.0, 0.0)),
+    ));
+    let events = sim.advance(1);
+    assert!(
+        events.obstacle_contacts.iter().any(|c| c.obstacle == pole),
+        "the rod touched the pole"
+    );
+    for k in [7, 8] {
+        let z = sim.particle(nodes[k]).unwrap().position.z;
+        assert!(z < 0.0, "node {k} went past the pole: z = {z}");
+    }
+}

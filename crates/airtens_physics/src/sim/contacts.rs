@@ -118,9 +118,6 @@ impl Buffers {
                 None => true,
             }));
         };
-        // A segment within one chunk swept inside its box; one across two
-        // (a line's end on a rod) is looked at whenever either is met.
-        let segment_near = |hits: &[bool], a: usize, b: usize| hits[a / CHUNK] || hits[b / CHUNK];
         // First pass: how far back along its path each rod and each free
         // particle goes (rods first in the list, then particles).
         let rods = self.rods.len();
@@ -149,8 +146,13 @@ impl Buffers {
                 continue;
             }
             for &(a, b) in &segments {
-                if segment_near(&near_chunks, a, b)
-                    && !(self.pinned[a] && self.pinned[b])
+                if segment_near(
+                    &near_chunks,
+                    o,
+                    (a, b),
+                    (&self.position, &self.velocity, &self.radius),
+                    dt,
+                ) && !(self.pinned[a] && self.pinned[b])
                     && let Some(f) = self.segment_came_in(a, b, o, dt)
                 {
                     for end in [a, b] {
@@ -211,7 +213,14 @@ impl Buffers {
             // Rod and line segments whose middle touches (a pole between
             // two nodes).
             for &(a, b) in &segments {
-                if !segment_near(&near_chunks, a, b) || (self.pinned[a] && self.pinned[b]) {
+                if !segment_near(
+                    &near_chunks,
+                    o,
+                    (a, b),
+                    (&self.position, &self.velocity, &self.radius),
+                    dt,
+                ) || (self.pinned[a] && self.pinned[b])
+                {
                     continue;
                 }
                 let (xa, xb) = (self.position[a], self.position[b]);
@@ -480,6 +489,32 @@ fn spread_axis(boxes: &[((Vector3, Vector3), f64)]) -> usize {
 
 /// Whether two bounding boxes, grown by `margin`, overlap (a NaN corner
 /// counts as overlapping: on the safe side).
+/// Whether the segment `a`-`b` may meet `o` this step: its chunk's box was
+/// met (`hits`), or, for a segment across two chunks (every eighth, and a
+/// line's end on a rod), which need not lie inside either chunk's box (a pole
+/// may stand between its ends), its own swept box meets the obstacle's.
+fn segment_near(
+    hits: &[bool],
+    o: &super::buffers::ObstacleRuntime,
+    (a, b): (usize, usize),
+    (position, velocity, radius): (&[Vector3], &[Vector3], &[f64]),
+    dt: f64,
+) -> bool {
+    if a / CHUNK == b / CHUNK {
+        return hits[a / CHUNK];
+    }
+    let Some(bounds) = o.bounds else {
+        return true;
+    };
+    let ends = [a, b].map(|i| (position[i], position[i] - velocity[i] * dt));
+    let (mut lo, mut hi) = (ends[0].0, ends[0].0);
+    for (x, from) in ends {
+        lo = lo.inf(&x).inf(&from);
+        hi = hi.sup(&x).sup(&from);
+    }
+    boxes_overlap(bounds, (lo, hi), radius[a].max(radius[b]))
+}
+
 pub(crate) fn boxes_overlap(
     (alo, ahi): (Vector3, Vector3),
     (blo, bhi): (Vector3, Vector3),

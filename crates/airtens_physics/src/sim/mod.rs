@@ -741,6 +741,15 @@ impl Simulation {
     /// back when it is fixed).
     fn refresh_obstacles(&mut self) {
         let mut touched = std::mem::take(&mut self.touched_obstacles);
+        // A moving obstacle's copy moves with the steps: every advance
+        // starts it from its element again (as the islands' copies do).
+        touched.extend(
+            self.buffers
+                .obstacles
+                .iter()
+                .filter(|o| o.moving && o.active)
+                .map(|o| o.id),
+        );
         // (Live handles of one kind have distinct indices.)
         touched.sort_unstable_by_key(|id| id.index());
         touched.dedup();
