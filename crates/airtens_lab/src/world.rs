@@ -89,11 +89,7 @@ pub fn world_app(lab: &Lab, case: WorldCase, step: StepMode) -> (App, Entity) {
         ..lab.clone()
     };
     if case.line {
-        let t = &mut lab.design.tether;
-        t.segments = WORLD_SEGMENTS;
-        t.line_density = crate::line::LINE_DENSITY;
-        t.diameter = crate::line::LINE_DIAMETER;
-        t.drag_coefficient = crate::line::LINE_DRAG_COEFFICIENT;
+        lab.design = crate::bench::line_design(&lab, WORLD_SEGMENTS);
     }
     let wind = if case.turbulence {
         lab.shear = Shear::PowerLaw {

@@ -185,10 +185,12 @@ pub fn segment_step(
         direction: u,
     };
     if !drag.is_none() {
-        let relative = wind - (va + vb) * 0.5;
-        let across = relative - u * relative.dot(&u);
-        let force =
-            across * (0.5 * rho * drag.drag_coefficient * drag.diameter * length * across.norm());
+        let force = crate::line::crossflow_drag(
+            &crate::line::crossflow(&u, va, vb, wind),
+            length,
+            rho,
+            drag,
+        );
         step.on_a += force * 0.5;
         step.on_b += force * 0.5;
     }

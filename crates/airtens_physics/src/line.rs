@@ -61,9 +61,19 @@ pub fn segment_drag(
     if length <= 0.0 || !length.is_finite() {
         return Vector3::zeros();
     }
-    let t = d / length;
+    crossflow_drag(&crossflow(&(d / length), va, vb, wind), length, rho, drag)
+}
+
+/// The air's velocity across a segment along the unit vector `t` whose ends
+/// move at `va` and `vb` (relative to the mean of theirs), m/s.
+pub fn crossflow(t: &Vector3, va: &Vector3, vb: &Vector3, wind: &Vector3) -> Vector3 {
     let relative = wind - (va + vb) * 0.5;
-    let across = relative - t * relative.dot(&t);
+    relative - t * relative.dot(t)
+}
+
+/// The cross-flow drag on a segment `length` long in the air's velocity
+/// `across` it ([`crossflow`]), N: `1/2 rho C_d d L |v_n| v_n`.
+pub fn crossflow_drag(across: &Vector3, length: f64, rho: f64, drag: &LineDrag) -> Vector3 {
     across * (0.5 * rho * drag.drag_coefficient * drag.diameter * length * across.norm())
 }
 
@@ -94,8 +104,7 @@ pub fn segment_drag_damping(
         return zero;
     }
     let t = d / length;
-    let relative = wind - (va + vb) * 0.5;
-    let across = relative - t * relative.dot(&t);
+    let across = crossflow(&t, va, vb, wind);
     let speed = across.norm();
     if speed <= 0.0 || !speed.is_finite() {
         return zero;

@@ -69,7 +69,6 @@ pub(crate) struct EntityMaps {
     pub foils: Vec<(Entity, FoilId)>,
     pub tethers: Vec<(Entity, TetherId, Entity)>,
     pub kites: Vec<(Entity, KiteId)>,
-    pub obstacles: Vec<(Entity, ObstacleId)>,
     pub obstacle: HashMap<Entity, ObstacleId>,
 }
 
@@ -352,7 +351,6 @@ impl PhysicsEngine {
             obstacle.label = label(world, e);
             obstacle.user_data = e.to_bits();
             let id = self.sim.add_obstacle(obstacle);
-            self.maps.obstacles.push((e, id));
             self.maps.obstacle.insert(e, id);
         }
         for &e in &registry.kites {

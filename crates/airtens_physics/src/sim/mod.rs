@@ -144,6 +144,16 @@ impl std::fmt::Debug for Simulation {
 
 macro_rules! element_access {
     ($kind:ident, $field:ident, $id:ty, $add:ident, $remove:ident, $get:ident, $get_mut:ident, $all:ident) => {
+        element_access!(@shared $kind, $field, $id, $add, $remove, $get, $all);
+
+        #[doc = concat!("The ", stringify!($kind), " to change its parameters or state between advances.")]
+        pub fn $get_mut(&mut self, id: $id) -> Option<&mut $kind> {
+            self.elements.$field.get_mut(id)
+        }
+    };
+    // Everything but the mutable access (for a kind whose own says what
+    // changed).
+    (@shared $kind:ident, $field:ident, $id:ty, $add:ident, $remove:ident, $get:ident, $all:ident) => {
         #[doc = concat!("Adds a ", stringify!($kind), " (simulated from the next advance).")]
         pub fn $add(&mut self, mut element: $kind) -> $id {
             let id = self.elements.$field.insert(element.clone());
@@ -165,11 +175,6 @@ macro_rules! element_access {
         #[doc = concat!("The ", stringify!($kind), ", if the handle is live.")]
         pub fn $get(&self, id: $id) -> Option<&$kind> {
             self.elements.$field.get(id)
-        }
-
-        #[doc = concat!("The ", stringify!($kind), " to change its parameters or state between advances.")]
-        pub fn $get_mut(&mut self, id: $id) -> Option<&mut $kind> {
-            self.elements.$field.get_mut(id)
         }
 
         #[doc = concat!("Every ", stringify!($kind), " in the order they were added.")]
@@ -337,28 +342,15 @@ impl Simulation {
         tether_mut,
         tethers
     );
-    /// Adds an obstacle (simulated from the next advance).
-    pub fn add_obstacle(&mut self, mut element: Obstacle) -> ObstacleId {
-        let id = self.elements.obstacles.insert(element.clone());
-        if element.label.is_empty() {
-            element.label = format!("{id:?}");
-            *self.elements.obstacles.get_mut(id).expect("just added") = element;
-        }
-        self.dirty = true;
-        id
-    }
-
-    /// Removes an obstacle, returning it if it was there.
-    pub fn remove_obstacle(&mut self, id: ObstacleId) -> Option<Obstacle> {
-        let removed = self.elements.obstacles.remove(id);
-        self.dirty |= removed.is_some();
-        removed
-    }
-
-    /// The obstacle, if the handle is live.
-    pub fn obstacle(&self, id: ObstacleId) -> Option<&Obstacle> {
-        self.elements.obstacles.get(id)
-    }
+    element_access!(
+        @shared Obstacle,
+        obstacles,
+        ObstacleId,
+        add_obstacle,
+        remove_obstacle,
+        obstacle,
+        obstacles
+    );
 
     /// The obstacle, to move it or change its shape or surface between
     /// advances: the next advance takes it in again (and only the obstacles
@@ -367,11 +359,6 @@ impl Simulation {
         let o = self.elements.obstacles.get_mut(id)?;
         self.touched_obstacles.push(id);
         Some(o)
-    }
-
-    /// Every obstacle in the order they were added.
-    pub fn obstacles(&self) -> impl Iterator<Item = (ObstacleId, &Obstacle)> {
-        self.elements.obstacles.iter()
     }
 
     /// Removes every element and kite (the wind, settings, clock and force
