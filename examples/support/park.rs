@@ -230,7 +230,7 @@ impl Plugin for ParkPlugin {
             .init_resource::<ButtonInput<KeyCode>>()
             .add_systems(
                 FixedUpdate,
-                (hold_lines, walk).chain().before(PhysicsSystems::Prepare),
+                (hold_lines, walk).chain().before(AirtensSystems::Prepare),
             );
     }
 }

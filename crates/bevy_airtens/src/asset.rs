@@ -98,20 +98,20 @@ impl SpawnKite {
     }
 
     /// With the tether anchored at `anchor`, m.
-    pub fn with_anchor(mut self, anchor: DVec3) -> Self {
-        self.anchor = anchor;
+    pub fn with_anchor(mut self, anchor: impl Into<DVec3>) -> Self {
+        self.anchor = anchor.into();
         self
     }
 
     /// Launched for a wind blowing toward `downwind`.
-    pub fn with_downwind(mut self, downwind: DVec3) -> Self {
-        self.downwind = Some(downwind);
+    pub fn with_downwind(mut self, downwind: impl Into<DVec3>) -> Self {
+        self.downwind = Some(downwind.into());
         self
     }
 
     /// Scaled to `size` (spine length, m) by the report's rule.
-    pub fn with_size(mut self, size: f64) -> Self {
-        self.size = Some(size);
+    pub fn with_size(mut self, size: impl Into<f64>) -> Self {
+        self.size = Some(size.into());
         self
     }
 

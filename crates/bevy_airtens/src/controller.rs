@@ -1,7 +1,7 @@
 //! Controllers as components: each reads its kite's telemetry (the last
 //! tick's [`KiteSample`]) and writes its [`KiteSteering`] input in
 //! [`ControlSystems`], a set in the physics' schedule that runs before
-//! [`PhysicsSystems::Prepare`]. A controller of your own is a system in the
+//! [`AirtensSystems::Prepare`]. A controller of your own is a system in the
 //! same set that does the same:
 //!
 //! ```
@@ -31,7 +31,7 @@ use airtens_physics::guidance::{FigureEight, FigureEightGuidance};
 use bevy::prelude::*;
 
 /// Where controllers run: in the physics' schedule, before
-/// [`crate::PhysicsSystems::Prepare`] reads the steering inputs.
+/// [`crate::AirtensSystems::Prepare`] reads the steering inputs.
 #[derive(SystemSet, Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub struct ControlSystems;
 
@@ -47,8 +47,18 @@ impl SteeringAngleHold {
     /// Holds `target` degrees, tuned for a kite whose full input moves its
     /// steady angle by `authority` degrees after a dead time of `delay` s
     /// and with a time constant of `lag` s ([`AngleHold::tuned`]).
-    pub fn tuned(target: f64, authority: f64, delay: f64, lag: f64) -> Self {
-        SteeringAngleHold(AngleHold::tuned(target, authority, delay, lag))
+    pub fn tuned(
+        target: impl Into<f64>,
+        authority: impl Into<f64>,
+        delay: impl Into<f64>,
+        lag: impl Into<f64>,
+    ) -> Self {
+        SteeringAngleHold(AngleHold::tuned(
+            target.into(),
+            authority.into(),
+            delay.into(),
+            lag.into(),
+        ))
     }
 }
 
@@ -104,8 +114,18 @@ impl FigureEightPilot {
     /// hangs: a target that goes round every `period` seconds,
     /// `look_ahead` loops ahead, held by `hold`
     /// ([`FigureEightGuidance::banking`]).
-    pub fn banking(path: FigureEight, hold: AngleHold, period: f64, look_ahead: f64) -> Self {
-        FigureEightPilot(FigureEightGuidance::banking(path, hold, period, look_ahead))
+    pub fn banking(
+        path: FigureEight,
+        hold: AngleHold,
+        period: impl Into<f64>,
+        look_ahead: impl Into<f64>,
+    ) -> Self {
+        FigureEightPilot(FigureEightGuidance::banking(
+            path,
+            hold,
+            period.into(),
+            look_ahead.into(),
+        ))
     }
 }
 

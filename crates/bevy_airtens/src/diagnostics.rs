@@ -1,7 +1,7 @@
 //! The physics' timings in Bevy's `DiagnosticsStore` (opt-in: add
 //! [`AirtensDiagnosticsPlugin`], or enable it in [`crate::AirtensPlugins`]).
 
-use crate::plugin::PhysicsSystems;
+use crate::plugin::AirtensSystems;
 use crate::step::PhysicsTimings;
 use bevy::diagnostic::{Diagnostic, DiagnosticPath, Diagnostics, RegisterDiagnostic};
 use bevy::ecs::intern::Interned;
@@ -57,7 +57,7 @@ impl Plugin for AirtensDiagnosticsPlugin {
             .register_diagnostic(Diagnostic::new(ISLANDS))
             .register_diagnostic(Diagnostic::new(PARTICLES))
             .register_diagnostic(Diagnostic::new(REAL_TIME_FACTOR).with_suffix("x"))
-            .add_systems(schedule, measure.after(PhysicsSystems::Step));
+            .add_systems(schedule, measure.after(AirtensSystems::Step));
     }
 }
 

@@ -1,6 +1,6 @@
 //! The engine inside the app: the core's [`Simulation`] in a resource, the
 //! map from entities to its handles, and the copy of the components into it
-//! (`PhysicsSystems::Prepare`). When elements are added, replaced or removed
+//! (`AirtensSystems::Prepare`). When elements are added, replaced or removed
 //! the engine's elements are rebuilt from the components in the order they
 //! were added, each reference checked.
 

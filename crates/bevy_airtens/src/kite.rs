@@ -69,13 +69,27 @@ pub struct SteeredCable {
 
 /// The steering input of a kite, in `[-1, 1]` (clamped). Positive moves the
 /// kite to the right as seen from the anchor facing downwind. Set it before
-/// the physics runs (in `Update`, or before [`crate::PhysicsSystems::Prepare`]);
+/// the physics runs (in `Update`, or before [`crate::AirtensSystems::Prepare`]);
 /// the actuator's motor ramps the cables at its limited speed.
 #[derive(Component, Reflect, Clone, Copy, Debug, Default, PartialEq)]
 #[reflect(Component)]
 pub struct KiteSteering {
     /// Steering input in `[-1, 1]`.
     pub input: f64,
+}
+
+impl KiteSteering {
+    /// An input of `input` (`f32` or `f64`).
+    pub fn new(input: impl Into<f64>) -> Self {
+        KiteSteering {
+            input: input.into(),
+        }
+    }
+
+    /// Sets the input (`f32` or `f64`), as from a game's axis.
+    pub fn set(&mut self, input: impl Into<f64>) {
+        self.input = input.into();
+    }
 }
 
 /// Spawns a built kite and returns its root entity (which carries [`Kite`]).

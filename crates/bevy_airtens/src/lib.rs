@@ -7,7 +7,7 @@
 //!
 //! - Components ([`Particle`], [`Rod`], [`Cable`], [`CableActuator`], [`Foil`],
 //!   [`Tether`], [`GroundAnchor`], [`Kite`]) describe what is simulated; they
-//!   are the source of truth. Each fixed tick, in [`PhysicsSystems`]
+//!   are the source of truth. Each fixed tick, in [`AirtensSystems`]
 //!   `Prepare -> Step -> Writeback`, they are copied into the engine, the
 //!   engine steps, and its state is copied back (positions into `Transform`).
 //!   The engine's elements are rebuilt, in the order the components were
@@ -76,7 +76,7 @@ pub use kite::{Kite, KiteSteering, SteeredCable, spawn_kite, spawn_kite_design};
 pub use messages::{GroundContact, RodContact, SimulationError};
 pub use obstacle::{Obstacle, ObstacleContact, ObstacleMotion, ObstacleShape};
 pub use particle::Particle;
-pub use plugin::{AirtensAppExt, AirtensPlugin, AirtensPlugins, PhysicsSystems};
+pub use plugin::{AirtensAppExt, AirtensPlugin, AirtensPlugins, AirtensSystems};
 pub use reflect_remote::{
     BendingLawReflect, IntegratorReflect, RodSpecReflect, StepLimitReflect, StepRuleReflect,
     TorsionScalingReflect, WindModelReflect,
@@ -131,14 +131,15 @@ fn register_types(app: &mut bevy::prelude::App) {
 /// Everything a user of the plugin usually needs.
 pub mod prelude {
     pub use crate::{
-        AirtensAppExt, AirtensDiagnosticsPlugin, AirtensPlugin, AirtensPlugins, AirtensWorldExt,
-        AnchorFollows, AnchorPull, Attachment, Cable, CableActuator, ControlSystems, ErrorKind,
-        FigureEightPilot, FlightState, Foil, FoilState, ForceContext, ForceLaw, GroundAnchor,
-        GroundContact, Integrator, Kite, KiteAssetPlugin, KiteCrashed, KiteDesignAsset, KiteSample,
-        KiteSteering, KiteTelemetry, MarginKind, MemberMargin, Obstacle, ObstacleContact,
-        ObstacleShape, Particle, PhysicsEngine, PhysicsSettings, PhysicsSystems, Rod, RodContact,
-        SimulationClock, SimulationError, SpawnKite, SteeringAngleHold, StepLimit, StepMode,
-        StepRule, Structure, Tether, Wind, spawn_blueprint, spawn_kite, spawn_kite_design,
+        AirtensAppExt, AirtensDiagnosticsPlugin, AirtensPlugin, AirtensPlugins, AirtensSystems,
+        AirtensWorldExt, AnchorFollows, AnchorPull, Attachment, Cable, CableActuator,
+        ControlSystems, ErrorKind, FigureEightPilot, FlightState, Foil, FoilState, ForceContext,
+        ForceLaw, GroundAnchor, GroundContact, Integrator, Kite, KiteAssetPlugin, KiteCrashed,
+        KiteDesignAsset, KiteSample, KiteSteering, KiteTelemetry, MarginKind, MemberMargin,
+        Obstacle, ObstacleContact, ObstacleShape, Particle, PhysicsEngine, PhysicsSettings, Rod,
+        RodContact, SimulationClock, SimulationError, SpawnKite, SteeringAngleHold, StepLimit,
+        StepMode, StepRule, Structure, Tether, Wind, spawn_blueprint, spawn_kite,
+        spawn_kite_design,
     };
     #[cfg(feature = "keyboard")]
     pub use crate::{KeyBindings, KeyboardSteered, KiteKeyboardPlugin};

@@ -59,6 +59,43 @@ pub enum ObstacleShape {
 }
 
 impl ObstacleShape {
+    /// A box of `half_extents` (`Vec3` or `DVec3`), m.
+    pub fn cuboid(half_extents: impl Into<DVec3>) -> Self {
+        ObstacleShape::Cuboid {
+            half_extents: half_extents.into(),
+        }
+    }
+
+    /// A ball of `radius`, m.
+    pub fn sphere(radius: impl Into<f64>) -> Self {
+        ObstacleShape::Sphere {
+            radius: radius.into(),
+        }
+    }
+
+    /// A cylinder along the local Y axis, `radius` and `half_length`, m.
+    pub fn cylinder(radius: impl Into<f64>, half_length: impl Into<f64>) -> Self {
+        ObstacleShape::Cylinder {
+            radius: radius.into(),
+            half_length: half_length.into(),
+        }
+    }
+
+    /// A capsule along the local Y axis, `radius` and `half_length`, m.
+    pub fn capsule(radius: impl Into<f64>, half_length: impl Into<f64>) -> Self {
+        ObstacleShape::Capsule {
+            radius: radius.into(),
+            half_length: half_length.into(),
+        }
+    }
+
+    /// Everything below the plane through the origin with upward `normal`.
+    pub fn half_space(normal: impl Into<DVec3>) -> Self {
+        ObstacleShape::HalfSpace {
+            normal: normal.into(),
+        }
+    }
+
     /// The core's shape.
     pub fn to_core(&self) -> Shape {
         match self {

@@ -35,10 +35,10 @@ pub struct Particle {
 
 impl Particle {
     /// A particle of `mass` at rest at `position`.
-    pub fn new(mass: f64, position: DVec3) -> Self {
+    pub fn new(mass: impl Into<f64>, position: impl Into<DVec3>) -> Self {
         Particle {
-            mass,
-            position,
+            mass: mass.into(),
+            position: position.into(),
             velocity: DVec3::ZERO,
             force: DVec3::ZERO,
             external_force: DVec3::ZERO,
@@ -48,14 +48,14 @@ impl Particle {
     }
 
     /// With a contact radius.
-    pub fn with_radius(mut self, radius: f64) -> Self {
-        self.radius = radius;
+    pub fn with_radius(mut self, radius: impl Into<f64>) -> Self {
+        self.radius = radius.into();
         self
     }
 
     /// With an initial velocity.
-    pub fn with_velocity(mut self, velocity: DVec3) -> Self {
-        self.velocity = velocity;
+    pub fn with_velocity(mut self, velocity: impl Into<DVec3>) -> Self {
+        self.velocity = velocity.into();
         self
     }
 }

@@ -18,7 +18,7 @@ use bevy::prelude::*;
 
 /// The simulation's system sets in its fixed schedule, chained in this order.
 #[derive(SystemSet, Debug, Clone, Copy, PartialEq, Eq, Hash)]
-pub enum PhysicsSystems {
+pub enum AirtensSystems {
     /// Rebuild the engine's elements if elements changed; copy the
     /// components, the kites' steering and the wind into it. Steering and
     /// other input systems go before this set.
@@ -83,23 +83,23 @@ impl Plugin for AirtensPlugin {
         app.configure_sets(
             self.schedule,
             (
-                PhysicsSystems::Prepare,
-                PhysicsSystems::Step,
-                PhysicsSystems::Writeback,
+                AirtensSystems::Prepare,
+                AirtensSystems::Step,
+                AirtensSystems::Writeback,
             )
                 .chain(),
         )
         .configure_sets(
             self.schedule,
-            crate::controller::ControlSystems.before(PhysicsSystems::Prepare),
+            crate::controller::ControlSystems.before(AirtensSystems::Prepare),
         )
         .add_systems(
             self.schedule,
             (
                 crate::step::start_tick_clock
                     .before(crate::controller::ControlSystems)
-                    .before(PhysicsSystems::Prepare),
-                crate::step::stop_tick_clock.after(PhysicsSystems::Writeback),
+                    .before(AirtensSystems::Prepare),
+                crate::step::stop_tick_clock.after(AirtensSystems::Writeback),
             ),
         )
         .add_systems(
@@ -121,11 +121,11 @@ impl Plugin for AirtensPlugin {
                     sync_in,
                 )
                     .chain()
-                    .in_set(PhysicsSystems::Prepare),
-                step.in_set(PhysicsSystems::Step),
+                    .in_set(AirtensSystems::Prepare),
+                step.in_set(AirtensSystems::Step),
                 (write_back, publish)
                     .chain()
-                    .in_set(PhysicsSystems::Writeback),
+                    .in_set(AirtensSystems::Writeback),
             ),
         );
     }

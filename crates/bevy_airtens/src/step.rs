@@ -1,4 +1,4 @@
-//! `PhysicsSystems::Step`: this tick's steps on the engine, the step chosen
+//! `AirtensSystems::Step`: this tick's steps on the engine, the step chosen
 //! from the engine's stable step (or given), at the time scale asked for,
 //! with islands on Bevy's compute task pool.
 

@@ -26,9 +26,9 @@ pub struct GroundAnchor {
 
 impl GroundAnchor {
     /// A still anchor at `position`.
-    pub fn at(position: DVec3) -> Self {
+    pub fn at(position: impl Into<DVec3>) -> Self {
         GroundAnchor {
-            position,
+            position: position.into(),
             velocity: DVec3::ZERO,
         }
     }

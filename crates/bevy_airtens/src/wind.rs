@@ -74,9 +74,9 @@ impl Default for Wind {
 
 impl Wind {
     /// Steady wind of `speed` along +X, seed 0.
-    pub fn steady(speed: f64) -> Self {
+    pub fn steady(speed: impl Into<f64>) -> Self {
         Wind {
-            speed,
+            speed: speed.into(),
             direction: DVec3::X,
             model: WindModel::Steady,
             ramp_up: 0.0,
@@ -108,8 +108,8 @@ impl Wind {
     }
 
     /// The same wind blowing toward `direction`.
-    pub fn with_direction(mut self, direction: DVec3) -> Self {
-        self.direction = direction;
+    pub fn with_direction(mut self, direction: impl Into<DVec3>) -> Self {
+        self.direction = direction.into();
         self
     }
 
@@ -120,8 +120,8 @@ impl Wind {
     }
 
     /// The same wind rising from zero over `seconds`.
-    pub fn with_ramp_up(mut self, seconds: f64) -> Self {
-        self.ramp_up = seconds;
+    pub fn with_ramp_up(mut self, seconds: impl Into<f64>) -> Self {
+        self.ramp_up = seconds.into();
         self
     }
 
@@ -199,13 +199,14 @@ impl Wind {
     }
 
     /// Steady wind if noisy, else the report's uniform noise of `half_range`.
-    pub fn toggle_uniform_noise(&mut self, half_range: f64) {
-        let next = self.uniform_noise().is_none().then_some(half_range);
+    pub fn toggle_uniform_noise(&mut self, half_range: impl Into<f64>) {
+        let next = self.uniform_noise().is_none().then_some(half_range.into());
         self.set_uniform_noise(next);
     }
 
     /// Sets the mean speed, moving a uniform noise band with it.
-    pub fn set_mean_speed(&mut self, speed: f64) {
+    pub fn set_mean_speed(&mut self, speed: impl Into<f64>) {
+        let speed = speed.into();
         self.edit(|s| s.set_mean_speed(speed));
     }
 }

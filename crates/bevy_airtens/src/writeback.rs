@@ -1,4 +1,4 @@
-//! `PhysicsSystems::Writeback`: the engine's state and outputs back into the
+//! `AirtensSystems::Writeback`: the engine's state and outputs back into the
 //! components (positions into `Transform`), and the tick's errors, contacts,
 //! kite samples and crashes out as messages.
 

@@ -8,7 +8,7 @@ use bevy::ecs::intern::Interned;
 use bevy::ecs::schedule::ScheduleLabel;
 use bevy::prelude::*;
 use bevy::transform::TransformSystems;
-use bevy_airtens::{Particle, PhysicsSystems};
+use bevy_airtens::{AirtensSystems, Particle};
 
 /// Draws what [`bevy_airtens::AirtensPlugin`] simulates: rods as tube chains
 /// that bend with their nodes, cables and tethers as lines coloured by
@@ -218,7 +218,7 @@ impl Plugin for AirtensRenderPlugin {
             .register_required_components::<Particle, InterpolatedPosition>()
             .init_gizmo_group::<AirtensGizmos>()
             .init_gizmo_group::<PhysicsDebugGizmos>()
-            .add_systems(self.schedule, record_tick.after(PhysicsSystems::Writeback))
+            .add_systems(self.schedule, record_tick.after(AirtensSystems::Writeback))
             .add_systems(
                 RunFixedMainLoop,
                 interpolate.in_set(RunFixedMainLoopSystems::AfterFixedMainLoop),
