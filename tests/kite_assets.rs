@@ -1,5 +1,6 @@
 //! Kite designs through Bevy's asset system: a game loads one with the
-//! asset server and spawns it; a bad file is logged and the game goes on.
+//! asset server and spawns it; a bad file, a missing one or a refused
+//! request is logged and sent as a message, and the game goes on.
 
 mod common;
 
@@ -89,8 +90,70 @@ fn a_bad_design_file_is_refused_and_the_game_keeps_running() {
         }
         other => panic!("expected a failed load, got {other:?}"),
     }
+    // The game hears of it: the entity, the file, the line and the field.
+    let failed = failures(&mut app);
+    assert_eq!(failed.len(), 1, "{failed:?}");
+    assert_eq!(failed[0].entity, root);
+    let error = &failed[0].error;
+    assert!(error.file.contains("bad.kite.ron"), "{error}");
+    assert!(error.position.is_some(), "{error}");
+    assert_eq!(error.field.as_deref(), Some("mass"), "{error}");
     // Still running.
     for _ in 0..10 {
         app.update();
     }
+    assert!(failures(&mut app).is_empty(), "reported once");
+}
+
+/// The [`KiteSpawnFailed`] messages sent since the last call.
+fn failures(app: &mut App) -> Vec<KiteSpawnFailed> {
+    app.world_mut()
+        .resource_mut::<Messages<KiteSpawnFailed>>()
+        .drain()
+        .collect()
+}
+
+#[test]
+fn a_missing_design_file_and_a_refused_request_are_messages() {
+    let mut app = game();
+    let server = app.world().resource::<AssetServer>().clone();
+    let missing = app
+        .world_mut()
+        .spawn(SpawnKite::new(server.load("tests/data/no-such.kite.ron")))
+        .id();
+    let given_up = update_until(&mut app, |app| {
+        app.world().get::<SpawnKite>(missing).is_none()
+    });
+    assert!(given_up, "the request was dropped");
+    let failed = failures(&mut app);
+    assert_eq!(failed.len(), 1, "{failed:?}");
+    assert_eq!(failed[0].entity, missing);
+    assert!(
+        failed[0].error.file.contains("no-such.kite.ron"),
+        "{}",
+        failed[0].error
+    );
+    // A request on an entity that is a kite already is refused: the kite
+    // stays as it was.
+    let handle = server.load::<KiteDesignAsset>("assets/kites/reference.kite.ron");
+    let kite = app.world_mut().spawn(SpawnKite::new(handle.clone())).id();
+    assert!(update_until(&mut app, |app| app
+        .world()
+        .get::<Kite>(kite)
+        .is_some()));
+    let parts = app.world().get::<Kite>(kite).unwrap().particles.clone();
+    app.world_mut()
+        .entity_mut(kite)
+        .insert(SpawnKite::new(handle).with_size(2.0));
+    app.update();
+    let failed = failures(&mut app);
+    assert_eq!(failed.len(), 1, "{failed:?}");
+    assert_eq!(failed[0].entity, kite);
+    assert!(
+        failed[0].error.message.contains("a structure already"),
+        "{}",
+        failed[0].error
+    );
+    assert!(app.world().get::<SpawnKite>(kite).is_none());
+    assert_eq!(app.world().get::<Kite>(kite).unwrap().particles, parts);
 }

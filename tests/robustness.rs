@@ -80,6 +80,18 @@ fn non_finite_state_freezes_only_its_structure_and_names_it() {
         .collect();
     assert_eq!(drained.len(), 1, "{drained:?}");
     assert_eq!(drained[0].entity, victim);
+    // The same as a message about the structure: the kite's root entity.
+    let frozen: Vec<StructureFrozen> = app
+        .world_mut()
+        .resource_mut::<Messages<StructureFrozen>>()
+        .drain()
+        .collect();
+    assert_eq!(frozen.len(), 1, "{frozen:?}");
+    let root = app.world().get::<ChildOf>(victim).unwrap().parent();
+    assert!(app.world().get::<Structure>(root).is_some());
+    assert_eq!((frozen[0].structure, frozen[0].particle), (root, victim));
+    assert_eq!(frozen[0].kind, ErrorKind::GivenNonFinite);
+    assert_eq!(frozen[0].message, drained[0].message);
     assert!(
         drained[0].message.contains("'bench kite'"),
         "{}",

@@ -122,6 +122,18 @@ impl SpawnKite {
     }
 }
 
+/// A [`SpawnKite`] that did not become a kite: its design failed to load
+/// (a missing file, a malformed one) or to build (a size or node count it
+/// cannot take), or the request was refused (the entity is a kite or a
+/// structure already). The request is removed; the entity stays.
+#[derive(Message, Clone, Debug, PartialEq)]
+pub struct KiteSpawnFailed {
+    /// The entity that carried the request.
+    pub entity: Entity,
+    /// Why, naming the file and, where known, the line and field.
+    pub error: DesignError,
+}
+
 /// Registers the asset and its loader and spawns [`SpawnKite`] requests.
 /// Needs Bevy's `AssetPlugin` (part of `DefaultPlugins`), added before it;
 /// without one it does nothing but say so in the log.
@@ -137,29 +149,66 @@ impl Plugin for KiteAssetPlugin {
             return;
         }
         app.register_type::<SpawnKite>()
+            .add_message::<KiteSpawnFailed>()
             .init_asset::<KiteDesignAsset>()
             .init_asset_loader::<KiteDesignLoader>()
             .add_systems(PreUpdate, spawn_requested_kites);
     }
 }
 
+/// The design error of a failed load: the loader's own, or the file's
+/// path with what went wrong reading it.
+fn load_error(path: String, e: &bevy::asset::AssetLoadError) -> DesignError {
+    if let bevy::asset::AssetLoadError::AssetLoaderError(loader) = e
+        && let Some(design) = loader.error().downcast_ref::<DesignError>()
+    {
+        return design.clone();
+    }
+    DesignError::unreadable(path, e)
+}
+
 /// Turns each [`SpawnKite`] whose design has loaded into the kite, in the
-/// wind's current direction. A design that failed to load is logged (once)
-/// and its request dropped.
+/// wind's current direction. A request that cannot be met is logged, sent
+/// as a [`KiteSpawnFailed`] and removed.
 fn spawn_requested_kites(
     mut commands: Commands,
-    requests: Query<(Entity, &SpawnKite)>,
+    requests: Query<(Entity, &SpawnKite, Has<crate::Structure>)>,
     designs: Res<Assets<KiteDesignAsset>>,
     assets: Res<AssetServer>,
     wind: Option<Res<crate::Wind>>,
+    mut failed: MessageWriter<KiteSpawnFailed>,
 ) {
     let wind_direction = wind.map_or(DVec3::X, |w| w.direction);
-    for (entity, request) in &requests {
+    let path = |request: &SpawnKite| {
+        request
+            .design
+            .path()
+            .map_or("the kite design".to_owned(), |p| p.to_string())
+    };
+    let mut fail = |commands: &mut Commands, entity: Entity, error: DesignError| {
+        error!("kite not spawned: {error}");
+        commands.entity(entity).remove::<SpawnKite>();
+        failed.write(KiteSpawnFailed { entity, error });
+    };
+    for (entity, request, is_structure) in &requests {
+        if is_structure {
+            let error = DesignError {
+                file: path(request),
+                position: None,
+                element: None,
+                field: None,
+                message: format!(
+                    "entity {entity} is a structure already; despawn it or spawn the kite on a \
+                     new entity"
+                ),
+            };
+            fail(&mut commands, entity, error);
+            continue;
+        }
         let Some(KiteDesignAsset(design)) = designs.get(&request.design) else {
             if let Some(bevy::asset::LoadState::Failed(e)) = assets.get_load_state(&request.design)
             {
-                error!("kite not spawned: {e}");
-                commands.entity(entity).remove::<SpawnKite>();
+                fail(&mut commands, entity, load_error(path(request), &e));
             }
             continue;
         };
@@ -176,7 +225,7 @@ fn spawn_requested_kites(
         commands.entity(entity).remove::<SpawnKite>();
         match design.build(&pose, anchor) {
             Ok(kite) => spawn_kite_into(&mut commands, entity, &kite),
-            Err(e) => error!("kite not spawned: {e}"),
+            Err(e) => fail(&mut commands, entity, e),
         }
     }
 }

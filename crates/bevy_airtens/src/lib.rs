@@ -17,16 +17,19 @@
 //!   forces of your own with [`PhysicsEngine::add_force_law`]),
 //!   [`PhysicsTimings`].
 //! - Messages: [`SimulationError`] (a structure went non-finite, or an element
-//!   names something that is not there), [`GroundContact`], [`RodContact`],
-//!   [`KiteSample`], [`KiteCrashed`].
+//!   names something that is not there), [`StructureFrozen`] (which
+//!   structure), [`KiteSpawnFailed`] (a design that failed to load or build, a
+//!   refused request), [`GroundContact`], [`RodContact`], [`KiteSample`],
+//!   [`KiteCrashed`].
 //! - Kites: [`spawn_kite_design`] / [`spawn_kite`] (or a [`SpawnKite`] with
 //!   [`KiteAssetPlugin`], or [`AirtensWorldExt`] on a `World`); the
 //!   [`KiteSteering`] input drives the actuator; [`KiteSample`] and
 //!   [`FlightState`] on the kite entity say how it flies.
 //! - [`AirtensPlugins`]: the simulation, the asset loader, the keyboard
 //!   controls (feature `keyboard`) and the diagnostics (opt-in).
-//! - The plugin's API takes Bevy's math types (`DVec3`); the engine's are
-//!   converted at the boundary.
+//! - The plugin's API takes Bevy's math types (`DVec3`, and `Vec3` or `f32`
+//!   wherever a builder or an input takes a vector or a number); the engine's
+//!   are converted at the boundary.
 
 #![warn(missing_docs)]
 
@@ -59,7 +62,7 @@ mod tether;
 mod wind;
 mod writeback;
 
-pub use asset::{KiteAssetPlugin, KiteDesignAsset, KiteDesignLoader, SpawnKite};
+pub use asset::{KiteAssetPlugin, KiteDesignAsset, KiteDesignLoader, KiteSpawnFailed, SpawnKite};
 pub use attachment::Attachment;
 pub use cable::{Cable, CableActuator};
 pub use clock::SimulationClock;
@@ -73,7 +76,7 @@ pub use diagnostics::{
 pub use engine::{KiteAnalysis, PhysicsEngine};
 pub use foil::{Foil, FoilState};
 pub use kite::{Kite, KiteSteering, SteeredCable, spawn_kite, spawn_kite_design};
-pub use messages::{GroundContact, RodContact, SimulationError};
+pub use messages::{GroundContact, RodContact, SimulationError, StructureFrozen};
 pub use obstacle::{Obstacle, ObstacleContact, ObstacleMotion, ObstacleShape};
 pub use particle::Particle;
 pub use plugin::{AirtensAppExt, AirtensPlugin, AirtensPlugins, AirtensSystems};
@@ -135,11 +138,11 @@ pub mod prelude {
         AirtensWorldExt, AnchorFollows, AnchorPull, Attachment, Cable, CableActuator,
         ControlSystems, ErrorKind, FigureEightPilot, FlightState, Foil, FoilState, ForceContext,
         ForceLaw, GroundAnchor, GroundContact, Integrator, Kite, KiteAssetPlugin, KiteCrashed,
-        KiteDesignAsset, KiteSample, KiteSteering, KiteTelemetry, MarginKind, MemberMargin,
-        Obstacle, ObstacleContact, ObstacleShape, Particle, PhysicsEngine, PhysicsSettings, Rod,
-        RodContact, SimulationClock, SimulationError, SpawnKite, SteeringAngleHold, StepLimit,
-        StepMode, StepRule, Structure, Tether, Wind, spawn_blueprint, spawn_kite,
-        spawn_kite_design,
+        KiteDesignAsset, KiteSample, KiteSpawnFailed, KiteSteering, KiteTelemetry, MarginKind,
+        MemberMargin, Obstacle, ObstacleContact, ObstacleShape, Particle, PhysicsEngine,
+        PhysicsSettings, Rod, RodContact, SimulationClock, SimulationError, SpawnKite,
+        SteeringAngleHold, StepLimit, StepMode, StepRule, Structure, StructureFrozen, Tether, Wind,
+        spawn_blueprint, spawn_kite, spawn_kite_design,
     };
     #[cfg(feature = "keyboard")]
     pub use crate::{KeyBindings, KeyboardSteered, KiteKeyboardPlugin};

@@ -19,6 +19,26 @@ pub struct SimulationError {
     pub message: String,
 }
 
+/// A structure went non-finite (or was given a non-finite state) and was
+/// frozen where it was at the start of the tick; the rest simulates on.
+/// Sent with the [`SimulationError`] that says the same, so that a game can
+/// react to the structure (respawn the kite, show a crash) without reading
+/// error kinds.
+#[derive(Message, Clone, Debug, PartialEq)]
+pub struct StructureFrozen {
+    /// The structure's root (a spawned kite's or blueprint's entity; the
+    /// particle itself when it has no parent).
+    pub structure: Entity,
+    /// The particle found non-finite.
+    pub particle: Entity,
+    /// Given a non-finite state, or became non-finite in the step.
+    pub kind: ErrorKind,
+    /// Simulated time, s.
+    pub time: f64,
+    /// What happened, naming the structure and the particle.
+    pub message: String,
+}
+
 /// A particle touched the ground during a fixed tick (one message per
 /// particle per tick).
 #[derive(Message, Clone, Copy, Debug, PartialEq)]

@@ -3,7 +3,7 @@
 
 use crate::clock::SimulationClock;
 use crate::engine::{PhysicsEngine, rebuild, sync_in};
-use crate::messages::{GroundContact, RodContact, SimulationError};
+use crate::messages::{GroundContact, RodContact, SimulationError, StructureFrozen};
 use crate::registry::Registry;
 use crate::settings::PhysicsSettings;
 use crate::step::{PhysicsTimings, step};
@@ -72,6 +72,7 @@ impl Plugin for AirtensPlugin {
             .init_resource::<Wind>()
             .init_resource::<KiteTelemetry>()
             .add_message::<SimulationError>()
+            .add_message::<StructureFrozen>()
             .add_message::<GroundContact>()
             .add_message::<RodContact>()
             .add_message::<crate::obstacle::ObstacleContact>()

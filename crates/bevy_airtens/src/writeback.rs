@@ -6,12 +6,12 @@ use crate::cable::{Cable, CableActuator};
 use crate::convert::to_bevy;
 use crate::engine::PhysicsEngine;
 use crate::foil::{Foil, FoilState};
-use crate::messages::{GroundContact, RodContact, SimulationError};
+use crate::messages::{GroundContact, RodContact, SimulationError, StructureFrozen};
 use crate::particle::Particle;
 use crate::telemetry::{FlightState, KiteCrashed, KiteSample, KiteTelemetry};
 use crate::tether::{AnchorPull, GroundAnchor, Tether};
 use crate::wind::Wind;
-use airtens_physics::sim::{ElementId, Simulation};
+use airtens_physics::sim::{ElementId, ErrorKind, Simulation};
 use bevy::prelude::*;
 
 /// Copies state and outputs back into the components.
@@ -121,8 +121,10 @@ pub(crate) fn publish(
     mut obstacles: MessageWriter<crate::obstacle::ObstacleContact>,
     mut samples: MessageWriter<KiteSample>,
     mut crashes: MessageWriter<KiteCrashed>,
+    mut frozen: MessageWriter<StructureFrozen>,
     mut telemetry: ResMut<KiteTelemetry>,
     mut kites: Query<(&mut KiteSample, &mut FlightState)>,
+    parents: Query<&ChildOf>,
 ) {
     let pending = std::mem::take(&mut engine.pending_errors);
     // The engine dropped the turbulence (its grid is too small for a kite):
@@ -142,6 +144,20 @@ pub(crate) fn publish(
     });
     for error in pending.into_iter().chain(from_engine) {
         error!("{}", error.message);
+        if matches!(
+            error.kind,
+            ErrorKind::BecameNonFinite | ErrorKind::GivenNonFinite
+        ) {
+            frozen.write(StructureFrozen {
+                structure: parents
+                    .get(error.entity)
+                    .map_or(error.entity, ChildOf::parent),
+                particle: error.entity,
+                kind: error.kind,
+                time: error.time,
+                message: error.message.clone(),
+            });
+        }
         errors.write(error);
     }
     ground.write_batch(events.ground_contacts.iter().map(|c| GroundContact {
