@@ -731,3 +731,34 @@ fn a_rod_whose_pole_stands_between_two_far_apart_nodes_is_still_stopped() {
         assert!(z < 0.0, "node {k} went past the pole: z = {z}");
     }
 }
+
+/// Only the particles handed out by `particle_mut` are taken in again: one
+/// handed out and changed moves from its new state, and handing out every
+/// particle without changing any gives the same trajectory, bit for bit, as
+/// handing out none.
+#[test]
+fn an_advance_takes_in_exactly_the_particles_handed_out() {
+    let run = |touch_all: bool, kick: bool| {
+        let mut sim = kites(2, 10, 4e-3);
+        sim.advance(50);
+        let ids: Vec<_> = sim.particles().map(|(id, _)| id).collect();
+        for _ in 0..20 {
+            if touch_all {
+                for &id in &ids {
+                    sim.particle_mut(id).unwrap();
+                }
+            }
+            sim.advance(5);
+        }
+        if kick {
+            sim.particle_mut(ids[3]).unwrap().velocity.y += 1.0;
+        }
+        sim.advance(50);
+        (sim.state_hash(), sim.particle(ids[3]).unwrap().position)
+    };
+    let (untouched, x) = run(false, false);
+    assert_eq!(run(true, false).0, untouched);
+    let (kicked, y) = run(false, true);
+    assert_ne!(kicked, untouched);
+    assert!((y - x).norm() > 1e-3, "the kick was taken in: {x} {y}");
+}

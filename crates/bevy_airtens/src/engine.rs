@@ -11,7 +11,7 @@ use crate::foil::Foil;
 use crate::kite::{Kite, KiteSteering};
 use crate::messages::SimulationError;
 use crate::obstacle::{Obstacle, ObstacleMotion};
-use crate::particle::Particle;
+use crate::particle::{Particle, ParticleHandle};
 use crate::registry::Registry;
 use crate::rod::Rod;
 use crate::telemetry::FlightState;
@@ -66,7 +66,9 @@ pub(crate) struct EntityMaps {
     pub rods: Vec<(Entity, RodId)>,
     pub rod: HashMap<Entity, RodId>,
     pub cables: Vec<(Entity, CableId)>,
+    pub cable: HashMap<Entity, CableId>,
     pub foils: Vec<(Entity, FoilId)>,
+    pub foil: HashMap<Entity, FoilId>,
     pub tethers: Vec<(Entity, TetherId, Entity)>,
     pub kites: Vec<(Entity, KiteId)>,
     pub obstacle: HashMap<Entity, ObstacleId>,
@@ -141,7 +143,8 @@ pub(crate) fn label(world: &World, entity: Entity) -> String {
     }
 }
 
-/// Rebuilds the engine's elements if the registry says anything changed.
+/// Rebuilds the engine's elements if the registry says anything changed,
+/// and gives each particle entity its engine handle.
 pub(crate) fn rebuild(world: &mut World) {
     if !world.resource::<Registry>().dirty {
         return;
@@ -150,9 +153,19 @@ pub(crate) fn rebuild(world: &mut World) {
         registry.dirty = false;
         world.resource_scope(|world, mut engine: Mut<PhysicsEngine>| {
             engine.rebuild(world, &registry);
+            for &(e, id) in &engine.maps.particles {
+                if let Some(mut handle) = world.get_mut::<ParticleHandle>(e) {
+                    handle.0 = Some(id);
+                }
+            }
         });
     });
 }
+
+/// The tick at which [`crate::writeback::write_back`] last ran: a component
+/// changed later was changed by the game, and is copied in.
+#[derive(Resource, Default)]
+pub(crate) struct WrittenBack(pub bevy::ecs::change_detection::Tick);
 
 impl PhysicsEngine {
     fn refuse(&mut self, entity: Entity, kind: ErrorKind, message: String) {
@@ -256,6 +269,7 @@ impl PhysicsEngine {
                     cable.user_data = e.to_bits();
                     let id = self.sim.add_cable(cable);
                     self.maps.cables.push((e, id));
+                    self.maps.cable.insert(e, id);
                 }
                 (Err(m), _) | (_, Err(m)) => self.refuse(
                     e,
@@ -283,6 +297,7 @@ impl PhysicsEngine {
                     foil.user_data = e.to_bits();
                     let id = self.sim.add_foil(foil);
                     self.maps.foils.push((e, id));
+                    self.maps.foil.insert(e, id);
                 }
                 Err(m) => self.refuse(
                     e,
@@ -475,21 +490,44 @@ type ChangedObstacles<'w, 's> = Query<
     Or<(Changed<Obstacle>, Changed<ObstacleMotion>)>,
 >;
 
-/// Copies this tick's component state, the kites' inputs and the wind into
-/// the engine.
+/// The particles changed since the last copy in (by the game, or by the
+/// last copy out: [`WrittenBack`] tells them apart).
+type ChangedParticles<'w, 's> =
+    Query<'w, 's, (&'static ParticleHandle, Ref<'static, Particle>), Changed<Particle>>;
+
+/// The cables changed since the last copy in.
+type ChangedCables<'w, 's> = Query<
+    'w,
+    's,
+    (
+        Entity,
+        Ref<'static, Cable>,
+        Option<Ref<'static, CableActuator>>,
+    ),
+    Or<(Changed<Cable>, Changed<CableActuator>)>,
+>;
+
+/// Copies what the game changed since the last tick (Bevy's change
+/// detection: a component written by the last copy out and not since is
+/// left alone; the engine goes on from its own state), the kites' inputs
+/// and the wind into the engine.
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn sync_in(
     mut engine: ResMut<PhysicsEngine>,
     wind: Res<Wind>,
-    particles: Query<&Particle>,
-    rods: Query<&Rod>,
-    cables: Query<(&Cable, Option<&CableActuator>)>,
-    foils: Query<&Foil>,
-    tethers: Query<&Tether>,
-    anchors: Query<&GroundAnchor>,
+    written: Res<WrittenBack>,
+    ticks: bevy::ecs::system::SystemChangeTick,
+    particles: ChangedParticles,
+    rods: Query<(Entity, &Rod), Changed<Rod>>,
+    cables: ChangedCables,
+    foils: Query<(Entity, Ref<Foil>), Changed<Foil>>,
+    tethers: Query<Ref<Tether>>,
+    anchors: Query<Ref<GroundAnchor>>,
     kites: Query<(&KiteSteering, &FlightState)>,
     obstacles: ChangedObstacles,
 ) {
+    let by_game =
+        |tick: bevy::ecs::change_detection::Tick| tick.is_newer_than(written.0, ticks.this_run());
     let PhysicsEngine { sim, maps, .. } = &mut *engine;
     // Only the obstacles that moved or changed (the engine takes in only
     // those it hands out).
@@ -506,8 +544,11 @@ pub(crate) fn sync_in(
             }
         }
     }
-    for &(e, id) in &maps.particles {
-        if let (Ok(p), Some(r)) = (particles.get(e), sim.particle_mut(id)) {
+    for (handle, p) in &particles {
+        if !by_game(p.last_changed()) {
+            continue;
+        }
+        if let Some(r) = handle.0.and_then(|id| sim.particle_mut(id)) {
             r.mass = p.mass;
             r.position = to_core(p.position);
             r.velocity = to_core(p.velocity);
@@ -516,33 +557,46 @@ pub(crate) fn sync_in(
             r.frozen = p.frozen;
         }
     }
-    for &(e, id) in &maps.rods {
-        if let (Ok(rod), Some(r)) = (rods.get(e), sim.rod_mut(id)) {
+    for (e, rod) in &rods {
+        if let Some(r) = maps.rod.get(&e).and_then(|&id| sim.rod_mut(id)) {
             r.spec.clone_from(&rod.spec);
         }
     }
-    for &(e, id) in &maps.cables {
-        if let (Ok((c, actuator)), Some(r)) = (cables.get(e), sim.cable_mut(id)) {
+    for (e, c, actuator) in &cables {
+        let changed = by_game(c.last_changed())
+            || actuator.as_ref().is_some_and(|a| by_game(a.last_changed()));
+        if !changed {
+            continue;
+        }
+        if let Some(r) = maps.cable.get(&e).and_then(|&id| sim.cable_mut(id)) {
             r.spring = spring(c.rest_length, c.stiffness, c.damping);
-            r.motor = actuator.map(motor);
+            r.motor = actuator.as_deref().map(motor);
         }
     }
-    for &(e, id) in &maps.foils {
-        if let (Ok(f), Some(r)) = (foils.get(e), sim.foil_mut(id)) {
+    for (e, f) in &foils {
+        if !by_game(f.last_changed()) {
+            continue;
+        }
+        if let Some(r) = maps.foil.get(&e).and_then(|&id| sim.foil_mut(id)) {
             r.split_masses = f.split_masses;
             r.model = f.model;
         }
     }
     for &(e, id, anchor) in &maps.tethers {
-        if let (Ok(t), Some(r)) = (tethers.get(e), sim.tether_mut(id)) {
+        let (Ok(t), Some(r)) = (tethers.get(e), sim.tether_mut(id)) else {
+            continue;
+        };
+        if by_game(t.last_changed()) {
             r.spring = spring(t.rest_length, t.stiffness, t.damping);
-            r.drag = line_drag(t);
+            r.drag = line_drag(&t);
             r.reel_rate = t.reel_rate;
-            r.reel = reel(t);
-            if let Ok(a) = anchors.get(anchor) {
-                r.anchor = to_core(a.position);
-                r.anchor_velocity = to_core(a.velocity);
-            }
+            r.reel = reel(&t);
+        }
+        if let Ok(a) = anchors.get(anchor)
+            && by_game(a.last_changed())
+        {
+            r.anchor = to_core(a.position);
+            r.anchor_velocity = to_core(a.velocity);
         }
     }
     for &(e, id) in &maps.kites {

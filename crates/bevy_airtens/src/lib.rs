@@ -78,7 +78,7 @@ pub use foil::{Foil, FoilState};
 pub use kite::{Kite, KiteSteering, SteeredCable, spawn_kite, spawn_kite_design};
 pub use messages::{GroundContact, RodContact, SimulationError, StructureFrozen};
 pub use obstacle::{Obstacle, ObstacleContact, ObstacleMotion, ObstacleShape};
-pub use particle::Particle;
+pub use particle::{Particle, ParticleHandle};
 pub use plugin::{AirtensAppExt, AirtensPlugin, AirtensPlugins, AirtensSystems};
 pub use reflect_remote::{
     BendingLawReflect, IntegratorReflect, RodSpecReflect, StepLimitReflect, StepRuleReflect,

@@ -1,6 +1,7 @@
 //! The point mass every other element acts on.
 
 use crate::registry::{Change, Kind, track};
+use airtens_physics::sim::ParticleId;
 use bevy::math::DVec3;
 use bevy::prelude::*;
 
@@ -9,7 +10,7 @@ use bevy::prelude::*;
 /// never reads `Transform`. Write `position` or `velocity` to teleport it.
 #[derive(Component, Reflect, Clone, Debug, PartialEq)]
 #[reflect(Component)]
-#[require(Transform)]
+#[require(Transform, ParticleHandle)]
 #[component(
     on_add = track(Kind::Particle, Change::Added),
     on_insert = track(Kind::Particle, Change::Inserted),
@@ -57,5 +58,18 @@ impl Particle {
     pub fn with_velocity(mut self, velocity: impl Into<DVec3>) -> Self {
         self.velocity = velocity.into();
         self
+    }
+}
+
+/// The engine's handle of a particle entity, set by the plugin when the
+/// engine takes the particle in (`None` before that): the plugin copies
+/// state in and out through it without looking the entity up.
+#[derive(Component, Clone, Copy, Debug, Default, PartialEq)]
+pub struct ParticleHandle(pub(crate) Option<ParticleId>);
+
+impl ParticleHandle {
+    /// The engine's handle, once the engine has the particle.
+    pub fn id(&self) -> Option<ParticleId> {
+        self.0
     }
 }

@@ -67,6 +67,7 @@ impl Plugin for AirtensPlugin {
             .init_resource::<PhysicsSettings>()
             .init_resource::<SimulationClock>()
             .init_resource::<PhysicsEngine>()
+            .init_resource::<crate::engine::WrittenBack>()
             .init_resource::<PhysicsTimings>()
             .init_resource::<crate::step::TickStart>()
             .init_resource::<Wind>()

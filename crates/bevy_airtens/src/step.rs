@@ -27,6 +27,10 @@ pub struct PhysicsTimings {
     pub islands: usize,
     /// Particles simulated.
     pub particles: usize,
+    /// Particles the engine took in from their components this tick: only
+    /// those the game changed since the last copy out (all of them after
+    /// elements were added or removed).
+    pub particles_taken_in: usize,
     /// Ticks measured so far.
     pub ticks: u64,
 }
@@ -123,6 +127,7 @@ pub(crate) fn step(
         substeps: steps,
         islands: sim.islands_used(),
         particles: sim.simulated_particles(),
+        particles_taken_in: sim.particles_taken_in(),
         ticks: timings.ticks + 1,
         plugin_seconds: timings.plugin_seconds,
     };

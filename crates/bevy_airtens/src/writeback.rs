@@ -4,10 +4,10 @@
 
 use crate::cable::{Cable, CableActuator};
 use crate::convert::to_bevy;
-use crate::engine::PhysicsEngine;
+use crate::engine::{PhysicsEngine, WrittenBack};
 use crate::foil::{Foil, FoilState};
 use crate::messages::{GroundContact, RodContact, SimulationError, StructureFrozen};
-use crate::particle::Particle;
+use crate::particle::{Particle, ParticleHandle};
 use crate::telemetry::{FlightState, KiteCrashed, KiteSample, KiteTelemetry};
 use crate::tether::{AnchorPull, GroundAnchor, Tether};
 use crate::wind::Wind;
@@ -18,16 +18,19 @@ use bevy::prelude::*;
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn write_back(
     engine: Res<PhysicsEngine>,
-    mut particles: Query<(&mut Particle, &mut Transform)>,
+    mut written: ResMut<WrittenBack>,
+    ticks: bevy::ecs::system::SystemChangeTick,
+    mut particles: Query<(&ParticleHandle, &mut Particle, &mut Transform)>,
     mut cables: Query<(&mut Cable, Option<&mut CableActuator>)>,
     mut foils: Query<&mut Foil>,
     mut tethers: Query<&mut Tether>,
     mut anchors: Query<(&GroundAnchor, &mut AnchorPull, &mut Transform), Without<Particle>>,
     mut wind: ResMut<Wind>,
 ) {
+    written.0 = ticks.this_run();
     let (sim, maps) = (&engine.sim, &engine.maps);
-    for &(e, id) in &maps.particles {
-        let (Ok((mut p, mut transform)), Some(r)) = (particles.get_mut(e), sim.particle(id)) else {
+    for (handle, mut p, mut transform) in &mut particles {
+        let Some(r) = handle.0.and_then(|id| sim.particle(id)) else {
             continue;
         };
         p.position = to_bevy(&r.position);

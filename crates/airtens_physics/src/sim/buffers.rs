@@ -156,6 +156,8 @@ impl ObstacleRuntime {
 #[derive(Default, Debug)]
 pub(crate) struct Buffers {
     pub ids: Vec<ParticleId>,
+    /// The row of each particle by its handle's slot (`usize::MAX`: none).
+    pub slot_to_index: Vec<usize>,
     pub user_data: Vec<u64>,
     pub position: Vec<Vector3>,
     pub velocity: Vec<Vector3>,

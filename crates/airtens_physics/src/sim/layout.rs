@@ -417,7 +417,18 @@ pub(crate) fn compile(e: &Elements, time: f64, errors: &mut Vec<SimulationError>
         obstacles.push(runtime);
     }
     let zeros = vec![Vector3::zeros(); n];
+    let mut slot_to_index = vec![
+        usize::MAX;
+        ids.iter()
+            .map(|p| p.index() as usize + 1)
+            .max()
+            .unwrap_or(0)
+    ];
+    for (i, p) in ids.iter().enumerate() {
+        slot_to_index[p.index() as usize] = i;
+    }
     Buffers {
+        slot_to_index,
         user_data: ids
             .iter()
             .map(|&p| e.particles.get(p).map_or(0, |p| p.user_data))
@@ -515,25 +526,52 @@ pub(crate) fn obstacle_problem(o: &super::elements::Obstacle) -> Option<String> 
 impl Buffers {
     /// Copies the particles' state into the arrays (forces cleared).
     pub(crate) fn load_particles(&mut self, particles: &Slots<Particle>) {
-        let b = self;
-        for i in 0..b.ids.len() {
-            let Some(p) = particles.get(b.ids[i]) else {
+        for i in 0..self.ids.len() {
+            if let Some(p) = particles.get(self.ids[i]) {
+                self.load_particle(i, p);
+            }
+        }
+        self.force.fill(Vector3::zeros());
+    }
+
+    /// Copies only the `touched` particles' state into the arrays (the
+    /// others hold what the last advance stored); forces cleared. Returns
+    /// how many rows it copied.
+    pub(crate) fn load_touched_particles(
+        &mut self,
+        particles: &Slots<Particle>,
+        touched: &[ParticleId],
+    ) -> usize {
+        let mut copied = 0;
+        for &id in touched {
+            let slot = id.index() as usize;
+            let Some(&i) = self.slot_to_index.get(slot) else {
                 continue;
             };
-            b.position[i] = p.position;
-            b.velocity[i] = p.velocity;
-            b.external[i] = p.external_force;
-            b.mass[i] = p.mass;
-            b.radius[i] = p.radius;
-            b.user_data[i] = p.user_data;
-            b.pinned[i] = p.frozen || b.group_frozen[b.group[i]];
-            b.inv_mass[i] = if b.pinned[i] || p.mass.is_nan() || p.mass <= 0.0 {
-                0.0
-            } else {
-                1.0 / p.mass
-            };
+            if let (true, Some(p)) = (self.ids.get(i) == Some(&id), particles.get(id)) {
+                self.load_particle(i, p);
+                copied += 1;
+            }
         }
-        b.force.fill(Vector3::zeros());
+        self.force.fill(Vector3::zeros());
+        copied
+    }
+
+    /// Copies one particle into row `i`.
+    fn load_particle(&mut self, i: usize, p: &Particle) {
+        let b = self;
+        b.position[i] = p.position;
+        b.velocity[i] = p.velocity;
+        b.external[i] = p.external_force;
+        b.mass[i] = p.mass;
+        b.radius[i] = p.radius;
+        b.user_data[i] = p.user_data;
+        b.pinned[i] = p.frozen || b.group_frozen[b.group[i]];
+        b.inv_mass[i] = if b.pinned[i] || p.mass.is_nan() || p.mass <= 0.0 {
+            0.0
+        } else {
+            1.0 / p.mass
+        };
     }
 
     /// Copies the elements' parameters into the arrays, and the settings;

@@ -125,6 +125,10 @@ pub struct Simulation {
     islands_used: usize,
     /// Obstacles handed out to change since the last advance.
     touched_obstacles: Vec<ObstacleId>,
+    /// Particles handed out to change since the last advance.
+    touched_particles: Vec<ParticleId>,
+    /// Particles the last advance took in from their elements.
+    particles_taken_in: usize,
 }
 
 impl std::fmt::Debug for Simulation {
@@ -296,21 +300,37 @@ impl Simulation {
         h
     }
 
+    /// How many particles the last advance took in from their elements: all
+    /// of them after a change of layout, else those handed out by
+    /// [`Self::particle_mut`] since the advance before (a particle handed
+    /// out twice counts twice).
+    pub fn particles_taken_in(&self) -> usize {
+        self.particles_taken_in
+    }
+
     /// What the last advance reported.
     pub fn events(&self) -> &Events {
         &self.events
     }
 
     element_access!(
-        Particle,
+        @shared Particle,
         particles,
         ParticleId,
         add_particle,
         remove_particle,
         particle,
-        particle_mut,
         particles
     );
+
+    /// The particle, to change its parameters or state between advances:
+    /// the next advance takes it in again (and only the particles handed out
+    /// here: the others go on from where the last advance left them).
+    pub fn particle_mut(&mut self, id: ParticleId) -> Option<&mut Particle> {
+        let p = self.elements.particles.get_mut(id)?;
+        self.touched_particles.push(id);
+        Some(p)
+    }
     element_access!(Rod, rods, RodId, add_rod, remove_rod, rod, rod_mut, rods);
     element_access!(
         Cable,
@@ -586,6 +606,7 @@ impl Simulation {
     /// kites measured.
     pub fn advance_in(&mut self, steps: u64, pool: &dyn Parallel) -> &Events {
         self.events.clear();
+        let compiled = self.dirty;
         if self.dirty {
             self.dirty = false;
             self.stable_due = true;
@@ -597,7 +618,17 @@ impl Simulation {
         for (_, kite) in self.kites.iter() {
             kite.steer(&mut self.elements);
         }
-        self.buffers.load_particles(&self.elements.particles);
+        if compiled {
+            self.buffers.load_particles(&self.elements.particles);
+            self.particles_taken_in = self.buffers.len();
+        } else {
+            // The arrays hold what the last advance stored; only the
+            // particles handed out since may differ.
+            self.particles_taken_in = self
+                .buffers
+                .load_touched_particles(&self.elements.particles, &self.touched_particles);
+        }
+        self.touched_particles.clear();
         let given = if self.buffers.given_finite() {
             Vec::new()
         } else {
