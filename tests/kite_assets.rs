@@ -28,15 +28,14 @@ fn a_design_file_loads_through_the_asset_server_and_spawns_a_kite() {
         .resource::<AssetServer>()
         .load::<KiteDesignAsset>("assets/kites/reference.kite.ron");
     let root = app.world_mut().spawn(SpawnKite::new(handle.clone())).id();
-    // A second kite of the same design: smaller, 25 m across the wind.
+    // A second kite of the same design: smaller, placed by its Transform
+    // 25 m across the wind.
     let small = app
         .world_mut()
-        .spawn(
-            SpawnKite::new(handle)
-                .with_size(2.9)
-                .with_nodes(5)
-                .with_anchor(DVec3::new(0.0, 0.0, 25.0)),
-        )
+        .spawn((
+            SpawnKite::new(handle).with_size(2.9).with_nodes(5),
+            Transform::from_xyz(0.0, 0.0, 25.0),
+        ))
         .id();
     let spawned = update_until(&mut app, |app| {
         app.world().get::<Kite>(root).is_some() && app.world().get::<Kite>(small).is_some()

@@ -56,17 +56,21 @@ impl AssetLoader for KiteDesignLoader {
 }
 
 /// Put this on an entity to make it a kite once the design has loaded: the
-/// entity becomes the kite's root (despawn it to remove the kite).
+/// entity becomes the kite's root (despawn it to remove the kite), placed by
+/// its `Transform`: the tether's anchor at its translation (unless
+/// [`SpawnKite::with_anchor`] says otherwise), launched downwind of the
+/// [`crate::Wind`] (unless [`SpawnKite::with_downwind`] says otherwise). The
+/// parts' `GlobalTransform`s are their world positions however the root is
+/// moved or turned later.
 ///
 /// ```no_run
 /// # use bevy::prelude::*;
 /// # use bevy_airtens::prelude::*;
 /// # fn setup(mut commands: Commands, assets: Res<AssetServer>) {
-/// commands.spawn(
-///     SpawnKite::new(assets.load("kites/reference.kite.ron"))
-///         .with_anchor(DVec3::new(0.0, 0.0, 25.0))
-///         .with_size(3.9),
-/// );
+/// commands.spawn((
+///     SpawnKite::new(assets.load("kites/reference.kite.ron")).with_size(3.9),
+///     Transform::from_xyz(0.0, 0.0, 25.0),
+/// ));
 /// # }
 /// ```
 #[derive(Component, Reflect, Clone, Debug)]
@@ -78,28 +82,29 @@ pub struct SpawnKite {
     pub size: Option<f64>,
     /// Nodes per rod; `None` keeps the design's.
     pub nodes: Option<usize>,
-    /// Ground anchor of the tether, m.
-    pub anchor: DVec3,
+    /// Ground anchor of the tether, m; `None` puts it where the entity's
+    /// `Transform` is (its `GlobalTransform` when it has a parent).
+    pub anchor: Option<DVec3>,
     /// Direction the wind blows toward at launch; `None` takes the
     /// [`crate::Wind`]'s direction.
     pub downwind: Option<DVec3>,
 }
 
 impl SpawnKite {
-    /// The design as it is, anchored at the origin.
+    /// The design as it is, anchored where the entity's `Transform` is.
     pub fn new(design: Handle<KiteDesignAsset>) -> Self {
         SpawnKite {
             design,
             size: None,
             nodes: None,
-            anchor: DVec3::ZERO,
+            anchor: None,
             downwind: None,
         }
     }
 
-    /// With the tether anchored at `anchor`, m.
+    /// With the tether anchored at `anchor`, m, wherever the entity is.
     pub fn with_anchor(mut self, anchor: impl Into<DVec3>) -> Self {
-        self.anchor = anchor.into();
+        self.anchor = Some(anchor.into());
         self
     }
 
@@ -172,7 +177,14 @@ fn load_error(path: String, e: &bevy::asset::AssetLoadError) -> DesignError {
 /// as a [`KiteSpawnFailed`] and removed.
 fn spawn_requested_kites(
     mut commands: Commands,
-    requests: Query<(Entity, &SpawnKite, Has<crate::Structure>)>,
+    requests: Query<(
+        Entity,
+        &SpawnKite,
+        Has<crate::Structure>,
+        Option<&Transform>,
+        Option<&GlobalTransform>,
+        Has<ChildOf>,
+    )>,
     designs: Res<Assets<KiteDesignAsset>>,
     assets: Res<AssetServer>,
     wind: Option<Res<crate::Wind>>,
@@ -190,7 +202,7 @@ fn spawn_requested_kites(
         commands.entity(entity).remove::<SpawnKite>();
         failed.write(KiteSpawnFailed { entity, error });
     };
-    for (entity, request, is_structure) in &requests {
+    for (entity, request, is_structure, local, global, nested) in &requests {
         if is_structure {
             let error = DesignError {
                 file: path(request),
@@ -219,7 +231,12 @@ fn spawn_requested_kites(
         if let Some(n) = request.nodes {
             design = design.with_nodes(n);
         }
-        let anchor = to_core(request.anchor);
+        let placed = match (nested, global, local) {
+            (true, Some(g), _) => g.translation(),
+            (_, _, Some(t)) => t.translation,
+            _ => Vec3::ZERO,
+        };
+        let anchor = to_core(request.anchor.unwrap_or(placed.as_dvec3()));
         let downwind = to_core(request.downwind.unwrap_or(wind_direction));
         let pose = KitePose::launch(&design, anchor, downwind);
         commands.entity(entity).remove::<SpawnKite>();

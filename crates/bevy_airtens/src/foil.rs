@@ -12,6 +12,7 @@ use bevy::prelude::*;
 /// particle masses, which change with a rod's N).
 #[derive(Component, Reflect, Clone, Debug, PartialEq)]
 #[reflect(Component)]
+#[require(Transform)]
 #[component(
     on_add = track(Kind::Foil, Change::Added),
     on_insert = track(Kind::Foil, Change::Inserted),

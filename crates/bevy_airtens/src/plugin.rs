@@ -118,6 +118,7 @@ impl Plugin for AirtensPlugin {
             (
                 (
                     crate::tether::follow_targets,
+                    crate::tether::anchors_follow_their_transforms,
                     crate::obstacle::track_obstacles,
                     rebuild,
                     sync_in,
@@ -125,7 +126,7 @@ impl Plugin for AirtensPlugin {
                     .chain()
                     .in_set(AirtensSystems::Prepare),
                 step.in_set(AirtensSystems::Step),
-                (write_back, publish)
+                (write_back, crate::writeback::place_parts, publish)
                     .chain()
                     .in_set(AirtensSystems::Writeback),
             ),

@@ -12,6 +12,7 @@ use bevy::prelude::*;
 /// change of `nodes` takes effect when the component is inserted again.
 #[derive(Component, Reflect, Clone, Debug, PartialEq)]
 #[reflect(Component, from_reflect = false)]
+#[require(Transform)]
 #[component(
     on_add = track(Kind::Rod, Change::Added),
     on_insert = track(Kind::Rod, Change::Inserted),

@@ -133,3 +133,67 @@ pub struct Tether {
     /// Length along the line in the last substep, m (an output).
     pub length: f64,
 }
+
+/// Moves each anchor whose `Transform` the game moved (since the last copy
+/// out, which writes it) to where that puts it in the world, with the move
+/// over the tick as its velocity; an anchor left alone after a move comes to
+/// rest. Anchors that follow a target ([`AnchorFollows`]) are moved by it
+/// instead; an anchor's first `Transform` is set from its position, not the
+/// other way round.
+#[allow(clippy::type_complexity)]
+pub(crate) fn anchors_follow_their_transforms(
+    time: Res<Time>,
+    written: Res<crate::engine::WrittenBack>,
+    ticks: bevy::ecs::system::SystemChangeTick,
+    changed: Query<
+        Entity,
+        (
+            With<GroundAnchor>,
+            Without<AnchorFollows>,
+            Changed<Transform>,
+        ),
+    >,
+    mut anchors: Query<
+        (Ref<Transform>, Option<&ChildOf>, &mut GroundAnchor),
+        Without<AnchorFollows>,
+    >,
+    parents: Query<(&Transform, Option<&GlobalTransform>, Has<ChildOf>), Without<GroundAnchor>>,
+    mut moved: Local<Vec<Entity>>,
+) {
+    let dt = time.delta_secs_f64();
+    let mut candidates: Vec<Entity> = changed.iter().collect();
+    candidates.append(&mut moved);
+    candidates.sort_unstable();
+    candidates.dedup();
+    for e in candidates {
+        let Ok((local, parent, mut anchor)) = anchors.get_mut(e) else {
+            continue;
+        };
+        let by_game = !local.is_added()
+            && local
+                .last_changed()
+                .is_newer_than(written.0, ticks.this_run());
+        if !by_game {
+            if anchor.velocity != DVec3::ZERO {
+                anchor.velocity = DVec3::ZERO;
+            }
+            continue;
+        }
+        let frame = parent
+            .and_then(|p| parents.get(p.parent()).ok())
+            .map_or(crate::placement::ParentFrame::World, |(t, g, n)| {
+                crate::placement::ParentFrame::of(t, g, n)
+            });
+        let to = frame.to_world(local.translation).as_dvec3();
+        if !to.is_finite() {
+            continue;
+        }
+        anchor.velocity = if dt > 0.0 {
+            (to - anchor.position) / dt
+        } else {
+            DVec3::ZERO
+        };
+        anchor.position = to;
+        moved.push(e);
+    }
+}

@@ -8,10 +8,13 @@ use crate::engine::{PhysicsEngine, WrittenBack};
 use crate::foil::{Foil, FoilState};
 use crate::messages::{GroundContact, RodContact, SimulationError, StructureFrozen};
 use crate::particle::{Particle, ParticleHandle};
+use crate::placement::{FrameCache, ParentFrame};
+use crate::rod::Rod;
 use crate::telemetry::{FlightState, KiteCrashed, KiteSample, KiteTelemetry};
 use crate::tether::{AnchorPull, GroundAnchor, Tether};
 use crate::wind::Wind;
 use airtens_physics::sim::{ElementId, ErrorKind, Simulation};
+use bevy::math::DVec3;
 use bevy::prelude::*;
 
 /// Copies state and outputs back into the components.
@@ -20,16 +23,37 @@ pub(crate) fn write_back(
     engine: Res<PhysicsEngine>,
     mut written: ResMut<WrittenBack>,
     ticks: bevy::ecs::system::SystemChangeTick,
-    mut particles: Query<(&ParticleHandle, &mut Particle, &mut Transform)>,
+    mut particles: Query<(
+        &ParticleHandle,
+        &mut Particle,
+        &mut Transform,
+        Option<&ChildOf>,
+    )>,
     mut cables: Query<(&mut Cable, Option<&mut CableActuator>)>,
     mut foils: Query<&mut Foil>,
     mut tethers: Query<&mut Tether>,
-    mut anchors: Query<(&GroundAnchor, &mut AnchorPull, &mut Transform), Without<Particle>>,
+    mut anchors: Query<
+        (
+            &GroundAnchor,
+            &mut AnchorPull,
+            &mut Transform,
+            Option<&ChildOf>,
+        ),
+        Without<Particle>,
+    >,
+    parents: Parents,
     mut wind: ResMut<Wind>,
 ) {
+    let mut frames = FrameCache::default();
+    let frame_of = |e: Entity| {
+        parents
+            .get(e)
+            .ok()
+            .map(|(t, g, n)| ParentFrame::of(t, g, n))
+    };
     written.0 = ticks.this_run();
     let (sim, maps) = (&engine.sim, &engine.maps);
-    for (handle, mut p, mut transform) in &mut particles {
+    for (handle, mut p, mut transform, parent) in &mut particles {
         let Some(r) = handle.0.and_then(|id| sim.particle(id)) else {
             continue;
         };
@@ -39,7 +63,9 @@ pub(crate) fn write_back(
         p.frozen = r.frozen;
         let t = p.position.as_vec3();
         if t.is_finite() {
-            transform.translation = t;
+            frames
+                .frame(parent.map(ChildOf::parent), frame_of)
+                .place(t, None, &mut transform);
         }
     }
     for &(e, id) in &maps.cables {
@@ -77,7 +103,7 @@ pub(crate) fn write_back(
             },
         };
     }
-    for (_, mut pull, _) in &mut anchors {
+    for (_, mut pull, _, _) in &mut anchors {
         *pull = AnchorPull::default();
     }
     for &(e, id, anchor) in &maps.tethers {
@@ -87,15 +113,105 @@ pub(crate) fn write_back(
         tether.rest_length = r.spring.rest_length;
         tether.tension = r.tension;
         tether.length = r.length;
-        if let Ok((_, mut pull, _)) = anchors.get_mut(anchor) {
+        if let Ok((_, mut pull, _, _)) = anchors.get_mut(anchor) {
             pull.force += to_bevy(&r.pull);
             pull.tension += r.tension;
         }
     }
-    for (anchor, _, mut transform) in &mut anchors {
-        transform.translation = anchor.position.as_vec3();
+    for (anchor, _, mut transform, parent) in &mut anchors {
+        let t = anchor.position.as_vec3();
+        if t.is_finite() {
+            frames
+                .frame(parent.map(ChildOf::parent), frame_of)
+                .place(t, None, &mut transform);
+        }
     }
     wind.current = to_bevy(&sim.wind().current());
+}
+
+/// The frames of the parents of particles and anchors.
+pub(crate) type Parents<'w, 's> = Query<
+    'w,
+    's,
+    (
+        &'static Transform,
+        Option<&'static GlobalTransform>,
+        Has<ChildOf>,
+    ),
+    (Without<Particle>, Without<GroundAnchor>),
+>;
+
+/// Places each rod at its nodes' centroid, its local Y axis from its first
+/// node to its last, and each foil at its corners' centroid, its local Y
+/// axis along its normal (once it has felt the wind): in the world, under
+/// any parent.
+pub(crate) fn place_parts(
+    engine: Res<PhysicsEngine>,
+    mut rods: Query<(&mut Transform, Option<&ChildOf>), (With<Rod>, Without<Foil>)>,
+    mut foils: Query<(&mut Transform, Option<&ChildOf>), (With<Foil>, Without<Rod>)>,
+    parents: Query<
+        (&Transform, Option<&GlobalTransform>, Has<ChildOf>),
+        (Without<Rod>, Without<Foil>),
+    >,
+) {
+    let (sim, maps) = (&engine.sim, &engine.maps);
+    let mut frames = FrameCache::default();
+    let frame_of = |e: Entity| {
+        parents
+            .get(e)
+            .ok()
+            .map(|(t, g, n)| ParentFrame::of(t, g, n))
+    };
+    for &(e, id) in &maps.rods {
+        let (Ok((mut transform, parent)), Some(rod)) = (rods.get_mut(e), sim.rod(id)) else {
+            continue;
+        };
+        let at: Option<Vec<_>> = rod
+            .nodes()
+            .iter()
+            .map(|&n| sim.particle(n).map(|p| to_bevy(&p.position)))
+            .collect();
+        let Some(at) = at.filter(|a| a.len() >= 2) else {
+            continue;
+        };
+        let centre = at.iter().sum::<DVec3>() / at.len() as f64;
+        let along = (at[at.len() - 1] - at[0]).normalize_or_zero();
+        if !centre.is_finite() {
+            continue;
+        }
+        let turn = Quat::from_rotation_arc(Vec3::Y, along.as_vec3().normalize_or(Vec3::Y));
+        frames.frame(parent.map(ChildOf::parent), frame_of).place(
+            centre.as_vec3(),
+            Some(turn),
+            &mut transform,
+        );
+    }
+    for &(e, id) in &maps.foils {
+        let (Ok((mut transform, parent)), Some(foil)) = (foils.get_mut(e), sim.foil(id)) else {
+            continue;
+        };
+        let corners: Option<Vec<_>> = foil
+            .corners()
+            .iter()
+            .map(|&c| sim.point_position(c).map(|x| to_bevy(&x)))
+            .collect();
+        let Some(corners) = corners else { continue };
+        let centre = corners.iter().sum::<DVec3>() / 3.0;
+        if !centre.is_finite() {
+            continue;
+        }
+        let turn = foil.aero.as_ref().map(|a| {
+            Quat::from_rotation_arc(
+                Vec3::Y,
+                to_bevy(&a.frame.normal).as_vec3().normalize_or(Vec3::Y),
+            )
+        });
+        frames.frame(parent.map(ChildOf::parent), frame_of).place(
+            centre.as_vec3(),
+            turn,
+            &mut transform,
+        );
+    }
 }
 
 /// The entity an engine element belongs to (its user data).

@@ -300,6 +300,24 @@ impl Simulation {
         h
     }
 
+    /// Where a point is now: a particle's position, or a point along a rod
+    /// between its nodes (as the engine attaches cables and foils there);
+    /// `None` for a handle that is not live or a fraction outside `[0, 1]`.
+    pub fn point_position(&self, point: Point) -> Option<crate::Vector3> {
+        match point {
+            Point::Particle(id) => self.particle(id).map(|p| p.position),
+            Point::OnRod { rod, fraction } => {
+                let rod = self.rod(rod)?;
+                if !(0.0..=1.0).contains(&fraction) || rod.nodes().len() != rod.spec.nodes {
+                    return None;
+                }
+                let (i, j, w) = rod.spec.point_at(fraction);
+                let at = |k: usize| self.particle(rod.nodes()[k]).map(|p| p.position);
+                Some(at(i)? * (1.0 - w) + at(j)? * w)
+            }
+        }
+    }
+
     /// How many particles the last advance took in from their elements: all
     /// of them after a change of layout, else those handed out by
     /// [`Self::particle_mut`] since the advance before (a particle handed
