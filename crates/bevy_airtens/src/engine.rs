@@ -1,8 +1,9 @@
 //! The engine inside the app: the core's [`Simulation`] in a resource, the
 //! map from entities to its handles, and the copy of the components into it
-//! (`AirtensSystems::Prepare`). When elements are added, replaced or removed
-//! the engine's elements are rebuilt from the components in the order they
-//! were added, each reference checked.
+//! (`AirtensSystems::Prepare`). Elements added or removed are added to or
+//! removed from the engine, in the order they were added, each reference
+//! checked; a replaced element (or a removal that leaves an element naming
+//! what went) builds the engine's elements again from every component.
 
 use crate::attachment::Attachment;
 use crate::cable::{Cable, CableActuator};
@@ -12,7 +13,7 @@ use crate::kite::{Kite, KiteSteering};
 use crate::messages::SimulationError;
 use crate::obstacle::{Obstacle, ObstacleMotion};
 use crate::particle::{Particle, ParticleHandle};
-use crate::registry::Registry;
+use crate::registry::{Changes, Kind, Registry};
 use crate::rod::Rod;
 use crate::telemetry::FlightState;
 use crate::tether::{GroundAnchor, Tether};
@@ -143,19 +144,29 @@ pub(crate) fn label(world: &World, entity: Entity) -> String {
     }
 }
 
-/// Rebuilds the engine's elements if the registry says anything changed,
-/// and gives each particle entity its engine handle.
+/// Follows the registry's changes: only what was added or removed, or,
+/// after a replacement (or a removal that leaves something naming what went),
+/// everything from the components again; each new particle entity gets its
+/// engine handle.
 pub(crate) fn rebuild(world: &mut World) {
     if !world.resource::<Registry>().dirty {
         return;
     }
     world.resource_scope(|world, mut registry: Mut<Registry>| {
         registry.dirty = false;
+        let changes = std::mem::take(&mut registry.changes);
         world.resource_scope(|world, mut engine: Mut<PhysicsEngine>| {
-            engine.rebuild(world, &registry);
-            for &(e, id) in &engine.maps.particles {
+            let incremental = !changes.replaced && engine.follow(world, &changes);
+            let new_particles = if incremental {
+                &changes.added[0][..]
+            } else {
+                engine.rebuild(world, &registry);
+                &registry.particles[..]
+            };
+            for &e in new_particles {
+                let id = engine.maps.particle.get(&e).copied();
                 if let Some(mut handle) = world.get_mut::<ParticleHandle>(e) {
-                    handle.0 = Some(id);
+                    handle.0 = id;
                 }
             }
         });
@@ -177,10 +188,189 @@ impl PhysicsEngine {
         });
     }
 
+    /// Builds the engine's elements again from every component, in the
+    /// order they were added.
     fn rebuild(&mut self, world: &World, registry: &Registry) {
         self.sim.clear();
         self.maps = EntityMaps::default();
-        for &e in &registry.particles {
+        self.add_particles(world, &registry.particles);
+        self.add_rods(world, &registry.rods);
+        self.add_cables(world, &registry.cables);
+        self.add_foils(world, &registry.foils);
+        self.add_tethers(world, &registry.tethers);
+        self.add_obstacles(world, &registry.obstacles);
+        self.add_kites(world, &registry.kites);
+    }
+
+    /// Removes what was removed and adds what was added; false (nothing
+    /// done that a rebuild would not redo) when a removal leaves an element
+    /// naming what went, which a rebuild refuses with its error.
+    fn follow(&mut self, world: &World, changes: &Changes) -> bool {
+        if !changes.removed.is_empty() && !self.remove(world, &changes.removed) {
+            return false;
+        }
+        let [particles, rods, cables, foils, tethers, kites, obstacles] = &changes.added;
+        self.add_particles(world, particles);
+        self.add_rods(world, rods);
+        self.add_cables(world, cables);
+        self.add_foils(world, foils);
+        self.add_tethers(world, tethers);
+        self.add_obstacles(world, obstacles);
+        self.add_kites(world, kites);
+        true
+    }
+
+    /// Removes the engine's elements of removed entities; false if an
+    /// element that stays names one of them.
+    fn remove(&mut self, world: &World, removed: &[(Kind, Entity)]) -> bool {
+        let gone: bevy::platform::collections::HashSet<Entity> =
+            removed.iter().map(|&(_, e)| e).collect();
+        let m = &self.maps;
+        let rod_gone = |r: &sim::Rod| r.nodes().iter().any(|p| !self.particle_kept(&gone, *p));
+        let point_gone = |p: &Point| match *p {
+            Point::Particle(id) => !self.particle_kept(&gone, id),
+            Point::OnRod { rod, .. } => m.rods.iter().any(|&(e, r)| r == rod && gone.contains(&e)),
+        };
+        let dangling = m
+            .rods
+            .iter()
+            .any(|&(e, id)| !gone.contains(&e) && self.sim.rod(id).is_some_and(rod_gone))
+            || m.cables.iter().any(|&(e, id)| {
+                !gone.contains(&e)
+                    && self
+                        .sim
+                        .cable(id)
+                        .is_some_and(|c| c.ends().iter().any(point_gone))
+            })
+            || m.foils.iter().any(|&(e, id)| {
+                !gone.contains(&e)
+                    && self
+                        .sim
+                        .foil(id)
+                        .is_some_and(|f| f.corners().iter().any(point_gone))
+            })
+            || m.tethers.iter().any(|&(e, id, anchor)| {
+                !gone.contains(&e)
+                    && (gone.contains(&anchor)
+                        || self.sim.tether(id).is_some_and(|t| {
+                            point_gone(&t.end()) || t.via().iter().any(point_gone)
+                        }))
+            })
+            || m.kites.iter().any(|&(e, _)| {
+                !gone.contains(&e)
+                    && world.get::<Kite>(e).is_some_and(|k| {
+                        k.particles
+                            .iter()
+                            .chain([&k.spine, &k.spar, &k.tether])
+                            .chain(&k.cables)
+                            .chain(&k.foils)
+                            .any(|p| gone.contains(p))
+                    })
+            });
+        if dangling {
+            return false;
+        }
+        let maps = &mut self.maps;
+        for &(kind, e) in removed {
+            match kind {
+                Kind::Particle => {
+                    if let Some(id) = maps.particle.remove(&e) {
+                        self.sim.remove_particle(id);
+                    }
+                }
+                Kind::Rod => {
+                    if let Some(id) = maps.rod.remove(&e) {
+                        self.sim.remove_rod(id);
+                    }
+                }
+                Kind::Cable => {
+                    if let Some(id) = maps.cable.remove(&e) {
+                        self.sim.remove_cable(id);
+                    }
+                }
+                Kind::Foil => {
+                    if let Some(id) = maps.foil.remove(&e) {
+                        self.sim.remove_foil(id);
+                    }
+                }
+                Kind::Tether => {
+                    if let Some(&(_, id, _)) = maps.tethers.iter().find(|t| t.0 == e) {
+                        self.sim.remove_tether(id);
+                    }
+                }
+                Kind::Kite => {
+                    if let Some(&(_, id)) = maps.kites.iter().find(|k| k.0 == e) {
+                        self.sim.forget_kite(id);
+                    }
+                }
+                Kind::Obstacle => {
+                    if let Some(id) = maps.obstacle.remove(&e) {
+                        self.sim.remove_obstacle(id);
+                    }
+                }
+                Kind::Anchor => {}
+            }
+        }
+        maps.particles.retain(|p| !gone.contains(&p.0));
+        maps.rods.retain(|p| !gone.contains(&p.0));
+        maps.cables.retain(|p| !gone.contains(&p.0));
+        maps.foils.retain(|p| !gone.contains(&p.0));
+        maps.tethers.retain(|p| !gone.contains(&p.0));
+        maps.kites.retain(|p| !gone.contains(&p.0));
+        true
+    }
+
+    /// Whether particle `id` stays (it is not the handle of a removed entity).
+    fn particle_kept(
+        &self,
+        gone: &bevy::platform::collections::HashSet<Entity>,
+        id: ParticleId,
+    ) -> bool {
+        self.sim
+            .particle(id)
+            .and_then(|p| Entity::try_from_bits(p.user_data))
+            .is_some_and(|e| !gone.contains(&e))
+    }
+
+    /// The engine's point of an attachment, or why there is none.
+    fn point(
+        &self,
+        world: &World,
+        owner: Entity,
+        what: &str,
+        a: &Attachment,
+    ) -> Result<Point, String> {
+        match *a {
+            Attachment::Particle(p) => self
+                .maps
+                .particle
+                .get(&p)
+                .map(|&id| Point::Particle(id))
+                .ok_or_else(|| {
+                    format!(
+                        "{what} of {} names {}, which is not a particle",
+                        label(world, owner),
+                        label(world, p)
+                    )
+                }),
+            Attachment::OnRod { rod, fraction } => self
+                .maps
+                .rod
+                .get(&rod)
+                .map(|&rod| Point::OnRod { rod, fraction })
+                .ok_or_else(|| {
+                    format!(
+                        "{what} of {} names {}, which is not a rod",
+                        label(world, owner),
+                        label(world, rod)
+                    )
+                }),
+        }
+    }
+
+    /// The particles of `entities`.
+    fn add_particles(&mut self, world: &World, entities: &[Entity]) {
+        for &e in entities {
             let Some(p) = world.get::<Particle>(e) else {
                 continue;
             };
@@ -200,7 +390,11 @@ impl PhysicsEngine {
             self.maps.particles.push((e, id));
             self.maps.particle.insert(e, id);
         }
-        for &e in &registry.rods {
+    }
+
+    /// The rods of `entities` (their nodes must be in).
+    fn add_rods(&mut self, world: &World, entities: &[Entity]) {
+        for &e in entities {
             let Some(rod) = world.get::<Rod>(e) else {
                 continue;
             };
@@ -229,37 +423,17 @@ impl PhysicsEngine {
                 ),
             }
         }
-        let point = |maps: &EntityMaps, owner: Entity, what: &str, a: &Attachment| match *a {
-            Attachment::Particle(p) => maps
-                .particle
-                .get(&p)
-                .map(|&id| Point::Particle(id))
-                .ok_or_else(|| {
-                    format!(
-                        "{what} of {} names {}, which is not a particle",
-                        label(world, owner),
-                        label(world, p)
-                    )
-                }),
-            Attachment::OnRod { rod, fraction } => maps
-                .rod
-                .get(&rod)
-                .map(|&rod| Point::OnRod { rod, fraction })
-                .ok_or_else(|| {
-                    format!(
-                        "{what} of {} names {}, which is not a rod",
-                        label(world, owner),
-                        label(world, rod)
-                    )
-                }),
-        };
-        for &e in &registry.cables {
+    }
+
+    /// The cables of `entities`.
+    fn add_cables(&mut self, world: &World, entities: &[Entity]) {
+        for &e in entities {
             let Some(c) = world.get::<Cable>(e) else {
                 continue;
             };
             match (
-                point(&self.maps, e, "end a", &c.a),
-                point(&self.maps, e, "end b", &c.b),
+                self.point(world, e, "end a", &c.a),
+                self.point(world, e, "end b", &c.b),
             ) {
                 (Ok(a), Ok(b)) => {
                     let mut cable =
@@ -278,7 +452,11 @@ impl PhysicsEngine {
                 ),
             }
         }
-        for &e in &registry.foils {
+    }
+
+    /// The foils of `entities`.
+    fn add_foils(&mut self, world: &World, entities: &[Entity]) {
+        for &e in entities {
             let Some(f) = world.get::<Foil>(e) else {
                 continue;
             };
@@ -286,7 +464,7 @@ impl PhysicsEngine {
                 .corners
                 .iter()
                 .enumerate()
-                .map(|(k, c)| point(&self.maps, e, &format!("corner {}", k + 1), c))
+                .map(|(k, c)| self.point(world, e, &format!("corner {}", k + 1), c))
                 .collect();
             match corners {
                 Ok(c) => {
@@ -306,7 +484,11 @@ impl PhysicsEngine {
                 ),
             }
         }
-        for &e in &registry.tethers {
+    }
+
+    /// The tethers of `entities`.
+    fn add_tethers(&mut self, world: &World, entities: &[Entity]) {
+        for &e in entities {
             let Some(t) = world.get::<Tether>(e) else {
                 continue;
             };
@@ -328,10 +510,13 @@ impl PhysicsEngine {
                 .enumerate()
                 .map(|(k, &p)| {
                     let what = format!("point {} of the line", k + 1);
-                    point(&self.maps, e, &what, &Attachment::Particle(p))
+                    self.point(world, e, &what, &Attachment::Particle(p))
                 })
                 .collect();
-            match point(&self.maps, e, "end", &t.end).and_then(|end| Ok((end, via?))) {
+            match self
+                .point(world, e, "end", &t.end)
+                .and_then(|end| Ok((end, via?)))
+            {
                 Ok((end, via)) => {
                     let mut tether = sim::Tether::new(
                         to_core(anchor.position),
@@ -354,7 +539,11 @@ impl PhysicsEngine {
                 ),
             }
         }
-        for &e in &registry.obstacles {
+    }
+
+    /// The obstacles of `entities`.
+    fn add_obstacles(&mut self, world: &World, entities: &[Entity]) {
+        for &e in entities {
             let (Some(o), Some(motion)) =
                 (world.get::<Obstacle>(e), world.get::<ObstacleMotion>(e))
             else {
@@ -368,7 +557,11 @@ impl PhysicsEngine {
             let id = self.sim.add_obstacle(obstacle);
             self.maps.obstacle.insert(e, id);
         }
-        for &e in &registry.kites {
+    }
+
+    /// The kites of `entities` (their parts must be in).
+    fn add_kites(&mut self, world: &World, entities: &[Entity]) {
+        for &e in entities {
             let Some(kite) = world.get::<Kite>(e) else {
                 continue;
             };
@@ -396,7 +589,7 @@ impl PhysicsEngine {
         let m = &self.maps;
         let rod = |e: Entity| m.rod.get(&e).copied().ok_or(e);
         let particle = |e: Entity| m.particle.get(&e).copied().ok_or(e);
-        let cable = |e: Entity| find(&m.cables, e);
+        let cable = |e: Entity| m.cable.get(&e).copied().ok_or(e);
         let tether = m
             .tethers
             .iter()
@@ -423,7 +616,7 @@ impl PhysicsEngine {
             foils: kite
                 .foils
                 .iter()
-                .map(|&f| find(&m.foils, f))
+                .map(|&f| m.foil.get(&f).copied().ok_or(f))
                 .collect::<Result<_, _>>()?,
             tether,
             steering: kite
@@ -441,11 +634,6 @@ impl PhysicsEngine {
             limits: kite.limits.clone(),
         })
     }
-}
-
-/// The handle of `e` in a list of pairs, or `e` itself as the error.
-fn find<T: Copy>(list: &[(Entity, T)], e: Entity) -> Result<T, Entity> {
-    list.iter().find(|(x, _)| *x == e).map(|p| p.1).ok_or(e)
 }
 
 fn line_drag(t: &Tether) -> airtens_physics::line::LineDrag {

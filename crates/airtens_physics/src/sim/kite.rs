@@ -272,6 +272,39 @@ pub struct Kite {
     pub user_data: u64,
 }
 
+/// The particles that touched the ground or an obstacle in an advance, for
+/// every kite to look its own up in (one set for all kites, not a scan of
+/// every contact per kite).
+#[derive(Default)]
+pub(crate) struct Touching {
+    ground: std::collections::HashSet<ParticleId>,
+    obstacles: std::collections::HashSet<ParticleId>,
+}
+
+impl Touching {
+    /// The particles of these contacts.
+    pub fn new(ground: &[GroundContact], obstacles: &[ObstacleContact]) -> Self {
+        Touching {
+            ground: ground.iter().map(|c| c.particle).collect(),
+            obstacles: obstacles.iter().map(|c| c.particle).collect(),
+        }
+    }
+
+    /// What `particles` touched: the ground before an obstacle.
+    pub fn of(&self, particles: &[ParticleId]) -> Touch {
+        let any = |set: &std::collections::HashSet<ParticleId>| {
+            !set.is_empty() && particles.iter().any(|p| set.contains(p))
+        };
+        if any(&self.ground) {
+            Touch::Ground
+        } else if any(&self.obstacles) {
+            Touch::Obstacle
+        } else {
+            Touch::Nothing
+        }
+    }
+}
+
 impl Kite {
     pub(crate) fn new(parts: KiteParts) -> Self {
         Kite {
@@ -316,8 +349,7 @@ impl Kite {
         e: &Elements,
         time: f64,
         mean_wind: &Vector3,
-        contacts: &[GroundContact],
-        obstacle_contacts: &[ObstacleContact],
+        touching: &Touching,
     ) -> Option<KiteCrash> {
         let parts = &self.parts;
         let (mut mass, mut moment, mut momentum) = (0.0, Vector3::zeros(), Vector3::zeros());
@@ -360,14 +392,7 @@ impl Kite {
         } else {
             Vector3::zeros()
         };
-        let ours = |p: &ParticleId| parts.particles.contains(p);
-        let touch = if contacts.iter().any(|c| ours(&c.particle)) {
-            Touch::Ground
-        } else if obstacle_contacts.iter().any(|c| ours(&c.particle)) {
-            Touch::Obstacle
-        } else {
-            Touch::Nothing
-        };
+        let touch = touching.of(&parts.particles);
         let frozen = parts
             .particles
             .iter()

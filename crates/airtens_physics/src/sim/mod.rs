@@ -574,6 +574,12 @@ impl Simulation {
         Some(kite)
     }
 
+    /// Removes a kite's steering and measures, leaving its parts simulated
+    /// (as elements of their own).
+    pub fn forget_kite(&mut self, id: KiteId) -> Option<Kite> {
+        self.kites.remove(id)
+    }
+
     /// The kite, if the handle is live.
     pub fn kite(&self, id: KiteId) -> Option<&Kite> {
         self.kites.get(id)
@@ -739,15 +745,9 @@ impl Simulation {
             crashes,
             ..
         } = &mut self.events;
+        let touching = kite::Touching::new(ground_contacts, obstacle_contacts);
         self.kites.for_each_mut(|id, kite| {
-            let crash = kite.measure(
-                id,
-                elements,
-                time,
-                &mean_wind,
-                ground_contacts,
-                obstacle_contacts,
-            );
+            let crash = kite.measure(id, elements, time, &mean_wind, &touching);
             crashes.extend(crash);
         });
         &self.events
@@ -825,7 +825,7 @@ impl Simulation {
         let mean_wind = self.wind.spec.mean();
         let (elements, time) = (&self.elements, self.time);
         self.kites.for_each_mut(|id, kite| {
-            kite.measure(id, elements, time, &mean_wind, &[], &[]);
+            kite.measure(id, elements, time, &mean_wind, &kite::Touching::default());
         });
     }
 
