@@ -8,6 +8,7 @@
 #![warn(missing_docs)]
 
 pub mod bench;
+pub mod changes;
 pub mod eights;
 pub mod envelope;
 pub mod experiments;

@@ -417,6 +417,29 @@ struct BenchArgs {
     /// dt <ms> ms`.
     #[arg(long)]
     world: bool,
+    /// Only the changes table: in worlds of `--change-kites` reference kites
+    /// at the default step on one core, the extra time of the tick one kite
+    /// or one obstacle is spawned or despawned in, and the plugin's systems
+    /// against the engine's step.
+    #[arg(long)]
+    changes: bool,
+    /// Only the churn soak: `--churn-kites` reference kites fly for
+    /// `--churn-seconds` of simulated time while one kite and one obstacle
+    /// are spawned and the previous ones despawned every simulated second;
+    /// fails on any error, a non-finite state or a heap that grows. The last
+    /// line is `churn: <kites> kites, <n> spawned and despawned over <h> h,
+    /// heap <a> -> <half way> -> <b> MiB`.
+    #[arg(long)]
+    churn: bool,
+    /// Kites flying in the churn soak.
+    #[arg(long, default_value_t = 100)]
+    churn_kites: usize,
+    /// Simulated seconds of the churn soak.
+    #[arg(long, default_value_t = 3600.0)]
+    churn_seconds: f64,
+    /// Kites per world for the changes table.
+    #[arg(long, value_delimiter = ',', default_value = "10,100,400,1000")]
+    change_kites: Vec<usize>,
     /// Simulated seconds per timing run of the world table.
     #[arg(long, default_value_t = 40.0)]
     world_seconds: f64,
@@ -1248,6 +1271,82 @@ fn bench(lab: &Lab, b: &BenchArgs) -> Result<(), String> {
     }
     if b.world {
         return world_bench(lab, b);
+    }
+    if b.churn {
+        if !(b.churn_seconds > 0.0 && b.churn_seconds.is_finite()) {
+            return Err("--churn-seconds must be positive".to_owned());
+        }
+        let r = airtens_lab::changes::churn_soak(
+            &lab.design,
+            b.scaling_nodes,
+            b.churn_kites,
+            b.churn_seconds,
+            Some(&live_bytes),
+            |what| eprintln!("churn: {what}"),
+        );
+        let mib = |b: usize| b as f64 / 1048576.0;
+        let heap = r.heap.map_or(
+            "not measured (under two minutes)".to_owned(),
+            |[a, h, b]| format!("{:.2} -> {:.2} -> {:.2} MiB", mib(a), mib(h), mib(b)),
+        );
+        let md = format!(
+            "Churn soak ({}, N = {}, the chosen step, one core): {} kites flying for {:.0} s of \
+             simulated time while one kite and one obstacle were spawned and the previous ones \
+             despawned every simulated second ({} of each), in {:.0} s of wall time. Errors: {}. \
+             Every particle finite at every check: {}. Heap after the first minute, half way and \
+             at the end: {heap}{}.\n",
+            lab.design.name,
+            b.scaling_nodes,
+            r.kites,
+            r.seconds,
+            r.churned,
+            r.wall_seconds,
+            r.errors.len(),
+            if r.finite { "yes" } else { "no" },
+            if r.heap_flat() {
+                " (flat over the second half)"
+            } else {
+                " (it grew over the second half)"
+            },
+        );
+        std::fs::write(lab.out.join("churn.md"), &md).map_err(|e| e.to_string())?;
+        print!("{md}");
+        for e in r.errors.iter().take(10) {
+            eprintln!("error: {e}");
+        }
+        println!(
+            "churn: {} kites, {} spawned and despawned over {:.2} h, heap {heap}",
+            r.kites,
+            r.churned,
+            r.seconds / 3600.0
+        );
+        return if r.passed() {
+            Ok(())
+        } else {
+            Err("the churn soak failed: an error, a non-finite state or a growing heap".to_owned())
+        };
+    }
+    if b.changes {
+        let rows = airtens_lab::changes::change_table(
+            &lab.design,
+            b.scaling_nodes,
+            &b.change_kites,
+            b.repeats.max(1),
+            |what| eprintln!("changes: {what}"),
+        );
+        let md = format!(
+            "Changes to the world ({}, N = {}, the chosen step, one core): the plugin's systems \
+             per 64 Hz tick, the engine's step in it, and the extra time of the tick a kite or an \
+             obstacle is spawned or despawned in (medians of {} changes each).\n\n{}",
+            lab.design.name,
+            b.scaling_nodes,
+            b.repeats.max(1),
+            airtens_lab::changes::change_markdown(&rows)
+        );
+        std::fs::write(lab.out.join("changes.md"), &md).map_err(|e| e.to_string())?;
+        print!("{md}");
+        println!("wrote {}", lab.out.join("changes.md").display());
+        return Ok(());
     }
     let plan = BenchPlan {
         design: lab.design.clone(),

@@ -762,3 +762,35 @@ fn an_advance_takes_in_exactly_the_particles_handed_out() {
     assert_ne!(kicked, untouched);
     assert!((y - x).norm() > 1e-3, "the kick was taken in: {x} {y}");
 }
+
+/// Adding or removing an obstacle lays out only the obstacles: kites far
+/// from it fly on bit for bit as if it had never been there.
+#[test]
+fn an_obstacle_far_away_changes_no_bit_of_the_flight() {
+    use airtens_physics::obstacle::{Placement, Shape};
+    use airtens_physics::sim::Obstacle;
+    let run = |with_pole: bool| {
+        let mut sim = kites(2, 10, 4e-3);
+        sim.advance(101);
+        if with_pole {
+            let pole = Shape::Cylinder {
+                radius: 0.1,
+                half_length: 2.0,
+            };
+            let at = Placement::from_quaternion(
+                Vector3::new(-50.0, 2.0, 0.0),
+                [1.0, 0.0, 0.0, 0.0],
+                Vector3::zeros(),
+                Vector3::zeros(),
+            );
+            let id = sim.add_obstacle(Obstacle::new(pole, at));
+            sim.advance(53);
+            assert!(sim.remove_obstacle(id).is_some());
+        } else {
+            sim.advance(53);
+        }
+        sim.advance(50);
+        sim.state_hash()
+    };
+    assert_eq!(run(true), run(false));
+}

@@ -161,6 +161,21 @@ impl Plugin for KiteAssetPlugin {
     }
 }
 
+/// The requests, whether their entity is a structure already, and where it
+/// is.
+type Requests<'w, 's> = Query<
+    'w,
+    's,
+    (
+        Entity,
+        &'static SpawnKite,
+        Has<crate::Structure>,
+        Option<&'static Transform>,
+        Option<&'static GlobalTransform>,
+        Has<ChildOf>,
+    ),
+>;
+
 /// The design error of a failed load: the loader's own, or the file's
 /// path with what went wrong reading it.
 fn load_error(path: String, e: &bevy::asset::AssetLoadError) -> DesignError {
@@ -177,14 +192,7 @@ fn load_error(path: String, e: &bevy::asset::AssetLoadError) -> DesignError {
 /// as a [`KiteSpawnFailed`] and removed.
 fn spawn_requested_kites(
     mut commands: Commands,
-    requests: Query<(
-        Entity,
-        &SpawnKite,
-        Has<crate::Structure>,
-        Option<&Transform>,
-        Option<&GlobalTransform>,
-        Has<ChildOf>,
-    )>,
+    requests: Requests,
     designs: Res<Assets<KiteDesignAsset>>,
     assets: Res<AssetServer>,
     wind: Option<Res<crate::Wind>>,

@@ -17,3 +17,13 @@ pub enum Attachment {
         fraction: f64,
     },
 }
+
+impl Attachment {
+    /// The entity it is on: the particle, or the rod.
+    pub fn entity(&self) -> Entity {
+        match *self {
+            Attachment::Particle(p) => p,
+            Attachment::OnRod { rod, .. } => rod,
+        }
+    }
+}

@@ -73,6 +73,49 @@ pub(crate) struct EntityMaps {
     pub tethers: Vec<(Entity, TetherId, Entity)>,
     pub kites: Vec<(Entity, KiteId)>,
     pub obstacle: HashMap<Entity, ObstacleId>,
+    /// Every entity the engine has an element of.
+    pub live: bevy::platform::collections::HashSet<Entity>,
+    /// The elements that name each entity (a rod its nodes, a cable its
+    /// ends, a kite its parts, ...), and what each element names.
+    pub referrers: HashMap<Entity, Vec<Entity>>,
+    pub targets: HashMap<Entity, Vec<Entity>>,
+}
+
+impl EntityMaps {
+    /// `from` is in the engine and names `to`.
+    fn refer(&mut self, from: Entity, to: impl IntoIterator<Item = Entity>) {
+        self.live.insert(from);
+        let to: Vec<Entity> = to.into_iter().collect();
+        for &t in &to {
+            self.referrers.entry(t).or_default().push(from);
+        }
+        if !to.is_empty() {
+            self.targets.insert(from, to);
+        }
+    }
+
+    /// Whether an element that stays names one of `gone`.
+    fn named_by_one_that_stays(&self, gone: &bevy::platform::collections::HashSet<Entity>) -> bool {
+        gone.iter().any(|g| {
+            self.referrers.get(g).is_some_and(|by| {
+                by.iter()
+                    .any(|x| !gone.contains(x) && self.live.contains(x))
+            })
+        })
+    }
+
+    /// Forgets `gone`: what they named, and who named them.
+    fn forget(&mut self, gone: &bevy::platform::collections::HashSet<Entity>) {
+        for g in gone {
+            self.live.remove(g);
+            self.referrers.remove(g);
+            for t in self.targets.remove(g).unwrap_or_default() {
+                if let Some(by) = self.referrers.get_mut(&t) {
+                    by.retain(|x| x != g);
+                }
+            }
+        }
+    }
 }
 
 impl PhysicsEngine {
@@ -175,8 +218,9 @@ pub(crate) fn rebuild(world: &mut World) {
 
 /// The tick at which [`crate::writeback::write_back`] last ran: a component
 /// changed later was changed by the game, and is copied in.
-#[derive(Resource, Default)]
-pub(crate) struct WrittenBack(pub bevy::ecs::change_detection::Tick);
+#[derive(Resource, Reflect, Default)]
+#[reflect(Resource)]
+pub(crate) struct WrittenBack(#[reflect(ignore)] pub bevy::ecs::change_detection::Tick);
 
 impl PhysicsEngine {
     fn refuse(&mut self, entity: Entity, kind: ErrorKind, message: String) {
@@ -206,7 +250,7 @@ impl PhysicsEngine {
     /// done that a rebuild would not redo) when a removal leaves an element
     /// naming what went, which a rebuild refuses with its error.
     fn follow(&mut self, world: &World, changes: &Changes) -> bool {
-        if !changes.removed.is_empty() && !self.remove(world, &changes.removed) {
+        if !changes.removed.is_empty() && !self.remove(&changes.removed) {
             return false;
         }
         let [particles, rods, cables, foils, tethers, kites, obstacles] = &changes.added;
@@ -222,51 +266,10 @@ impl PhysicsEngine {
 
     /// Removes the engine's elements of removed entities; false if an
     /// element that stays names one of them.
-    fn remove(&mut self, world: &World, removed: &[(Kind, Entity)]) -> bool {
+    fn remove(&mut self, removed: &[(Kind, Entity)]) -> bool {
         let gone: bevy::platform::collections::HashSet<Entity> =
             removed.iter().map(|&(_, e)| e).collect();
-        let m = &self.maps;
-        let rod_gone = |r: &sim::Rod| r.nodes().iter().any(|p| !self.particle_kept(&gone, *p));
-        let point_gone = |p: &Point| match *p {
-            Point::Particle(id) => !self.particle_kept(&gone, id),
-            Point::OnRod { rod, .. } => m.rods.iter().any(|&(e, r)| r == rod && gone.contains(&e)),
-        };
-        let dangling = m
-            .rods
-            .iter()
-            .any(|&(e, id)| !gone.contains(&e) && self.sim.rod(id).is_some_and(rod_gone))
-            || m.cables.iter().any(|&(e, id)| {
-                !gone.contains(&e)
-                    && self
-                        .sim
-                        .cable(id)
-                        .is_some_and(|c| c.ends().iter().any(point_gone))
-            })
-            || m.foils.iter().any(|&(e, id)| {
-                !gone.contains(&e)
-                    && self
-                        .sim
-                        .foil(id)
-                        .is_some_and(|f| f.corners().iter().any(point_gone))
-            })
-            || m.tethers.iter().any(|&(e, id, anchor)| {
-                !gone.contains(&e)
-                    && (gone.contains(&anchor)
-                        || self.sim.tether(id).is_some_and(|t| {
-                            point_gone(&t.end()) || t.via().iter().any(point_gone)
-                        }))
-            })
-            || m.kites.iter().any(|&(e, _)| {
-                !gone.contains(&e)
-                    && world.get::<Kite>(e).is_some_and(|k| {
-                        k.particles
-                            .iter()
-                            .chain([&k.spine, &k.spar, &k.tether])
-                            .chain(&k.cables)
-                            .chain(&k.foils)
-                            .any(|p| gone.contains(p))
-                    })
-            });
+        let dangling = self.maps.named_by_one_that_stays(&gone);
         if dangling {
             return false;
         }
@@ -317,19 +320,8 @@ impl PhysicsEngine {
         maps.foils.retain(|p| !gone.contains(&p.0));
         maps.tethers.retain(|p| !gone.contains(&p.0));
         maps.kites.retain(|p| !gone.contains(&p.0));
+        maps.forget(&gone);
         true
-    }
-
-    /// Whether particle `id` stays (it is not the handle of a removed entity).
-    fn particle_kept(
-        &self,
-        gone: &bevy::platform::collections::HashSet<Entity>,
-        id: ParticleId,
-    ) -> bool {
-        self.sim
-            .particle(id)
-            .and_then(|p| Entity::try_from_bits(p.user_data))
-            .is_some_and(|e| !gone.contains(&e))
     }
 
     /// The engine's point of an attachment, or why there is none.
@@ -389,6 +381,7 @@ impl PhysicsEngine {
             let id = self.sim.add_particle(particle);
             self.maps.particles.push((e, id));
             self.maps.particle.insert(e, id);
+            self.maps.live.insert(e);
         }
     }
 
@@ -411,6 +404,7 @@ impl PhysicsEngine {
                     let id = self.sim.add_rod(r);
                     self.maps.rods.push((e, id));
                     self.maps.rod.insert(e, id);
+                    self.maps.refer(e, rod.nodes.iter().copied());
                 }
                 Err(node) => self.refuse(
                     e,
@@ -444,6 +438,7 @@ impl PhysicsEngine {
                     let id = self.sim.add_cable(cable);
                     self.maps.cables.push((e, id));
                     self.maps.cable.insert(e, id);
+                    self.maps.refer(e, [c.a.entity(), c.b.entity()]);
                 }
                 (Err(m), _) | (_, Err(m)) => self.refuse(
                     e,
@@ -476,6 +471,7 @@ impl PhysicsEngine {
                     let id = self.sim.add_foil(foil);
                     self.maps.foils.push((e, id));
                     self.maps.foil.insert(e, id);
+                    self.maps.refer(e, f.corners.iter().map(Attachment::entity));
                 }
                 Err(m) => self.refuse(
                     e,
@@ -531,6 +527,10 @@ impl PhysicsEngine {
                     tether.user_data = e.to_bits();
                     let id = self.sim.add_tether(tether);
                     self.maps.tethers.push((e, id, t.anchor));
+                    let named = [t.anchor, t.end.entity()]
+                        .into_iter()
+                        .chain(t.via.iter().copied());
+                    self.maps.refer(e, named);
                 }
                 Err(m) => self.refuse(
                     e,
@@ -556,6 +556,7 @@ impl PhysicsEngine {
             obstacle.user_data = e.to_bits();
             let id = self.sim.add_obstacle(obstacle);
             self.maps.obstacle.insert(e, id);
+            self.maps.live.insert(e);
         }
     }
 
@@ -570,6 +571,15 @@ impl PhysicsEngine {
                     let id = self.sim.add_kite_parts(parts);
                     self.sim.kite_mut(id).expect("just added").user_data = e.to_bits();
                     self.maps.kites.push((e, id));
+                    let parts = kite
+                        .particles
+                        .iter()
+                        .chain([&kite.spine, &kite.spar, &kite.tether])
+                        .chain(&kite.cables)
+                        .chain(&kite.foils)
+                        .copied()
+                        .collect::<Vec<_>>();
+                    self.maps.refer(e, parts);
                 }
                 Err(part) => self.refuse(
                     e,

@@ -64,8 +64,9 @@ impl Particle {
 /// The engine's handle of a particle entity, set by the plugin when the
 /// engine takes the particle in (`None` before that): the plugin copies
 /// state in and out through it without looking the entity up.
-#[derive(Component, Clone, Copy, Debug, Default, PartialEq)]
-pub struct ParticleHandle(pub(crate) Option<ParticleId>);
+#[derive(Component, Reflect, Clone, Copy, Debug, Default, PartialEq)]
+#[reflect(Component)]
+pub struct ParticleHandle(#[reflect(ignore)] pub(crate) Option<ParticleId>);
 
 impl ParticleHandle {
     /// The engine's handle, once the engine has the particle.

@@ -10,6 +10,23 @@
 use bevy::math::Affine3A;
 use bevy::prelude::*;
 
+/// The parents whose frames place their children (`F` keeps the query
+/// apart from the children's).
+pub(crate) type Parents<'w, 's, F> = Query<
+    'w,
+    's,
+    (
+        &'static Transform,
+        Option<&'static GlobalTransform>,
+        Has<ChildOf>,
+    ),
+    F,
+>;
+
+/// Children whose `Transform`s the copy out places (`F` says which).
+pub(crate) type Placed<'w, 's, F> =
+    Query<'w, 's, (&'static mut Transform, Option<&'static ChildOf>), F>;
+
 /// The frame of an entity's parent, as the copy out needs it.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub(crate) enum ParentFrame {
@@ -81,8 +98,8 @@ impl ParentFrame {
     }
 
     /// Where a point at `local` in this frame is in the world.
-    pub fn to_world(&self, local: Vec3) -> Vec3 {
-        match *self {
+    pub fn to_world(self, local: Vec3) -> Vec3 {
+        match self {
             ParentFrame::World => local,
             ParentFrame::Shift(by) => local + by,
             ParentFrame::General { inverse, .. } => inverse.inverse().transform_point3(local),

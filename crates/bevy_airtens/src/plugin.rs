@@ -81,6 +81,8 @@ impl Plugin for AirtensPlugin {
             .add_message::<KiteCrashed>();
         crate::register_types(app);
         app.register_type::<Registry>()
+            .register_type::<crate::engine::WrittenBack>()
+            .register_type::<crate::particle::ParticleHandle>()
             .register_type::<crate::step::TickStart>();
         app.configure_sets(
             self.schedule,

@@ -8,7 +8,7 @@ use crate::engine::{PhysicsEngine, WrittenBack};
 use crate::foil::{Foil, FoilState};
 use crate::messages::{GroundContact, RodContact, SimulationError, StructureFrozen};
 use crate::particle::{Particle, ParticleHandle};
-use crate::placement::{FrameCache, ParentFrame};
+use crate::placement::{FrameCache, ParentFrame, Parents, Placed};
 use crate::rod::Rod;
 use crate::telemetry::{FlightState, KiteCrashed, KiteSample, KiteTelemetry};
 use crate::tether::{AnchorPull, GroundAnchor, Tether};
@@ -41,7 +41,7 @@ pub(crate) fn write_back(
         ),
         Without<Particle>,
     >,
-    parents: Parents,
+    parents: Parents<(Without<Particle>, Without<GroundAnchor>)>,
     mut wind: ResMut<Wind>,
 ) {
     let mut frames = FrameCache::default();
@@ -129,30 +129,15 @@ pub(crate) fn write_back(
     wind.current = to_bevy(&sim.wind().current());
 }
 
-/// The frames of the parents of particles and anchors.
-pub(crate) type Parents<'w, 's> = Query<
-    'w,
-    's,
-    (
-        &'static Transform,
-        Option<&'static GlobalTransform>,
-        Has<ChildOf>,
-    ),
-    (Without<Particle>, Without<GroundAnchor>),
->;
-
 /// Places each rod at its nodes' centroid, its local Y axis from its first
-/// node to its last, and each foil at its corners' centroid, its local Y
+/// node to its last, and each foil at its centre of pressure, its local Y
 /// axis along its normal (once it has felt the wind): in the world, under
 /// any parent.
 pub(crate) fn place_parts(
     engine: Res<PhysicsEngine>,
-    mut rods: Query<(&mut Transform, Option<&ChildOf>), (With<Rod>, Without<Foil>)>,
-    mut foils: Query<(&mut Transform, Option<&ChildOf>), (With<Foil>, Without<Rod>)>,
-    parents: Query<
-        (&Transform, Option<&GlobalTransform>, Has<ChildOf>),
-        (Without<Rod>, Without<Foil>),
-    >,
+    mut rods: Placed<(With<Rod>, Without<Foil>)>,
+    mut foils: Placed<(With<Foil>, Without<Rod>)>,
+    parents: Parents<(Without<Rod>, Without<Foil>)>,
 ) {
     let (sim, maps) = (&engine.sim, &engine.maps);
     let mut frames = FrameCache::default();
@@ -166,16 +151,17 @@ pub(crate) fn place_parts(
         let (Ok((mut transform, parent)), Some(rod)) = (rods.get_mut(e), sim.rod(id)) else {
             continue;
         };
-        let at: Option<Vec<_>> = rod
-            .nodes()
-            .iter()
-            .map(|&n| sim.particle(n).map(|p| to_bevy(&p.position)))
-            .collect();
-        let Some(at) = at.filter(|a| a.len() >= 2) else {
+        let nodes = rod.nodes();
+        let at = |k: usize| sim.particle(nodes[k]).map(|p| to_bevy(&p.position));
+        let (Some(first), Some(last)) = (at(0), nodes.len().checked_sub(1).and_then(at)) else {
             continue;
         };
-        let centre = at.iter().sum::<DVec3>() / at.len() as f64;
-        let along = (at[at.len() - 1] - at[0]).normalize_or_zero();
+        let mut centre = DVec3::ZERO;
+        for k in 0..nodes.len() {
+            centre += at(k).unwrap_or(DVec3::NAN);
+        }
+        let centre = centre / nodes.len() as f64;
+        let along = (last - first).normalize_or_zero();
         if !centre.is_finite() {
             continue;
         }
@@ -190,22 +176,17 @@ pub(crate) fn place_parts(
         let (Ok((mut transform, parent)), Some(foil)) = (foils.get_mut(e), sim.foil(id)) else {
             continue;
         };
-        let corners: Option<Vec<_>> = foil
-            .corners()
-            .iter()
-            .map(|&c| sim.point_position(c).map(|x| to_bevy(&x)))
-            .collect();
-        let Some(corners) = corners else { continue };
-        let centre = corners.iter().sum::<DVec3>() / 3.0;
+        // Where its force acts, once it has felt the wind.
+        let Some(aero) = &foil.aero else { continue };
+        let centre = to_bevy(&aero.centre_of_pressure);
         if !centre.is_finite() {
             continue;
         }
-        let turn = foil.aero.as_ref().map(|a| {
-            Quat::from_rotation_arc(
-                Vec3::Y,
-                to_bevy(&a.frame.normal).as_vec3().normalize_or(Vec3::Y),
-            )
-        });
+        let normal = to_bevy(&aero.frame.normal).as_vec3();
+        let turn = Some(Quat::from_rotation_arc(
+            Vec3::Y,
+            normal.normalize_or(Vec3::Y),
+        ));
         frames.frame(parent.map(ChildOf::parent), frame_of).place(
             centre.as_vec3(),
             turn,

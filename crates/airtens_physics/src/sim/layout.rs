@@ -385,37 +385,7 @@ pub(crate) fn compile(e: &Elements, time: f64, errors: &mut Vec<SimulationError>
     for (k, r) in rods.iter().enumerate() {
         rod_of[r.first..r.first + r.count].fill(k);
     }
-    let mut obstacles = Vec::new();
-    let mut obstacle_index = HashMap::new();
-    for (id, o) in e.obstacles.iter() {
-        let mut runtime = super::buffers::ObstacleRuntime {
-            id,
-            shape: o.shape.clone(),
-            placement: o.placement.clone(),
-            material: o.material,
-            bounds: None,
-            active: true,
-            moving: false,
-        };
-        match obstacle_problem(o) {
-            None => runtime.take(o),
-            Some(why) => {
-                runtime.active = false;
-                refuse(
-                    errors,
-                    time,
-                    ErrorKind::InvalidObstacle,
-                    ElementId::Obstacle(id),
-                    format!(
-                        "obstacle {}: {why}; it is left out until it is fixed",
-                        o.label
-                    ),
-                );
-            }
-        }
-        obstacle_index.insert(id, obstacles.len());
-        obstacles.push(runtime);
-    }
+    let (obstacles, obstacle_index) = lay_out_obstacles(e, time, errors);
     let zeros = vec![Vector3::zeros(); n];
     let mut slot_to_index = vec![
         usize::MAX;
@@ -468,6 +438,52 @@ pub(crate) fn compile(e: &Elements, time: f64, errors: &mut Vec<SimulationError>
         obstacle_index,
         ..Default::default()
     }
+}
+
+/// The obstacles' runtimes and where each is among them (each checked; one
+/// that cannot be used is left out with an error until it is fixed). Laid
+/// out again on their own when only obstacles were added or removed.
+#[allow(clippy::type_complexity)]
+pub(crate) fn lay_out_obstacles(
+    e: &Elements,
+    time: f64,
+    errors: &mut Vec<SimulationError>,
+) -> (
+    Vec<super::buffers::ObstacleRuntime>,
+    HashMap<super::elements::ObstacleId, usize>,
+) {
+    let mut obstacles = Vec::new();
+    let mut obstacle_index = HashMap::new();
+    for (id, o) in e.obstacles.iter() {
+        let mut runtime = super::buffers::ObstacleRuntime {
+            id,
+            shape: o.shape.clone(),
+            placement: o.placement.clone(),
+            material: o.material,
+            bounds: None,
+            active: true,
+            moving: false,
+        };
+        match obstacle_problem(o) {
+            None => runtime.take(o),
+            Some(why) => {
+                runtime.active = false;
+                refuse(
+                    errors,
+                    time,
+                    ErrorKind::InvalidObstacle,
+                    ElementId::Obstacle(id),
+                    format!(
+                        "obstacle {}: {why}; it is left out until it is fixed",
+                        o.label
+                    ),
+                );
+            }
+        }
+        obstacle_index.insert(id, obstacles.len());
+        obstacles.push(runtime);
+    }
+    (obstacles, obstacle_index)
 }
 
 /// What is wrong with a segmented line's points, if anything: each must be

@@ -127,6 +127,8 @@ pub struct Simulation {
     touched_obstacles: Vec<ObstacleId>,
     /// Particles handed out to change since the last advance.
     touched_particles: Vec<ParticleId>,
+    /// Obstacles were added or removed since the last advance.
+    obstacles_changed: bool,
     /// Particles the last advance took in from their elements.
     particles_taken_in: usize,
 }
@@ -380,15 +382,34 @@ impl Simulation {
         tether_mut,
         tethers
     );
-    element_access!(
-        @shared Obstacle,
-        obstacles,
-        ObstacleId,
-        add_obstacle,
-        remove_obstacle,
-        obstacle,
-        obstacles
-    );
+    /// Adds an obstacle (simulated from the next advance, which lays out
+    /// only the obstacles again).
+    pub fn add_obstacle(&mut self, mut obstacle: Obstacle) -> ObstacleId {
+        let id = self.elements.obstacles.insert(obstacle.clone());
+        if obstacle.label.is_empty() {
+            obstacle.label = format!("{id:?}");
+            *self.elements.obstacles.get_mut(id).expect("just added") = obstacle;
+        }
+        self.obstacles_changed = true;
+        id
+    }
+
+    /// Removes an obstacle, returning it if it was there.
+    pub fn remove_obstacle(&mut self, id: ObstacleId) -> Option<Obstacle> {
+        let removed = self.elements.obstacles.remove(id);
+        self.obstacles_changed |= removed.is_some();
+        removed
+    }
+
+    /// The obstacle, if the handle is live.
+    pub fn obstacle(&self, id: ObstacleId) -> Option<&Obstacle> {
+        self.elements.obstacles.get(id)
+    }
+
+    /// Every obstacle in the order they were added.
+    pub fn obstacles(&self) -> impl Iterator<Item = (ObstacleId, &Obstacle)> {
+        self.elements.obstacles.iter()
+    }
 
     /// The obstacle, to move it or change its shape or surface between
     /// advances: the next advance takes it in again (and only the obstacles
@@ -633,8 +654,14 @@ impl Simulation {
         let compiled = self.dirty;
         if self.dirty {
             self.dirty = false;
+            self.obstacles_changed = false;
             self.stable_due = true;
             self.buffers = compile(&self.elements, self.time, &mut self.events.errors);
+        } else if self.obstacles_changed {
+            // Obstacles are not part of the structures' layout: only theirs.
+            self.obstacles_changed = false;
+            (self.buffers.obstacles, self.buffers.obstacle_index) =
+                layout::lay_out_obstacles(&self.elements, self.time, &mut self.events.errors);
         }
         if self.buffers.integrator != self.settings.integrator {
             self.stable_due = true;
