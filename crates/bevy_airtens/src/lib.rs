@@ -50,7 +50,7 @@ mod kite;
 mod messages;
 mod obstacle;
 mod particle;
-mod placement;
+pub mod placement;
 mod plugin;
 mod reflect_remote;
 mod registry;

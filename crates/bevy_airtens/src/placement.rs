@@ -12,7 +12,7 @@ use bevy::prelude::*;
 
 /// The parents whose frames place their children (`F` keeps the query
 /// apart from the children's).
-pub(crate) type Parents<'w, 's, F> = Query<
+pub type Parents<'w, 's, F> = Query<
     'w,
     's,
     (
@@ -24,12 +24,11 @@ pub(crate) type Parents<'w, 's, F> = Query<
 >;
 
 /// Children whose `Transform`s the copy out places (`F` says which).
-pub(crate) type Placed<'w, 's, F> =
-    Query<'w, 's, (&'static mut Transform, Option<&'static ChildOf>), F>;
+pub type Placed<'w, 's, F> = Query<'w, 's, (&'static mut Transform, Option<&'static ChildOf>), F>;
 
 /// The frame of an entity's parent, as the copy out needs it.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub(crate) enum ParentFrame {
+pub enum ParentFrame {
     /// No parent, or one at the world's origin, unturned and unscaled: local
     /// is world.
     World,
@@ -38,8 +37,11 @@ pub(crate) enum ParentFrame {
     /// A parent turned or scaled: its inverse, and the rotation and scale a
     /// child needs to keep the world's axes and size.
     General {
+        /// The parent's inverse.
         inverse: Affine3A,
+        /// The rotation that turns a child back to the world's axes.
         rotation: Quat,
+        /// The scale that gives a child the world's size.
         scale: Vec3,
     },
 }
@@ -110,7 +112,7 @@ impl ParentFrame {
 /// The parents' frames looked up during one copy out, the last one kept
 /// (a structure's parts share their root and come one after the other).
 #[derive(Default)]
-pub(crate) struct FrameCache {
+pub struct FrameCache {
     last: Option<(Entity, ParentFrame)>,
 }
 

@@ -5,6 +5,7 @@
 use bevy::math::DVec3;
 use bevy::prelude::*;
 use bevy_airtens::Particle;
+use bevy_airtens::placement::{FrameCache, ParentFrame, Parents};
 
 /// A particle's positions at the last two fixed ticks and the position drawn
 /// this frame. Required by every [`Particle`] once the render plugin is
@@ -58,20 +59,36 @@ pub(crate) fn record_tick(mut particles: Query<(&Particle, &mut InterpolatedPosi
 
 /// Every frame, after the fixed loop: the drawn position, also written to
 /// the particle's `Transform` so anything a user attaches to it moves
-/// smoothly too.
+/// smoothly too. The drawn position is in the world: under a parent (a
+/// kite's root) the `Transform` is that position in the parent's frame.
 pub(crate) fn interpolate(
     fixed: Res<Time<Fixed>>,
-    mut particles: Query<(&Particle, &mut InterpolatedPosition, &mut Transform)>,
+    mut particles: Query<(
+        &Particle,
+        &mut InterpolatedPosition,
+        &mut Transform,
+        Option<&ChildOf>,
+    )>,
+    parents: Parents<Without<Particle>>,
 ) {
     let alpha = fixed.overstep_fraction_f64();
-    for (particle, mut interpolated, mut transform) in &mut particles {
+    let mut frames = FrameCache::default();
+    let frame_of = |e: Entity| {
+        parents
+            .get(e)
+            .ok()
+            .map(|(t, g, n)| ParentFrame::of(t, g, n))
+    };
+    for (particle, mut interpolated, mut transform, parent) in &mut particles {
         if !interpolated.ready && particle.position.is_finite() {
             *interpolated = InterpolatedPosition::at(particle.position);
         }
         let drawn = interpolated.blend(alpha).as_vec3();
         if drawn.is_finite() {
             interpolated.drawn = drawn;
-            transform.translation = drawn;
+            frames
+                .frame(parent.map(ChildOf::parent), frame_of)
+                .place(drawn, None, &mut transform);
         }
     }
 }
