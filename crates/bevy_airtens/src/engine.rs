@@ -222,6 +222,18 @@ pub(crate) fn rebuild(world: &mut World) {
 #[reflect(Resource)]
 pub(crate) struct WrittenBack(#[reflect(ignore)] pub bevy::ecs::change_detection::Tick);
 
+impl WrittenBack {
+    /// Whether a component last changed at `tick` was changed by the game
+    /// (after the copy out), as seen by the system running with `ticks`.
+    pub fn by_game(
+        &self,
+        tick: bevy::ecs::change_detection::Tick,
+        ticks: &bevy::ecs::system::SystemChangeTick,
+    ) -> bool {
+        tick.is_newer_than(self.0, ticks.this_run())
+    }
+}
+
 impl PhysicsEngine {
     fn refuse(&mut self, entity: Entity, kind: ErrorKind, message: String) {
         self.pending_errors.push(SimulationError {
@@ -237,13 +249,37 @@ impl PhysicsEngine {
     fn rebuild(&mut self, world: &World, registry: &Registry) {
         self.sim.clear();
         self.maps = EntityMaps::default();
-        self.add_particles(world, &registry.particles);
-        self.add_rods(world, &registry.rods);
-        self.add_cables(world, &registry.cables);
-        self.add_foils(world, &registry.foils);
-        self.add_tethers(world, &registry.tethers);
-        self.add_obstacles(world, &registry.obstacles);
-        self.add_kites(world, &registry.kites);
+        let r = registry;
+        self.add(
+            world,
+            [
+                &r.particles,
+                &r.rods,
+                &r.cables,
+                &r.foils,
+                &r.tethers,
+                &r.kites,
+                &r.obstacles,
+            ]
+            .map(Vec::as_slice),
+        );
+    }
+
+    /// Adds the elements of these entities, given by kind in the order of
+    /// [`Changes::added`] (particles, rods, cables, foils, tethers, kites,
+    /// obstacles), each kind after the kinds it names.
+    fn add(
+        &mut self,
+        world: &World,
+        [particles, rods, cables, foils, tethers, kites, obstacles]: [&[Entity]; 7],
+    ) {
+        self.add_particles(world, particles);
+        self.add_rods(world, rods);
+        self.add_cables(world, cables);
+        self.add_foils(world, foils);
+        self.add_tethers(world, tethers);
+        self.add_obstacles(world, obstacles);
+        self.add_kites(world, kites);
     }
 
     /// Removes what was removed and adds what was added; false (nothing
@@ -253,14 +289,7 @@ impl PhysicsEngine {
         if !changes.removed.is_empty() && !self.remove(&changes.removed) {
             return false;
         }
-        let [particles, rods, cables, foils, tethers, kites, obstacles] = &changes.added;
-        self.add_particles(world, particles);
-        self.add_rods(world, rods);
-        self.add_cables(world, cables);
-        self.add_foils(world, foils);
-        self.add_tethers(world, tethers);
-        self.add_obstacles(world, obstacles);
-        self.add_kites(world, kites);
+        self.add(world, changes.added.each_ref().map(Vec::as_slice));
         true
     }
 
@@ -269,8 +298,7 @@ impl PhysicsEngine {
     fn remove(&mut self, removed: &[(Kind, Entity)]) -> bool {
         let gone: bevy::platform::collections::HashSet<Entity> =
             removed.iter().map(|&(_, e)| e).collect();
-        let dangling = self.maps.named_by_one_that_stays(&gone);
-        if dangling {
+        if self.maps.named_by_one_that_stays(&gone) {
             return false;
         }
         let maps = &mut self.maps;
@@ -724,8 +752,7 @@ pub(crate) fn sync_in(
     kites: Query<(&KiteSteering, &FlightState)>,
     obstacles: ChangedObstacles,
 ) {
-    let by_game =
-        |tick: bevy::ecs::change_detection::Tick| tick.is_newer_than(written.0, ticks.this_run());
+    let by_game = |tick| written.by_game(tick, &ticks);
     let PhysicsEngine { sim, maps, .. } = &mut *engine;
     // Only the obstacles that moved or changed (the engine takes in only
     // those it hands out).

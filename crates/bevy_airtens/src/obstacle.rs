@@ -248,13 +248,7 @@ pub(crate) fn track_obstacles(
         let Ok((local, global, child, mut motion)) = obstacles.get_mut(e) else {
             continue;
         };
-        let (translation, rotation) = match (child, global) {
-            (true, Some(g)) => {
-                let (_, r, t) = g.to_scale_rotation_translation();
-                (t, r)
-            }
-            _ => (local.translation, local.rotation),
-        };
+        let (_, rotation, translation) = crate::placement::world_pose(local, global, child);
         let (position, rotation) = (translation.as_dvec3(), rotation.as_dquat());
         if !(position.is_finite() && rotation.is_finite()) {
             continue;

@@ -7,6 +7,7 @@
 //! A parent's frame is its `Transform` when it has no parent of its own (this
 //! frame's), else its `GlobalTransform` (as of the last propagation).
 
+use bevy::ecs::query::QueryFilter;
 use bevy::math::Affine3A;
 use bevy::prelude::*;
 
@@ -25,6 +26,20 @@ pub type Parents<'w, 's, F> = Query<
 
 /// Children whose `Transform`s the copy out places (`F` says which).
 pub type Placed<'w, 's, F> = Query<'w, 's, (&'static mut Transform, Option<&'static ChildOf>), F>;
+
+/// Where an entity is in the world (scale, rotation, translation): its
+/// `Transform` when it has no parent (this frame's), else its
+/// `GlobalTransform` (as of the last propagation).
+pub fn world_pose(
+    local: &Transform,
+    global: Option<&GlobalTransform>,
+    nested: bool,
+) -> (Vec3, Quat, Vec3) {
+    match (nested, global) {
+        (true, Some(g)) => g.to_scale_rotation_translation(),
+        _ => (local.scale, local.rotation, local.translation),
+    }
+}
 
 /// The frame of an entity's parent, as the copy out needs it.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -50,10 +65,7 @@ impl ParentFrame {
     /// The frame of a parent with this `Transform`, its `GlobalTransform`,
     /// and whether it has a parent itself.
     pub fn of(local: &Transform, global: Option<&GlobalTransform>, nested: bool) -> Self {
-        let (scale, rotation, translation) = match (nested, global) {
-            (true, Some(g)) => g.to_scale_rotation_translation(),
-            _ => (local.scale, local.rotation, local.translation),
-        };
+        let (scale, rotation, translation) = world_pose(local, global, nested);
         if scale == Vec3::ONE && rotation == Quat::IDENTITY {
             return if translation == Vec3::ZERO {
                 ParentFrame::World
@@ -117,14 +129,14 @@ pub struct FrameCache {
 }
 
 impl FrameCache {
-    /// The frame of `parent` (the world for none), looked up with `lookup`
-    /// unless it was the last one asked for.
-    pub fn frame(
+    /// The frame of `parent` (the world for none, or for a parent not in
+    /// `parents`), looked up unless it was the last one asked for.
+    pub fn frame<F: QueryFilter>(
         &mut self,
-        parent: Option<Entity>,
-        lookup: impl FnOnce(Entity) -> Option<ParentFrame>,
+        parents: &Parents<F>,
+        parent: Option<&ChildOf>,
     ) -> ParentFrame {
-        let Some(parent) = parent else {
+        let Some(parent) = parent.map(ChildOf::parent) else {
             return ParentFrame::World;
         };
         if let Some((e, frame)) = self.last
@@ -132,9 +144,24 @@ impl FrameCache {
         {
             return frame;
         }
-        let frame = lookup(parent).unwrap_or(ParentFrame::World);
+        let frame = parents
+            .get(parent)
+            .map_or(ParentFrame::World, |(t, g, n)| ParentFrame::of(t, g, n));
         self.last = Some((parent, frame));
         frame
+    }
+
+    /// Sets `local` so that its entity, a child of `parent`, sits at `world`
+    /// (see [`ParentFrame::place`]).
+    pub fn place<F: QueryFilter>(
+        &mut self,
+        parents: &Parents<F>,
+        parent: Option<&ChildOf>,
+        world: Vec3,
+        turn: Option<Quat>,
+        local: &mut Transform,
+    ) {
+        self.frame(parents, parent).place(world, turn, local);
     }
 }
 

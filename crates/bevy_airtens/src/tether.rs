@@ -25,6 +25,17 @@ pub struct GroundAnchor {
 }
 
 impl GroundAnchor {
+    /// Moves it to `to`, its velocity that move over `dt` (none for a
+    /// tick of no time).
+    pub fn move_to(&mut self, to: DVec3, dt: f64) {
+        self.velocity = if dt > 0.0 {
+            (to - self.position) / dt
+        } else {
+            DVec3::ZERO
+        };
+        self.position = to;
+    }
+
     /// A still anchor at `position`.
     pub fn at(position: impl Into<DVec3>) -> Self {
         GroundAnchor {
@@ -71,20 +82,11 @@ pub(crate) fn follow_targets(
         let Ok((local, global, child)) = targets.get(follows.target) else {
             continue;
         };
-        let at = match (child, global) {
-            (true, Some(g)) => g.translation(),
-            _ => local.translation,
-        };
+        let (_, _, at) = crate::placement::world_pose(local, global, child);
         let to = at.as_dvec3() + follows.offset;
-        if !to.is_finite() {
-            continue;
+        if to.is_finite() {
+            anchor.move_to(to, dt);
         }
-        anchor.velocity = if dt > 0.0 {
-            (to - anchor.position) / dt
-        } else {
-            DVec3::ZERO
-        };
-        anchor.position = to;
     }
 }
 
@@ -157,7 +159,7 @@ pub(crate) fn anchors_follow_their_transforms(
         (Ref<Transform>, Option<&ChildOf>, &mut GroundAnchor),
         Without<AnchorFollows>,
     >,
-    parents: Query<(&Transform, Option<&GlobalTransform>, Has<ChildOf>), Without<GroundAnchor>>,
+    parents: crate::placement::Parents<Without<GroundAnchor>>,
     mut moved: Local<Vec<Entity>>,
 ) {
     let dt = time.delta_secs_f64();
@@ -169,31 +171,18 @@ pub(crate) fn anchors_follow_their_transforms(
         let Ok((local, parent, mut anchor)) = anchors.get_mut(e) else {
             continue;
         };
-        let by_game = !local.is_added()
-            && local
-                .last_changed()
-                .is_newer_than(written.0, ticks.this_run());
+        let by_game = !local.is_added() && written.by_game(local.last_changed(), &ticks);
         if !by_game {
             if anchor.velocity != DVec3::ZERO {
                 anchor.velocity = DVec3::ZERO;
             }
             continue;
         }
-        let frame = parent
-            .and_then(|p| parents.get(p.parent()).ok())
-            .map_or(crate::placement::ParentFrame::World, |(t, g, n)| {
-                crate::placement::ParentFrame::of(t, g, n)
-            });
+        let frame = crate::placement::FrameCache::default().frame(&parents, parent);
         let to = frame.to_world(local.translation).as_dvec3();
-        if !to.is_finite() {
-            continue;
+        if to.is_finite() {
+            anchor.move_to(to, dt);
+            moved.push(e);
         }
-        anchor.velocity = if dt > 0.0 {
-            (to - anchor.position) / dt
-        } else {
-            DVec3::ZERO
-        };
-        anchor.position = to;
-        moved.push(e);
     }
 }

@@ -8,7 +8,7 @@ use crate::engine::{PhysicsEngine, WrittenBack};
 use crate::foil::{Foil, FoilState};
 use crate::messages::{GroundContact, RodContact, SimulationError, StructureFrozen};
 use crate::particle::{Particle, ParticleHandle};
-use crate::placement::{FrameCache, ParentFrame, Parents, Placed};
+use crate::placement::{FrameCache, Parents, Placed};
 use crate::rod::Rod;
 use crate::telemetry::{FlightState, KiteCrashed, KiteSample, KiteTelemetry};
 use crate::tether::{AnchorPull, GroundAnchor, Tether};
@@ -45,12 +45,6 @@ pub(crate) fn write_back(
     mut wind: ResMut<Wind>,
 ) {
     let mut frames = FrameCache::default();
-    let frame_of = |e: Entity| {
-        parents
-            .get(e)
-            .ok()
-            .map(|(t, g, n)| ParentFrame::of(t, g, n))
-    };
     written.0 = ticks.this_run();
     let (sim, maps) = (&engine.sim, &engine.maps);
     for (handle, mut p, mut transform, parent) in &mut particles {
@@ -63,9 +57,7 @@ pub(crate) fn write_back(
         p.frozen = r.frozen;
         let t = p.position.as_vec3();
         if t.is_finite() {
-            frames
-                .frame(parent.map(ChildOf::parent), frame_of)
-                .place(t, None, &mut transform);
+            frames.place(&parents, parent, t, None, &mut transform);
         }
     }
     for &(e, id) in &maps.cables {
@@ -121,9 +113,7 @@ pub(crate) fn write_back(
     for (anchor, _, mut transform, parent) in &mut anchors {
         let t = anchor.position.as_vec3();
         if t.is_finite() {
-            frames
-                .frame(parent.map(ChildOf::parent), frame_of)
-                .place(t, None, &mut transform);
+            frames.place(&parents, parent, t, None, &mut transform);
         }
     }
     wind.current = to_bevy(&sim.wind().current());
@@ -141,12 +131,6 @@ pub(crate) fn place_parts(
 ) {
     let (sim, maps) = (&engine.sim, &engine.maps);
     let mut frames = FrameCache::default();
-    let frame_of = |e: Entity| {
-        parents
-            .get(e)
-            .ok()
-            .map(|(t, g, n)| ParentFrame::of(t, g, n))
-    };
     for &(e, id) in &maps.rods {
         let (Ok((mut transform, parent)), Some(rod)) = (rods.get_mut(e), sim.rod(id)) else {
             continue;
@@ -166,7 +150,9 @@ pub(crate) fn place_parts(
             continue;
         }
         let turn = Quat::from_rotation_arc(Vec3::Y, along.as_vec3().normalize_or(Vec3::Y));
-        frames.frame(parent.map(ChildOf::parent), frame_of).place(
+        frames.place(
+            &parents,
+            parent,
             centre.as_vec3(),
             Some(turn),
             &mut transform,
@@ -187,11 +173,7 @@ pub(crate) fn place_parts(
             Vec3::Y,
             normal.normalize_or(Vec3::Y),
         ));
-        frames.frame(parent.map(ChildOf::parent), frame_of).place(
-            centre.as_vec3(),
-            turn,
-            &mut transform,
-        );
+        frames.place(&parents, parent, centre.as_vec3(), turn, &mut transform);
     }
 }
 

@@ -5,7 +5,7 @@
 use bevy::math::DVec3;
 use bevy::prelude::*;
 use bevy_airtens::Particle;
-use bevy_airtens::placement::{FrameCache, ParentFrame, Parents};
+use bevy_airtens::placement::{FrameCache, Parents};
 
 /// A particle's positions at the last two fixed ticks and the position drawn
 /// this frame. Required by every [`Particle`] once the render plugin is
@@ -73,12 +73,6 @@ pub(crate) fn interpolate(
 ) {
     let alpha = fixed.overstep_fraction_f64();
     let mut frames = FrameCache::default();
-    let frame_of = |e: Entity| {
-        parents
-            .get(e)
-            .ok()
-            .map(|(t, g, n)| ParentFrame::of(t, g, n))
-    };
     for (particle, mut interpolated, mut transform, parent) in &mut particles {
         if !interpolated.ready && particle.position.is_finite() {
             *interpolated = InterpolatedPosition::at(particle.position);
@@ -86,9 +80,7 @@ pub(crate) fn interpolate(
         let drawn = interpolated.blend(alpha).as_vec3();
         if drawn.is_finite() {
             interpolated.drawn = drawn;
-            frames
-                .frame(parent.map(ChildOf::parent), frame_of)
-                .place(drawn, None, &mut transform);
+            frames.place(&parents, parent, drawn, None, &mut transform);
         }
     }
 }

@@ -150,7 +150,7 @@ impl std::fmt::Debug for Simulation {
 
 macro_rules! element_access {
     ($kind:ident, $field:ident, $id:ty, $add:ident, $remove:ident, $get:ident, $get_mut:ident, $all:ident) => {
-        element_access!(@shared $kind, $field, $id, $add, $remove, $get, $all);
+        element_access!(@shared $kind, $field, $id, $add, $remove, $get, $all, dirty);
 
         #[doc = concat!("The ", stringify!($kind), " to change its parameters or state between advances.")]
         pub fn $get_mut(&mut self, id: $id) -> Option<&mut $kind> {
@@ -158,8 +158,9 @@ macro_rules! element_access {
         }
     };
     // Everything but the mutable access (for a kind whose own says what
-    // changed).
-    (@shared $kind:ident, $field:ident, $id:ty, $add:ident, $remove:ident, $get:ident, $all:ident) => {
+    // changed); an addition or a removal sets `$changed` (`dirty`: the
+    // layout is compiled again).
+    (@shared $kind:ident, $field:ident, $id:ty, $add:ident, $remove:ident, $get:ident, $all:ident, $changed:ident) => {
         #[doc = concat!("Adds a ", stringify!($kind), " (simulated from the next advance).")]
         pub fn $add(&mut self, mut element: $kind) -> $id {
             let id = self.elements.$field.insert(element.clone());
@@ -167,14 +168,14 @@ macro_rules! element_access {
                 element.label = format!("{id:?}");
                 *self.elements.$field.get_mut(id).expect("just added") = element;
             }
-            self.dirty = true;
+            self.$changed = true;
             id
         }
 
         #[doc = concat!("Removes a ", stringify!($kind), ", returning it if it was there.")]
         pub fn $remove(&mut self, id: $id) -> Option<$kind> {
             let removed = self.elements.$field.remove(id);
-            self.dirty |= removed.is_some();
+            self.$changed |= removed.is_some();
             removed
         }
 
@@ -302,24 +303,6 @@ impl Simulation {
         h
     }
 
-    /// Where a point is now: a particle's position, or a point along a rod
-    /// between its nodes (as the engine attaches cables and foils there);
-    /// `None` for a handle that is not live or a fraction outside `[0, 1]`.
-    pub fn point_position(&self, point: Point) -> Option<crate::Vector3> {
-        match point {
-            Point::Particle(id) => self.particle(id).map(|p| p.position),
-            Point::OnRod { rod, fraction } => {
-                let rod = self.rod(rod)?;
-                if !(0.0..=1.0).contains(&fraction) || rod.nodes().len() != rod.spec.nodes {
-                    return None;
-                }
-                let (i, j, w) = rod.spec.point_at(fraction);
-                let at = |k: usize| self.particle(rod.nodes()[k]).map(|p| p.position);
-                Some(at(i)? * (1.0 - w) + at(j)? * w)
-            }
-        }
-    }
-
     /// How many particles the last advance took in from their elements: all
     /// of them after a change of layout, else those handed out by
     /// [`Self::particle_mut`] since the advance before (a particle handed
@@ -340,7 +323,8 @@ impl Simulation {
         add_particle,
         remove_particle,
         particle,
-        particles
+        particles,
+        dirty
     );
 
     /// The particle, to change its parameters or state between advances:
@@ -382,34 +366,17 @@ impl Simulation {
         tether_mut,
         tethers
     );
-    /// Adds an obstacle (simulated from the next advance, which lays out
-    /// only the obstacles again).
-    pub fn add_obstacle(&mut self, mut obstacle: Obstacle) -> ObstacleId {
-        let id = self.elements.obstacles.insert(obstacle.clone());
-        if obstacle.label.is_empty() {
-            obstacle.label = format!("{id:?}");
-            *self.elements.obstacles.get_mut(id).expect("just added") = obstacle;
-        }
-        self.obstacles_changed = true;
-        id
-    }
-
-    /// Removes an obstacle, returning it if it was there.
-    pub fn remove_obstacle(&mut self, id: ObstacleId) -> Option<Obstacle> {
-        let removed = self.elements.obstacles.remove(id);
-        self.obstacles_changed |= removed.is_some();
-        removed
-    }
-
-    /// The obstacle, if the handle is live.
-    pub fn obstacle(&self, id: ObstacleId) -> Option<&Obstacle> {
-        self.elements.obstacles.get(id)
-    }
-
-    /// Every obstacle in the order they were added.
-    pub fn obstacles(&self) -> impl Iterator<Item = (ObstacleId, &Obstacle)> {
-        self.elements.obstacles.iter()
-    }
+    // An obstacle added or removed lays out only the obstacles again.
+    element_access!(
+        @shared Obstacle,
+        obstacles,
+        ObstacleId,
+        add_obstacle,
+        remove_obstacle,
+        obstacle,
+        obstacles,
+        obstacles_changed
+    );
 
     /// The obstacle, to move it or change its shape or surface between
     /// advances: the next advance takes it in again (and only the obstacles
