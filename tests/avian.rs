@@ -1,7 +1,6 @@
-//! avian3d interop (feature `avian`), headless: a kite falling onto an avian
+//! avian3d interop (the plugin's feature `avian`, on for every test), headless: a kite falling onto an avian
 //! static collider rests on it with no component of ours on the collider,
 //! and a crate on avian's floor tied to a flying kite is dragged downwind.
-#![cfg(feature = "avian")]
 
 mod common;
 

@@ -1,8 +1,7 @@
 //! A game that globs Bevy's, avian's and our preludes together can name
 //! every item of ours and both engines' system sets: a name two of them
 //! exported for different items would be ambiguous, and this file would not
-//! compile (feature `avian`).
-#![cfg(feature = "avian")]
+//! compile (the plugin's feature `avian` is on for every test).
 
 use airtens::prelude::*;
 use avian3d::prelude::*;
