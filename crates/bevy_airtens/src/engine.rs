@@ -33,8 +33,10 @@ use std::sync::Arc;
 /// The engine and which entity is which of its elements. Read the
 /// simulation through [`PhysicsEngine::simulation`]; add forces of your own
 /// with [`PhysicsEngine::add_force_law`] (they keep the fast path and the
-/// islands). Components are the source of truth: the engine's elements are
-/// rebuilt from them whenever elements are added or removed.
+/// islands). Components are the source of truth: an element is added from
+/// its component when the component is added (a spawned structure's are
+/// added by the engine and bound to the entities spawned from them), and
+/// every element is built again from the components after a replacement.
 #[derive(Resource, Default, Reflect)]
 #[reflect(Resource)]
 pub struct PhysicsEngine {
@@ -57,6 +59,23 @@ pub struct PhysicsEngine {
     /// A shear that was refused (not reported again until it changes).
     #[reflect(ignore)]
     pub(crate) failed_shear: Option<airtens_physics::wind::Shear>,
+}
+
+/// One of the engine's elements (by handle) that an entity is.
+#[derive(Clone, Copy, Debug)]
+pub(crate) enum Element {
+    /// A particle.
+    Particle(ParticleId),
+    /// A rod.
+    Rod(RodId),
+    /// A cable.
+    Cable(CableId),
+    /// A foil.
+    Foil(FoilId),
+    /// A tether.
+    Tether(TetherId),
+    /// A kite.
+    Kite(KiteId),
 }
 
 /// Entities and their handles, in simulation order.
@@ -394,23 +413,25 @@ impl PhysicsEngine {
             let Some(p) = world.get::<Particle>(e) else {
                 continue;
             };
+            if self.maps.particle.contains_key(&e) {
+                continue;
+            }
             let mut particle = sim::Particle::new(p.mass, to_core(p.position))
                 .with_velocity(to_core(p.velocity))
-                .with_radius(p.radius)
-                .with_label(label(world, e));
+                .with_radius(p.radius);
             particle.external_force = to_core(p.external_force);
             particle.frozen = p.frozen;
-            particle.user_data = e.to_bits();
-            particle.structure = world
-                .get::<ChildOf>(e)
-                .map(|c| c.parent())
-                .filter(|&p| world.get::<Name>(p).is_some())
-                .map(|p| label(world, p));
+            name_particle(world, e, &mut particle);
             let id = self.sim.add_particle(particle);
-            self.maps.particles.push((e, id));
-            self.maps.particle.insert(e, id);
-            self.maps.live.insert(e);
+            self.record_particle(e, id);
         }
+    }
+
+    /// Maps particle `id` and its entity `e` to each other.
+    fn record_particle(&mut self, e: Entity, id: ParticleId) {
+        self.maps.particles.push((e, id));
+        self.maps.particle.insert(e, id);
+        self.maps.live.insert(e);
     }
 
     /// The rods of `entities` (their nodes must be in).
@@ -419,6 +440,9 @@ impl PhysicsEngine {
             let Some(rod) = world.get::<Rod>(e) else {
                 continue;
             };
+            if self.maps.rod.contains_key(&e) {
+                continue;
+            }
             let nodes: Result<Vec<ParticleId>, Entity> = rod
                 .nodes
                 .iter()
@@ -426,13 +450,8 @@ impl PhysicsEngine {
                 .collect();
             match nodes {
                 Ok(nodes) => {
-                    let mut r = sim::Rod::new(nodes, rod.spec.clone());
-                    r.label = label(world, e);
-                    r.user_data = e.to_bits();
-                    let id = self.sim.add_rod(r);
-                    self.maps.rods.push((e, id));
-                    self.maps.rod.insert(e, id);
-                    self.maps.refer(e, rod.nodes.iter().copied());
+                    let id = self.sim.add_rod(sim::Rod::new(nodes, rod.spec.clone()));
+                    self.record_rod(world, e, id);
                 }
                 Err(node) => self.refuse(
                     e,
@@ -447,12 +466,29 @@ impl PhysicsEngine {
         }
     }
 
+    /// Names rod `id` after its entity `e` and maps one to the other.
+    fn record_rod(&mut self, world: &World, e: Entity, id: RodId) {
+        let r = self.sim.rod_mut(id).expect("in the engine");
+        r.label = label(world, e);
+        r.user_data = e.to_bits();
+        self.maps.rods.push((e, id));
+        self.maps.rod.insert(e, id);
+        let nodes = world
+            .get::<Rod>(e)
+            .map(|r| r.nodes.clone())
+            .unwrap_or_default();
+        self.maps.refer(e, nodes);
+    }
+
     /// The cables of `entities`.
     fn add_cables(&mut self, world: &World, entities: &[Entity]) {
         for &e in entities {
             let Some(c) = world.get::<Cable>(e) else {
                 continue;
             };
+            if self.maps.cable.contains_key(&e) {
+                continue;
+            }
             match (
                 self.point(world, e, "end a", &c.a),
                 self.point(world, e, "end b", &c.b),
@@ -461,12 +497,8 @@ impl PhysicsEngine {
                     let mut cable =
                         sim::Cable::new(a, b, spring(c.rest_length, c.stiffness, c.damping));
                     cable.motor = world.get::<CableActuator>(e).map(motor);
-                    cable.label = label(world, e);
-                    cable.user_data = e.to_bits();
                     let id = self.sim.add_cable(cable);
-                    self.maps.cables.push((e, id));
-                    self.maps.cable.insert(e, id);
-                    self.maps.refer(e, [c.a.entity(), c.b.entity()]);
+                    self.record_cable(world, e, id);
                 }
                 (Err(m), _) | (_, Err(m)) => self.refuse(
                     e,
@@ -477,12 +509,26 @@ impl PhysicsEngine {
         }
     }
 
+    /// Names cable `id` after its entity `e` and maps one to the other.
+    fn record_cable(&mut self, world: &World, e: Entity, id: CableId) {
+        let cable = self.sim.cable_mut(id).expect("in the engine");
+        cable.label = label(world, e);
+        cable.user_data = e.to_bits();
+        self.maps.cables.push((e, id));
+        self.maps.cable.insert(e, id);
+        let ends = world.get::<Cable>(e).map(|c| [c.a.entity(), c.b.entity()]);
+        self.maps.refer(e, ends.into_iter().flatten());
+    }
+
     /// The foils of `entities`.
     fn add_foils(&mut self, world: &World, entities: &[Entity]) {
         for &e in entities {
             let Some(f) = world.get::<Foil>(e) else {
                 continue;
             };
+            if self.maps.foil.contains_key(&e) {
+                continue;
+            }
             let corners: Result<Vec<Point>, String> = f
                 .corners
                 .iter()
@@ -494,12 +540,8 @@ impl PhysicsEngine {
                     let mut foil = sim::Foil::new([c[0], c[1], c[2]]);
                     foil.split_masses = f.split_masses;
                     foil.model = f.model;
-                    foil.label = label(world, e);
-                    foil.user_data = e.to_bits();
                     let id = self.sim.add_foil(foil);
-                    self.maps.foils.push((e, id));
-                    self.maps.foil.insert(e, id);
-                    self.maps.refer(e, f.corners.iter().map(Attachment::entity));
+                    self.record_foil(world, e, id);
                 }
                 Err(m) => self.refuse(
                     e,
@@ -510,12 +552,26 @@ impl PhysicsEngine {
         }
     }
 
+    /// Names foil `id` after its entity `e` and maps one to the other.
+    fn record_foil(&mut self, world: &World, e: Entity, id: FoilId) {
+        let foil = self.sim.foil_mut(id).expect("in the engine");
+        foil.label = label(world, e);
+        foil.user_data = e.to_bits();
+        self.maps.foils.push((e, id));
+        self.maps.foil.insert(e, id);
+        let corners = world.get::<Foil>(e).map(|f| f.corners.map(|c| c.entity()));
+        self.maps.refer(e, corners.into_iter().flatten());
+    }
+
     /// The tethers of `entities`.
     fn add_tethers(&mut self, world: &World, entities: &[Entity]) {
         for &e in entities {
             let Some(t) = world.get::<Tether>(e) else {
                 continue;
             };
+            if self.maps.tethers.iter().any(|b| b.0 == e) {
+                continue;
+            }
             let Some(anchor) = world.get::<GroundAnchor>(t.anchor) else {
                 self.refuse(
                     e,
@@ -551,14 +607,8 @@ impl PhysicsEngine {
                     .through(via);
                     tether.drag = line_drag(t);
                     tether.reel_rate = t.reel_rate;
-                    tether.label = label(world, e);
-                    tether.user_data = e.to_bits();
                     let id = self.sim.add_tether(tether);
-                    self.maps.tethers.push((e, id, t.anchor));
-                    let named = [t.anchor, t.end.entity()]
-                        .into_iter()
-                        .chain(t.via.iter().copied());
-                    self.maps.refer(e, named);
+                    self.record_tether(world, e, id);
                 }
                 Err(m) => self.refuse(
                     e,
@@ -567,6 +617,19 @@ impl PhysicsEngine {
                 ),
             }
         }
+    }
+
+    /// Names tether `id` after its entity `e` and maps one to the other.
+    fn record_tether(&mut self, world: &World, e: Entity, id: TetherId) {
+        let tether = self.sim.tether_mut(id).expect("in the engine");
+        tether.label = label(world, e);
+        tether.user_data = e.to_bits();
+        let t = world.get::<Tether>(e).expect("a tether");
+        self.maps.tethers.push((e, id, t.anchor));
+        let named = [t.anchor, t.end.entity()]
+            .into_iter()
+            .chain(t.via.iter().copied());
+        self.maps.refer(e, named.collect::<Vec<_>>());
     }
 
     /// The obstacles of `entities`.
@@ -594,20 +657,13 @@ impl PhysicsEngine {
             let Some(kite) = world.get::<Kite>(e) else {
                 continue;
             };
+            if self.maps.kites.iter().any(|k| k.0 == e) {
+                continue;
+            }
             match self.kite_parts(kite) {
                 Ok(parts) => {
                     let id = self.sim.add_kite_parts(parts);
-                    self.sim.kite_mut(id).expect("just added").user_data = e.to_bits();
-                    self.maps.kites.push((e, id));
-                    let parts = kite
-                        .particles
-                        .iter()
-                        .chain([&kite.spine, &kite.spar, &kite.tether])
-                        .chain(&kite.cables)
-                        .chain(&kite.foils)
-                        .copied()
-                        .collect::<Vec<_>>();
-                    self.maps.refer(e, parts);
+                    self.record_kite(world, e, id);
                 }
                 Err(part) => self.refuse(
                     e,
@@ -618,6 +674,45 @@ impl PhysicsEngine {
                         label(world, part)
                     ),
                 ),
+            }
+        }
+    }
+
+    /// Marks kite `id` as its entity `e`'s and maps one to the other.
+    fn record_kite(&mut self, world: &World, e: Entity, id: KiteId) {
+        self.sim.kite_mut(id).expect("in the engine").user_data = e.to_bits();
+        self.maps.kites.push((e, id));
+        let kite = world.get::<Kite>(e).expect("a kite");
+        let parts = kite
+            .particles
+            .iter()
+            .chain(&kite.rods)
+            .chain([&kite.tether])
+            .chain(&kite.cables)
+            .chain(&kite.foils)
+            .copied()
+            .collect::<Vec<_>>();
+        self.maps.refer(e, parts);
+    }
+
+    /// Binds entities spawned from the engine's own elements to them
+    /// (`crate::spawn_blueprint` and the kites' spawns: the engine added
+    /// the structure, and its parts were spawned from what it returned).
+    pub(crate) fn bind(&mut self, world: &mut World, parts: &[(Entity, Element)]) {
+        for &(e, element) in parts {
+            match element {
+                Element::Particle(id) => {
+                    name_particle(world, e, self.sim.particle_mut(id).expect("in the engine"));
+                    self.record_particle(e, id);
+                    if let Some(mut handle) = world.get_mut::<ParticleHandle>(e) {
+                        handle.0 = Some(id);
+                    }
+                }
+                Element::Rod(id) => self.record_rod(world, e, id),
+                Element::Cable(id) => self.record_cable(world, e, id),
+                Element::Foil(id) => self.record_foil(world, e, id),
+                Element::Tether(id) => self.record_tether(world, e, id),
+                Element::Kite(id) => self.record_kite(world, e, id),
             }
         }
     }
@@ -639,7 +734,11 @@ impl PhysicsEngine {
             size: kite.size,
             spine: rod(kite.spine)?,
             spar: rod(kite.spar)?,
-            rods: vec![rod(kite.spine)?, rod(kite.spar)?],
+            rods: kite
+                .rods
+                .iter()
+                .map(|&r| rod(r))
+                .collect::<Result<_, _>>()?,
             particles: kite
                 .particles
                 .iter()
@@ -672,6 +771,17 @@ impl PhysicsEngine {
             limits: kite.limits.clone(),
         })
     }
+}
+
+/// Names `particle` after its entity `e` (and its structure, the root).
+fn name_particle(world: &World, e: Entity, particle: &mut sim::Particle) {
+    particle.label = label(world, e);
+    particle.user_data = e.to_bits();
+    particle.structure = world
+        .get::<ChildOf>(e)
+        .map(|c| c.parent())
+        .filter(|&p| world.get::<Name>(p).is_some())
+        .map(|p| label(world, p));
 }
 
 fn line_drag(t: &Tether) -> airtens_physics::line::LineDrag {

@@ -3,7 +3,7 @@
 
 use crate::convert::to_core;
 use crate::registry::{Change, Kind, track};
-use crate::spawn::spawn_parts;
+use crate::spawn::{Built, spawn_built};
 use crate::telemetry::{FlightState, KiteSample};
 use airtens_physics::design::{DesignError, KiteBlueprint, KiteDesign, KitePose};
 use airtens_physics::sim::margins::MemberLimits;
@@ -30,6 +30,8 @@ pub struct Kite {
     pub spine: Entity,
     /// The spar rod.
     pub spar: Entity,
+    /// Every rod (the spine and the spar among them), in design order.
+    pub rods: Vec<Entity>,
     /// Spine nodes, nose first.
     pub spine_nodes: Vec<Entity>,
     /// Spar nodes, right tip first.
@@ -50,8 +52,8 @@ pub struct Kite {
     pub steering: Vec<SteeredCable>,
     /// Change of rest length at full input and gain 1, m.
     pub stroke: f64,
-    /// What the spine and spar (in that order) and the cables (in `cables`'
-    /// order) can take, from the design.
+    /// What the rods (in `rods`' order) and the cables (in `cables`' order)
+    /// can take, from the design.
     #[reflect(ignore)]
     pub limits: MemberLimits,
 }
@@ -113,50 +115,9 @@ pub fn spawn_kite_design(
     Ok(spawn_kite(commands, &kite))
 }
 
-/// Spawns a built kite's parts under `root` and makes `root` the [`Kite`].
+/// Spawns a built kite's parts under `root` and makes `root` the [`Kite`]
+/// (the engine adds it, and the parts are spawned from what it returns).
 pub(crate) fn spawn_kite_into(commands: &mut Commands, root: Entity, kite: &KiteBlueprint) {
-    let bp = &kite.blueprint;
-    let parts = spawn_parts(commands, root, bp);
-    // The kite without its line's points.
-    let particles = parts
-        .particles
-        .iter()
-        .enumerate()
-        .filter(|(i, _)| !bp.tethers.iter().any(|t| t.via.contains(i)))
-        .map(|(_, p)| p)
-        .chain(parts.rod_nodes.iter().flatten())
-        .copied()
-        .collect();
-    let steering = kite
-        .steering
-        .cables
-        .iter()
-        .map(|&(index, gain, rest_length)| SteeredCable {
-            cable: parts.cables[index],
-            gain,
-            rest_length,
-        })
-        .collect();
-    commands.entity(root).insert(Kite {
-        design: bp.name.clone(),
-        size: kite.size,
-        spine: parts.rods[kite.spine],
-        spar: parts.rods[kite.spar],
-        spine_nodes: parts.rod_nodes[kite.spine].clone(),
-        spar_nodes: parts.rod_nodes[kite.spar].clone(),
-        particles,
-        cables: parts.cables.clone(),
-        cable_names: bp.cables.iter().map(|(c, _, _)| c.name.clone()).collect(),
-        foils: parts.foils.clone(),
-        tether: parts.tethers[0],
-        anchor: parts.anchors[0],
-        steering,
-        stroke: kite.steering.stroke,
-        limits: MemberLimits {
-            rods: [kite.spine, kite.spar]
-                .map(|r| kite.limits.rods.get(r).cloned().flatten())
-                .to_vec(),
-            cables: kite.limits.cables.clone(),
-        },
-    });
+    let kite = kite.clone();
+    commands.queue(move |world: &mut World| spawn_built(world, root, Built::Kite(&kite)));
 }

@@ -119,8 +119,6 @@ fn register_types(app: &mut bevy::prelude::App) {
         .register_type::<KiteSteering>()
         .register_type::<FlightState>()
         .register_type::<KiteSample>()
-        .register_type::<MemberMargin>()
-        .register_type::<MarginKind>()
         .register_type::<SteeringAngleHold>()
         .register_type::<FigureEightPilot>()
         .register_type::<KiteTelemetry>()

@@ -1,15 +1,24 @@
-//! Spawning a validated [`Blueprint`] as entities.
+//! Spawning a [`Blueprint`] or a built kite: the engine adds it, and an
+//! entity is spawned for each element it returns, with components made from
+//! that element and bound to it (one spawn path: what the plugin spawns is
+//! what the engine has).
 
 use crate::attachment::Attachment;
 use crate::cable::{Cable, CableActuator};
 use crate::convert::to_bevy;
+use crate::engine::{Element, PhysicsEngine};
 use crate::foil::Foil;
+use crate::kite::{Kite, SteeredCable};
 use crate::particle::Particle;
 use crate::rod::Rod;
 use crate::tether::{GroundAnchor, Tether};
-use airtens_physics::blueprint::{Blueprint, BlueprintPoint};
+use airtens_physics::blueprint::Blueprint;
 use airtens_physics::design::{DesignError, KiteBlueprint, KiteDesign};
+use airtens_physics::sim::{
+    BlueprintIds, CableId, KiteParts, ParticleId, Point, RodId, Simulation,
+};
 use bevy::math::DVec3;
+use bevy::platform::collections::HashMap;
 use bevy::prelude::*;
 
 /// The root entity of a spawned structure; its parts are its children, so
@@ -22,162 +31,244 @@ pub struct Structure {
     pub name: String,
 }
 
-/// Spawns `blueprint` under a new root entity and returns the root. Rod nodes
-/// are named `rod[i]`; every element carries its blueprint name.
+/// Spawns `blueprint` under a new root entity and returns the root. The
+/// engine adds it (`Simulation::add_blueprint`) and an entity is spawned for
+/// every element it returns, when the commands are applied. Rod nodes are
+/// named `rod[i]`; every element carries its blueprint name.
 pub fn spawn_blueprint(commands: &mut Commands, blueprint: &Blueprint) -> Entity {
     let root = commands.spawn_empty().id();
-    spawn_parts(commands, root, blueprint).root
+    let blueprint = blueprint.clone();
+    commands.queue(move |world: &mut World| {
+        spawn_built(world, root, Built::Structure(&blueprint));
+    });
+    root
+}
+
+/// What to spawn: a structure, or a kite (a structure with roles).
+pub(crate) enum Built<'a> {
+    /// A blueprint.
+    Structure(&'a Blueprint),
+    /// A built kite.
+    Kite(&'a KiteBlueprint),
 }
 
 /// The entities of a spawned blueprint, in blueprint order.
-#[derive(Clone, Debug)]
-pub(crate) struct SpawnedParts {
-    pub root: Entity,
-    pub particles: Vec<Entity>,
-    pub rods: Vec<Entity>,
-    pub rod_nodes: Vec<Vec<Entity>>,
-    pub cables: Vec<Entity>,
-    pub foils: Vec<Entity>,
-    pub tethers: Vec<Entity>,
-    pub anchors: Vec<Entity>,
+struct SpawnedParts {
+    particles: Vec<Entity>,
+    rods: Vec<Entity>,
+    rod_nodes: Vec<Vec<Entity>>,
+    cables: Vec<Entity>,
+    foils: Vec<Entity>,
+    tethers: Vec<Entity>,
+    anchors: Vec<Entity>,
 }
 
-/// Spawns `blueprint`'s parts as children of `root` and makes `root` its
-/// [`Structure`].
-pub(crate) fn spawn_parts(
-    commands: &mut Commands,
+/// Adds `built` to the app's engine and spawns its parts as children of
+/// `root` (made its [`Structure`], and for a kite its [`Kite`]), each from
+/// the element the engine made of it and bound to that element. Without
+/// the plugin's engine a scratch one makes the elements, and the parts are
+/// added from their components once the plugin is there. Does nothing if
+/// `root` is gone.
+pub(crate) fn spawn_built(world: &mut World, root: Entity, built: Built) {
+    if world.get_entity(root).is_err() {
+        return;
+    }
+    let spawned = world.try_resource_scope(|world, mut engine: Mut<PhysicsEngine>| {
+        spawn_from(world, &mut engine, root, &built, true);
+    });
+    if spawned.is_none() {
+        spawn_from(world, &mut PhysicsEngine::default(), root, &built, false);
+    }
+}
+
+/// See [`spawn_built`]; `bind` says whether `engine` is the app's.
+fn spawn_from(
+    world: &mut World,
+    engine: &mut PhysicsEngine,
     root: Entity,
-    blueprint: &Blueprint,
-) -> SpawnedParts {
-    commands.entity(root).insert((
+    built: &Built,
+    bind: bool,
+) {
+    let (blueprint, kite, ids) = match *built {
+        Built::Structure(blueprint) => (blueprint, None, engine.sim.add_blueprint(blueprint)),
+        Built::Kite(kite) => {
+            let (id, ids) = engine.sim.add_kite_with_ids(kite);
+            (&kite.blueprint, Some(id), ids)
+        }
+    };
+    world.entity_mut(root).insert((
         Structure {
             name: blueprint.name.clone(),
         },
         Name::new(blueprint.name.clone()),
     ));
-    let (extra_particle, extra_node) = blueprint.corner_masses();
-    let particles: Vec<Entity> = blueprint
+    let parts = spawn_parts(world, &engine.sim, root, blueprint, &ids);
+    if let Some(id) = kite {
+        let kite = engine.sim.kite(id).expect("just added").parts();
+        let component = kite_component(kite, &ids, &parts);
+        world.entity_mut(root).insert(component);
+    }
+    if bind {
+        let particles = ids.particles.iter().chain(ids.rod_nodes.iter().flatten());
+        let particle_entities = parts
+            .particles
+            .iter()
+            .chain(parts.rod_nodes.iter().flatten());
+        let mut bound: Vec<(Entity, Element)> = particle_entities
+            .zip(particles)
+            .map(|(&e, &id)| (e, Element::Particle(id)))
+            .collect();
+        let rods = ids.rods.iter().map(|&id| Element::Rod(id));
+        let cables = ids.cables.iter().map(|&id| Element::Cable(id));
+        let foils = ids.foils.iter().map(|&id| Element::Foil(id));
+        let tethers = ids.tethers.iter().map(|&id| Element::Tether(id));
+        bound.extend(parts.rods.iter().copied().zip(rods));
+        bound.extend(parts.cables.iter().copied().zip(cables));
+        bound.extend(parts.foils.iter().copied().zip(foils));
+        bound.extend(parts.tethers.iter().copied().zip(tethers));
+        bound.extend(kite.map(|id| (root, Element::Kite(id))));
+        engine.bind(world, &bound);
+    }
+}
+
+/// Spawns an entity for each of the engine's elements `ids` (of `blueprint`)
+/// under `root`, its components made from the element.
+fn spawn_parts(
+    world: &mut World,
+    sim: &Simulation,
+    root: Entity,
+    blueprint: &Blueprint,
+    ids: &BlueprintIds,
+) -> SpawnedParts {
+    let spawn_particle = |world: &mut World, id: ParticleId, name: String| {
+        let p = sim.particle(id).expect("just added");
+        let particle = Particle {
+            velocity: to_bevy(&p.velocity),
+            external_force: to_bevy(&p.external_force),
+            frozen: p.frozen,
+            ..Particle::new(p.mass, to_bevy(&p.position)).with_radius(p.radius)
+        };
+        world.spawn((Name::new(name), particle, ChildOf(root))).id()
+    };
+    let particles: Vec<Entity> = ids
         .particles
         .iter()
-        .zip(&extra_particle)
-        .map(|(p, extra)| {
-            commands
-                .spawn((
-                    Name::new(p.name.clone()),
-                    Particle::new(p.mass + extra, to_bevy(&p.position)).with_radius(p.radius),
-                    ChildOf(root),
-                ))
-                .id()
+        .zip(&blueprint.particles)
+        .map(|(&id, p)| spawn_particle(world, id, p.name.clone()))
+        .collect();
+    let rod_nodes: Vec<Vec<Entity>> = ids
+        .rod_nodes
+        .iter()
+        .zip(&blueprint.rods)
+        .map(|(nodes, (entry, _))| {
+            let name = |i| format!("{}[{i}]", entry.name);
+            let spawn = |(i, &id)| spawn_particle(world, id, name(i));
+            nodes.iter().enumerate().map(spawn).collect()
         })
         .collect();
-    let mut rods = Vec::new();
-    let mut rod_nodes = Vec::new();
-    for ((entry, nodes), extra) in blueprint.rods.iter().zip(&extra_node) {
-        let m = entry.spec.mass / entry.spec.nodes as f64;
-        let node_entities: Vec<Entity> = nodes
-            .iter()
-            .enumerate()
-            .map(|(i, x)| {
-                commands
-                    .spawn((
-                        Name::new(format!("{}[{i}]", entry.name)),
-                        Particle::new(m + extra[i], to_bevy(x)).with_radius(entry.spec.node_radius),
-                        ChildOf(root),
-                    ))
-                    .id()
-            })
-            .collect();
-        rod_nodes.push(node_entities.clone());
-        let rod = commands
-            .spawn((
-                Name::new(entry.name.clone()),
-                Rod {
-                    nodes: node_entities,
-                    spec: entry.spec.clone(),
-                },
-                ChildOf(root),
-            ))
-            .id();
-        rods.push(rod);
-    }
-    let point = |p: &BlueprintPoint| match *p {
-        BlueprintPoint::Particle(i) => Attachment::Particle(particles[i]),
-        BlueprintPoint::OnRod { rod, fraction } => Attachment::OnRod {
-            rod: rods[rod],
+    let rods: Vec<Entity> = ids
+        .rods
+        .iter()
+        .zip(&blueprint.rods)
+        .zip(&rod_nodes)
+        .map(|((&id, (entry, _)), nodes)| {
+            let rod = Rod {
+                nodes: nodes.clone(),
+                spec: sim.rod(id).expect("just added").spec.clone(),
+            };
+            let name = Name::new(entry.name.clone());
+            world.spawn((name, rod, ChildOf(root))).id()
+        })
+        .collect();
+    let particle_entity: HashMap<ParticleId, Entity> = ids
+        .particles
+        .iter()
+        .chain(ids.rod_nodes.iter().flatten())
+        .copied()
+        .zip(particles.iter().chain(rod_nodes.iter().flatten()).copied())
+        .collect();
+    let rod_entity: HashMap<RodId, Entity> =
+        ids.rods.iter().copied().zip(rods.iter().copied()).collect();
+    let point = |p: Point| match p {
+        Point::Particle(id) => Attachment::Particle(particle_entity[&id]),
+        Point::OnRod { rod, fraction } => Attachment::OnRod {
+            rod: rod_entity[&rod],
             fraction,
         },
     };
-    let mut cables = Vec::new();
-    for (entry, ends, params) in &blueprint.cables {
-        let mut cable = commands.spawn((
-            Name::new(entry.name.clone()),
-            Cable::new(
-                point(&ends[0]),
-                point(&ends[1]),
-                params.rest_length,
-                params.stiffness,
-                params.damping,
-            ),
-            ChildOf(root),
-        ));
-        if let Some(m) = entry.actuator {
-            cable.insert(CableActuator {
-                target_length: params.rest_length,
-                max_speed: m.max_speed,
-                min_length: m.min_length,
-                max_length: m.max_length,
-            });
-        }
-        cables.push(cable.id());
-    }
-    let mut foils = Vec::new();
-    for (entry, corners) in &blueprint.foils {
-        let foil = commands.spawn((
-            Name::new(entry.name.clone()),
-            Foil {
-                split_masses: entry.split_masses,
-                model: entry.model,
-                ..Foil::new(corners.map(|c| point(&c)))
-            },
-            ChildOf(root),
-        ));
-        foils.push(foil.id());
-    }
+    let cables = ids
+        .cables
+        .iter()
+        .zip(&blueprint.cables)
+        .map(|(&id, (entry, _, _))| {
+            let c = sim.cable(id).expect("just added");
+            let [a, b] = c.ends().map(point);
+            let spring = c.spring;
+            let cable = Cable::new(a, b, spring.rest_length, spring.stiffness, spring.damping);
+            let mut cable = world.spawn((Name::new(entry.name.clone()), cable, ChildOf(root)));
+            if let Some(m) = c.motor {
+                cable.insert(CableActuator {
+                    target_length: m.target_length,
+                    max_speed: m.limits.max_speed,
+                    min_length: m.limits.min_length,
+                    max_length: m.limits.max_length,
+                });
+            }
+            cable.id()
+        })
+        .collect();
+    let foils = ids
+        .foils
+        .iter()
+        .zip(&blueprint.foils)
+        .map(|(&id, (entry, _))| {
+            let f = sim.foil(id).expect("just added");
+            let foil = Foil {
+                split_masses: f.split_masses,
+                model: f.model,
+                ..Foil::new(f.corners().map(point))
+            };
+            world
+                .spawn((Name::new(entry.name.clone()), foil, ChildOf(root)))
+                .id()
+        })
+        .collect();
     let (mut tethers, mut anchors) = (Vec::new(), Vec::new());
-    for t in &blueprint.tethers {
-        let (entry, end) = (&t.entry, &t.end);
-        let anchor = commands
+    for (&id, t) in ids.tethers.iter().zip(&blueprint.tethers) {
+        let line = sim.tether(id).expect("just added");
+        let name = &t.entry.name;
+        let anchor = world
             .spawn((
-                Name::new(format!("{} anchor", entry.name)),
-                GroundAnchor::at(to_bevy(&entry.anchor)),
+                Name::new(format!("{name} anchor")),
+                GroundAnchor::at(to_bevy(&line.anchor)),
                 ChildOf(root),
             ))
             .id();
+        let via = line.via().iter().map(|&p| point(p).entity()).collect();
+        let tether = Tether {
+            anchor,
+            end: point(line.end()),
+            via,
+            diameter: line.drag.diameter,
+            drag_coefficient: line.drag.drag_coefficient,
+            rest_length: line.spring.rest_length,
+            stiffness: line.spring.stiffness,
+            damping: line.spring.damping,
+            reel_rate: line.reel_rate,
+            max_reel_speed: line.reel.max_speed,
+            min_length: line.reel.min_length,
+            max_length: line.reel.max_length,
+            tension: 0.0,
+            length: 0.0,
+        };
         anchors.push(anchor);
-        let tether = commands.spawn((
-            Name::new(entry.name.clone()),
-            Tether {
-                anchor,
-                end: point(end),
-                via: t.via.iter().map(|&i| particles[i]).collect(),
-                diameter: entry.line.drag.diameter,
-                drag_coefficient: entry.line.drag.drag_coefficient,
-                rest_length: entry.spring.rest_length,
-                stiffness: entry.spring.stiffness,
-                damping: entry.spring.damping,
-                reel_rate: 0.0,
-                max_reel_speed: entry.reel.max_speed,
-                min_length: entry.reel.min_length,
-                max_length: entry.reel.max_length,
-                tension: 0.0,
-                length: 0.0,
-            },
-            ChildOf(root),
-        ));
-        tethers.push(tether.id());
+        tethers.push(
+            world
+                .spawn((Name::new(name.clone()), tether, ChildOf(root)))
+                .id(),
+        );
     }
     SpawnedParts {
-        root,
         particles,
         rods,
         rod_nodes,
@@ -185,6 +276,64 @@ pub(crate) fn spawn_parts(
         foils,
         tethers,
         anchors,
+    }
+}
+
+/// The [`Kite`] component of the engine's kite `parts`, its handles turned
+/// into the spawned entities.
+fn kite_component(parts: &KiteParts, ids: &BlueprintIds, spawned: &SpawnedParts) -> Kite {
+    let index = |list: &[RodId], id: RodId| list.iter().position(|&r| r == id).expect("a part");
+    let rod = |id: RodId| spawned.rods[index(&ids.rods, id)];
+    let nodes = |id: RodId| spawned.rod_nodes[index(&ids.rods, id)].clone();
+    let particle: HashMap<ParticleId, Entity> = ids
+        .particles
+        .iter()
+        .chain(ids.rod_nodes.iter().flatten())
+        .copied()
+        .zip(
+            spawned
+                .particles
+                .iter()
+                .chain(spawned.rod_nodes.iter().flatten())
+                .copied(),
+        )
+        .collect();
+    let cable =
+        |id: CableId| spawned.cables[ids.cables.iter().position(|&c| c == id).expect("a part")];
+    let tether = ids
+        .tethers
+        .iter()
+        .position(|&t| t == parts.tether)
+        .expect("a part");
+    Kite {
+        design: parts.name.clone(),
+        size: parts.size,
+        spine: rod(parts.spine),
+        spar: rod(parts.spar),
+        rods: parts.rods.iter().map(|&r| rod(r)).collect(),
+        spine_nodes: nodes(parts.spine),
+        spar_nodes: nodes(parts.spar),
+        particles: parts.particles.iter().map(|p| particle[p]).collect(),
+        cables: parts.cables.iter().map(|&c| cable(c)).collect(),
+        cable_names: parts.cable_names.clone(),
+        foils: parts
+            .foils
+            .iter()
+            .map(|&f| spawned.foils[ids.foils.iter().position(|&x| x == f).expect("a part")])
+            .collect(),
+        tether: spawned.tethers[tether],
+        anchor: spawned.anchors[tether],
+        steering: parts
+            .steering
+            .iter()
+            .map(|s| SteeredCable {
+                cable: cable(s.cable),
+                gain: s.gain,
+                rest_length: s.rest_length,
+            })
+            .collect(),
+        stroke: parts.stroke,
+        limits: parts.limits.clone(),
     }
 }
 

@@ -4,6 +4,9 @@
 
 use crate::convert::to_bevy;
 use airtens_physics::sim;
+/// One member's load against its limit: the engine's
+/// [`sim::margins::Margin`].
+pub use airtens_physics::sim::margins::{Margin as MemberMargin, MarginKind};
 use bevy::math::DVec3;
 use bevy::prelude::*;
 
@@ -128,68 +131,20 @@ pub struct KiteSample {
     /// The kite's windward normal (unit).
     pub normal: DVec3,
     /// Each member with a stated limit (a rod given as a tube, a cable with
-    /// a breaking strength): its load against it.
+    /// a breaking strength): its load against it (the engine's margins, not
+    /// reflected).
+    #[reflect(ignore)]
     pub margins: Vec<MemberMargin>,
     /// Flight state.
     pub state: FlightState,
 }
 
-/// Which limit a [`MemberMargin`] is against.
-#[derive(Reflect, Clone, Copy, Debug, PartialEq, Eq)]
-pub enum MarginKind {
-    /// A rod's axial compression against its buckling load.
-    Buckling,
-    /// A rod's largest bending moment against its strength.
-    Bending,
-    /// A cable's tension against its breaking strength.
-    Breaking,
-}
-
-/// One member's load against its limit (the engine's
-/// [`sim::margins::Margin`]).
-#[derive(Reflect, Clone, Debug, PartialEq)]
-pub struct MemberMargin {
-    /// The member's name.
-    pub member: String,
-    /// Which limit.
-    pub kind: MarginKind,
-    /// The load, N or N m.
-    pub load: f64,
-    /// The limit, N or N m.
-    pub limit: f64,
-}
-
-impl MemberMargin {
-    /// `1 - load / limit`: 1 unloaded, 0 at the limit, negative beyond.
-    pub fn margin(&self) -> f64 {
-        1.0 - self.load / self.limit
-    }
-}
-
-impl From<&sim::margins::Margin> for MemberMargin {
-    fn from(m: &sim::margins::Margin) -> Self {
-        MemberMargin {
-            member: m.member.clone(),
-            kind: match m.kind {
-                sim::margins::MarginKind::Buckling => MarginKind::Buckling,
-                sim::margins::MarginKind::Bending => MarginKind::Bending,
-                sim::margins::MarginKind::Breaking => MarginKind::Breaking,
-            },
-            load: m.load,
-            limit: m.limit,
-        }
-    }
-}
-
 impl KiteSample {
     /// The member nearest its limit (`None` if no member states one); a
-    /// margin that is not a number counts as the smallest.
+    /// margin that is not a number counts as the smallest
+    /// ([`sim::margins::smallest`]).
     pub fn smallest_margin(&self) -> Option<&MemberMargin> {
-        let key = |m: &MemberMargin| {
-            let v = m.margin();
-            if v.is_nan() { f64::NEG_INFINITY } else { v }
-        };
-        self.margins.iter().min_by(|a, b| key(a).total_cmp(&key(b)))
+        sim::margins::smallest(&self.margins)
     }
 }
 
@@ -230,7 +185,7 @@ impl KiteSample {
             steering_input: s.steering_input,
             cable_tensions: s.cable_tensions.clone(),
             normal: to_bevy(&s.normal),
-            margins: s.margins.iter().map(MemberMargin::from).collect(),
+            margins: s.margins.clone(),
             state: s.state.into(),
         }
     }
@@ -262,28 +217,4 @@ pub struct KiteCrashed {
     pub position: DVec3,
     /// Whether it lay flipped.
     pub flipped: bool,
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn the_smallest_margin_is_the_nearest_limit_and_a_nan_counts_as_nearest() {
-        let member = |name: &str, load: f64| MemberMargin {
-            member: name.into(),
-            kind: MarginKind::Breaking,
-            load,
-            limit: 100.0,
-        };
-        let mut sample = KiteSample {
-            margins: vec![member("a", 30.0), member("b", 80.0), member("c", 10.0)],
-            ..default()
-        };
-        assert_eq!(sample.smallest_margin().unwrap().member, "b");
-        sample.margins.push(member("d", f64::NAN));
-        assert_eq!(sample.smallest_margin().unwrap().member, "d");
-        sample.margins.clear();
-        assert!(sample.smallest_margin().is_none());
-    }
 }

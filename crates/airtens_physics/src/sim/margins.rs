@@ -68,11 +68,15 @@ impl Margin {
     }
 }
 
-/// The smallest margin of `margins` (`None` if there is none).
+/// The smallest margin of `margins` (`None` if there is none). A margin
+/// that is not a number (a load gone non-finite) counts as the smallest: a
+/// member whose load is unknown is the one to look at.
 pub fn smallest(margins: &[Margin]) -> Option<&Margin> {
-    margins
-        .iter()
-        .min_by(|a, b| a.margin().total_cmp(&b.margin()))
+    let key = |m: &Margin| {
+        let v = m.margin();
+        if v.is_nan() { f64::NEG_INFINITY } else { v }
+    };
+    margins.iter().min_by(|a, b| key(a).total_cmp(&key(b)))
 }
 
 /// A rod's largest segment compression (N, 0 if none is compressed) and
@@ -134,5 +138,12 @@ mod tests {
         assert!((s.margin() - 0.1).abs() < 1e-12);
         assert!(smallest(&[]).is_none());
         assert!(m("over", 120.0, 100.0).margin() < 0.0);
+        // A load gone non-finite is the one to look at.
+        let with_nan = [
+            m("a", 50.0, 100.0),
+            m("d", f64::NAN, 100.0),
+            m("b", 90.0, 100.0),
+        ];
+        assert_eq!(smallest(&with_nan).unwrap().member, "d");
     }
 }

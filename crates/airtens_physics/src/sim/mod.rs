@@ -494,6 +494,13 @@ impl Simulation {
     /// Adds a built kite: its structure and the kite (steering, measures,
     /// flight state).
     pub fn add_kite(&mut self, kite: &KiteBlueprint) -> KiteId {
+        self.add_kite_with_ids(kite).0
+    }
+
+    /// Adds a built kite and returns the kite and the handles of its
+    /// structure's elements, in blueprint order (the Bevy plugin spawns an
+    /// entity for each).
+    pub fn add_kite_with_ids(&mut self, kite: &KiteBlueprint) -> (KiteId, BlueprintIds) {
         let ids = self.add_blueprint(&kite.blueprint);
         let parts = KiteParts {
             name: kite.blueprint.name.clone(),
@@ -533,7 +540,7 @@ impl Simulation {
             stroke: kite.steering.stroke,
             limits: kite.limits.clone(),
         };
-        self.add_kite_parts(parts)
+        (self.add_kite_parts(parts), ids)
     }
 
     /// Makes a kite of parts already added (the Bevy plugin does this for
