@@ -85,7 +85,7 @@ fn a_kite_falls_onto_an_avian_static_collider_and_rests_on_it() {
         assert!(p.position.y > top - 0.1, "sank into it: {:?}", p.position);
         assert!(p.velocity.length() < 0.05, "still moving: {:?}", p.velocity);
     }
-    let state = *app.world().get::<FlightState>(kite).unwrap();
+    let state = **app.world().get::<KiteFlight>(kite).unwrap();
     assert!(state.caught(), "held off the ground by the slab: {state:?}");
 }
 

@@ -175,7 +175,7 @@ fn a_kite_without_wind_falls_crashes_and_stays_above_the_ground() {
         .unwrap()
         .clone();
     assert_eq!(crashes, 1, "one crash message; last sample {sample:?}");
-    let state = *app.world().get::<FlightState>(kite).unwrap();
+    let state = **app.world().get::<KiteFlight>(kite).unwrap();
     assert!(state.crashed(), "{state:?}");
     assert!(sample.state.crashed());
     assert!(sample.centre_of_mass.y < 1.0);

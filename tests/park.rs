@@ -81,7 +81,7 @@ fn kite_centre(park: &mut Park) -> DVec3 {
 }
 
 fn flight_state(park: &Park) -> FlightState {
-    *park.app.world().get::<FlightState>(park.kite).unwrap()
+    **park.app.world().get::<KiteFlight>(park.kite).unwrap()
 }
 
 #[test]

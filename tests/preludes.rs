@@ -44,6 +44,7 @@ fn our_type_names() -> Vec<&'static str> {
         KiteAssetPlugin,
         KiteCrashed,
         KiteDesignAsset,
+        KiteFlight,
         KiteSample,
         KiteSpawnFailed,
         KiteSteering,

@@ -34,7 +34,7 @@ fn every_component_and_resource_is_registered_and_diagnostics_report() {
         missing.is_empty(),
         "not registered for reflection: {missing:#?}"
     );
-    // Kite, KiteSteering, FlightState, KiteSample, KeyboardSteered, Particle,
+    // Kite, KiteSteering, KiteFlight, KiteSample, KeyboardSteered, Particle,
     // Rod, Cable, CableActuator, Foil, Tether, GroundAnchor, Structure and the
     // resources: the walk saw them by name.
     assert!(seen >= 20, "the walk saw only {seen} of our types");

@@ -15,7 +15,7 @@ use crate::obstacle::{Obstacle, ObstacleMotion};
 use crate::particle::{Particle, ParticleHandle};
 use crate::registry::{Changes, Kind, Registry};
 use crate::rod::Rod;
-use crate::telemetry::FlightState;
+use crate::telemetry::KiteFlight;
 use crate::tether::{GroundAnchor, Tether};
 use crate::wind::Wind;
 use airtens_physics::analysis::{KiteStability, StabilityError, TrimOptions};
@@ -859,7 +859,7 @@ pub(crate) fn sync_in(
     foils: Query<(Entity, Ref<Foil>), Changed<Foil>>,
     tethers: Query<Ref<Tether>>,
     anchors: Query<Ref<GroundAnchor>>,
-    kites: Query<(&KiteSteering, &FlightState)>,
+    kites: Query<(&KiteSteering, &KiteFlight)>,
     obstacles: ChangedObstacles,
 ) {
     let by_game = |tick| written.by_game(tick, &ticks);
@@ -937,7 +937,7 @@ pub(crate) fn sync_in(
     for &(e, id) in &maps.kites {
         if let (Ok((steering, state)), Some(k)) = (kites.get(e), sim.kite_mut(id)) {
             k.input = steering.input;
-            k.state = (*state).into();
+            k.state = **state;
         }
     }
     engine.sync_wind(&wind);

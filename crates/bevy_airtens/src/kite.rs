@@ -4,7 +4,7 @@
 use crate::convert::to_core;
 use crate::registry::{Change, Kind, track};
 use crate::spawn::{Built, spawn_built};
-use crate::telemetry::{FlightState, KiteSample};
+use crate::telemetry::{KiteFlight, KiteSample};
 use airtens_physics::design::{DesignError, KiteBlueprint, KiteDesign, KitePose};
 use airtens_physics::sim::margins::MemberLimits;
 use bevy::math::DVec3;
@@ -12,10 +12,10 @@ use bevy::prelude::*;
 
 /// A kite spawned from a design: its parts by role. Despawning the entity
 /// removes the whole kite. The engine measures it after every fixed tick
-/// into its [`KiteSample`] and [`FlightState`].
+/// into its [`KiteSample`] and [`KiteFlight`].
 #[derive(Component, Reflect, Clone, Debug, PartialEq)]
 #[reflect(Component)]
-#[require(KiteSteering, FlightState, KiteSample)]
+#[require(KiteSteering, KiteFlight, KiteSample)]
 #[component(
     on_add = track(Kind::Kite, Change::Added),
     on_insert = track(Kind::Kite, Change::Inserted),

@@ -24,7 +24,7 @@
 //! - Kites: [`spawn_kite_design`] / [`spawn_kite`] (or a [`SpawnKite`] with
 //!   [`KiteAssetPlugin`], or [`AirtensWorldExt`] on a `World`); the
 //!   [`KiteSteering`] input drives the actuator; [`KiteSample`] and
-//!   [`FlightState`] on the kite entity say how it flies.
+//!   [`KiteFlight`] on the kite entity say how it flies.
 //! - [`AirtensPlugins`]: the simulation, the asset loader, the keyboard
 //!   controls (feature `keyboard`) and the diagnostics (opt-in).
 //! - The plugin's API takes Bevy's math types (`DVec3`, and `Vec3` or `f32`
@@ -90,7 +90,8 @@ pub use settings::{PhysicsSettings, SPEED_RANGE, StepMode, next_speed};
 pub use spawn::{AirtensWorldExt, Structure, spawn_blueprint};
 pub use step::PhysicsTimings;
 pub use telemetry::{
-    CRASH_HOLD, FlightState, KiteCrashed, KiteSample, KiteTelemetry, MarginKind, MemberMargin,
+    CRASH_HOLD, FlightState, KiteCrashed, KiteFlight, KiteSample, KiteTelemetry, MarginKind,
+    MemberMargin,
 };
 pub use tether::{AnchorFollows, AnchorPull, GroundAnchor, Tether};
 pub use wind::Wind;
@@ -117,7 +118,7 @@ fn register_types(app: &mut bevy::prelude::App) {
         .register_type::<Structure>()
         .register_type::<Kite>()
         .register_type::<KiteSteering>()
-        .register_type::<FlightState>()
+        .register_type::<KiteFlight>()
         .register_type::<KiteSample>()
         .register_type::<SteeringAngleHold>()
         .register_type::<FigureEightPilot>()
@@ -137,11 +138,11 @@ pub mod prelude {
         AirtensWorldExt, AnchorFollows, AnchorPull, Attachment, Cable, CableActuator,
         ControlSystems, ErrorKind, FigureEightPilot, FlightState, Foil, FoilState, ForceContext,
         ForceLaw, GroundAnchor, GroundContact, Integrator, Kite, KiteAssetPlugin, KiteCrashed,
-        KiteDesignAsset, KiteSample, KiteSpawnFailed, KiteSteering, KiteTelemetry, MarginKind,
-        MemberMargin, Obstacle, ObstacleContact, ObstacleShape, Particle, PhysicsEngine,
-        PhysicsSettings, Rod, RodContact, SimulationClock, SimulationError, SpawnKite,
-        SteeringAngleHold, StepLimit, StepMode, StepRule, Structure, StructureFrozen, Tether, Wind,
-        spawn_blueprint, spawn_kite, spawn_kite_design,
+        KiteDesignAsset, KiteFlight, KiteSample, KiteSpawnFailed, KiteSteering, KiteTelemetry,
+        MarginKind, MemberMargin, Obstacle, ObstacleContact, ObstacleShape, Particle,
+        PhysicsEngine, PhysicsSettings, Rod, RodContact, SimulationClock, SimulationError,
+        SpawnKite, SteeringAngleHold, StepLimit, StepMode, StepRule, Structure, StructureFrozen,
+        Tether, Wind, spawn_blueprint, spawn_kite, spawn_kite_design,
     };
     #[cfg(feature = "keyboard")]
     pub use crate::{KeyBindings, KeyboardSteered, KiteKeyboardPlugin};

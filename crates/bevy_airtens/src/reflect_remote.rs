@@ -4,9 +4,43 @@
 use airtens_physics::bending::{BendingLaw, TorsionScaling};
 use airtens_physics::foil::FoilModel;
 use airtens_physics::rod::RodSpec;
-use airtens_physics::sim::{Integrator, StepLimit, StepRule};
+use airtens_physics::sim::{FlightState, Integrator, StepLimit, StepRule};
 use airtens_physics::wind::{Shear, WindModel};
 use bevy::reflect::reflect_remote;
+
+/// Reflection of [`FlightState`].
+#[reflect_remote(FlightState)]
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub enum FlightStateReflect {
+    /// Nothing touches the ground.
+    #[default]
+    Flying,
+    /// Touching the ground since this simulated time, s.
+    Touching {
+        /// When the touch began, s.
+        since: f64,
+    },
+    /// Touching an obstacle, off the ground, since this simulated time, s.
+    Snagged {
+        /// When the touch began, s.
+        since: f64,
+    },
+    /// Held off the ground by an obstacle since the touch that began then, s.
+    Caught {
+        /// When the touch began, s.
+        since: f64,
+    },
+    /// Crashed at this simulated time, s.
+    Crashed {
+        /// When it crashed, s.
+        at: f64,
+    },
+    /// Every particle held still since this simulated time, s.
+    Frozen {
+        /// When it was first found frozen, s.
+        at: f64,
+    },
+}
 
 /// Reflection of [`TorsionScaling`].
 #[reflect_remote(TorsionScaling)]

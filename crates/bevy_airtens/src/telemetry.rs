@@ -13,90 +13,20 @@ use bevy::prelude::*;
 /// Seconds on the ground after which a kite that is not flipped counts as crashed.
 pub const CRASH_HOLD: f64 = sim::CRASH_HOLD;
 
-/// Whether a kite is flying, touching the ground, caught on an obstacle, or
-/// has crashed (the engine's [`sim::FlightState`] on the kite entity). A kite
-/// that touches the ground and either lies flipped (windward side up) or
-/// stays down for [`CRASH_HOLD`] seconds has crashed; its flight is over. A
-/// kite touching an obstacle (an [`crate::Obstacle`]) off the ground is
-/// snagged, and caught once held there for [`CRASH_HOLD`] seconds.
-#[derive(Component, Reflect, Clone, Copy, Debug, Default, PartialEq)]
+/// Whether a kite is flying, touching the ground, snagged or caught on an
+/// obstacle, crashed or frozen: the engine's [`sim::FlightState`] (see there
+/// for the rules), itself.
+pub use airtens_physics::sim::FlightState;
+
+/// The kite entity's [`FlightState`], kept by the engine after every fixed
+/// tick (changed only when the state changes, so `Changed<KiteFlight>`
+/// sees a kite land, crash or freeze). A game may set it (a respawned kite
+/// flying again); the engine goes on from what it is given.
+#[derive(Component, Reflect, Clone, Copy, Debug, Default, PartialEq, Deref, DerefMut)]
 #[reflect(Component)]
-pub enum FlightState {
-    /// Nothing touches the ground.
-    #[default]
-    Flying,
-    /// Touching the ground since this simulated time, s.
-    Touching {
-        /// When the touch began, s.
-        since: f64,
-    },
-    /// Touching an obstacle, off the ground, since this simulated time, s.
-    Snagged {
-        /// When the touch began, s.
-        since: f64,
-    },
-    /// Held off the ground by an obstacle (in a tree) since the touch that
-    /// began at this simulated time, s.
-    Caught {
-        /// When the touch began, s.
-        since: f64,
-    },
-    /// Crashed at this simulated time, s (final until the kite is respawned).
-    Crashed {
-        /// When it crashed, s.
-        at: f64,
-    },
-    /// Every particle held still since this simulated time, s: the engine
-    /// froze it when its state went non-finite (a [`crate::SimulationError`]
-    /// said so), or you froze its particles.
-    Frozen {
-        /// When it was first found frozen, s.
-        at: f64,
-    },
-}
-
-impl FlightState {
-    /// Whether the kite has crashed.
-    pub fn crashed(&self) -> bool {
-        matches!(self, FlightState::Crashed { .. })
-    }
-
-    /// Whether an obstacle holds it.
-    pub fn caught(&self) -> bool {
-        matches!(self, FlightState::Caught { .. })
-    }
-
-    /// Whether it is held still.
-    pub fn frozen(&self) -> bool {
-        matches!(self, FlightState::Frozen { .. })
-    }
-}
-
-impl From<sim::FlightState> for FlightState {
-    fn from(s: sim::FlightState) -> Self {
-        match s {
-            sim::FlightState::Flying => FlightState::Flying,
-            sim::FlightState::Touching { since } => FlightState::Touching { since },
-            sim::FlightState::Snagged { since } => FlightState::Snagged { since },
-            sim::FlightState::Caught { since } => FlightState::Caught { since },
-            sim::FlightState::Crashed { at } => FlightState::Crashed { at },
-            sim::FlightState::Frozen { at } => FlightState::Frozen { at },
-        }
-    }
-}
-
-impl From<FlightState> for sim::FlightState {
-    fn from(s: FlightState) -> Self {
-        match s {
-            FlightState::Flying => sim::FlightState::Flying,
-            FlightState::Touching { since } => sim::FlightState::Touching { since },
-            FlightState::Snagged { since } => sim::FlightState::Snagged { since },
-            FlightState::Caught { since } => sim::FlightState::Caught { since },
-            FlightState::Crashed { at } => sim::FlightState::Crashed { at },
-            FlightState::Frozen { at } => sim::FlightState::Frozen { at },
-        }
-    }
-}
+pub struct KiteFlight(
+    #[reflect(remote = crate::reflect_remote::FlightStateReflect)] pub FlightState,
+);
 
 /// One kite's state after a fixed tick: on the kite entity (the latest), in
 /// [`KiteTelemetry`], and sent as a message every tick.
@@ -136,6 +66,7 @@ pub struct KiteSample {
     #[reflect(ignore)]
     pub margins: Vec<MemberMargin>,
     /// Flight state.
+    #[reflect(remote = crate::reflect_remote::FlightStateReflect)]
     pub state: FlightState,
 }
 
@@ -186,7 +117,7 @@ impl KiteSample {
             cable_tensions: s.cable_tensions.clone(),
             normal: to_bevy(&s.normal),
             margins: s.margins.clone(),
-            state: s.state.into(),
+            state: s.state,
         }
     }
 }

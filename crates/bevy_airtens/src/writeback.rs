@@ -10,7 +10,7 @@ use crate::messages::{GroundContact, RodContact, SimulationError, StructureFroze
 use crate::particle::{Particle, ParticleHandle};
 use crate::placement::{FrameCache, Parents, Placed};
 use crate::rod::Rod;
-use crate::telemetry::{FlightState, KiteCrashed, KiteSample, KiteTelemetry};
+use crate::telemetry::{KiteCrashed, KiteFlight, KiteSample, KiteTelemetry};
 use crate::tether::{AnchorPull, GroundAnchor, Tether};
 use crate::wind::Wind;
 use airtens_physics::sim::{ElementId, ErrorKind, Simulation};
@@ -205,7 +205,7 @@ pub(crate) fn publish(
     mut crashes: MessageWriter<KiteCrashed>,
     mut frozen: MessageWriter<StructureFrozen>,
     mut telemetry: ResMut<KiteTelemetry>,
-    mut kites: Query<(&mut KiteSample, &mut FlightState)>,
+    mut kites: Query<(&mut KiteSample, &mut KiteFlight)>,
     parents: Query<&ChildOf>,
 ) {
     let pending = std::mem::take(&mut engine.pending_errors);
@@ -269,9 +269,9 @@ pub(crate) fn publish(
         let sample = KiteSample::from_engine(e, s);
         if let Ok((mut on_kite, mut state)) = kites.get_mut(e) {
             *on_kite = sample.clone();
-            let now = FlightState::from(kite.state);
-            if *state != now {
-                *state = now;
+            let now = kite.state;
+            if **state != now {
+                **state = now;
             }
         }
         samples.write(sample.clone());

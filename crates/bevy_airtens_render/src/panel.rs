@@ -14,8 +14,8 @@ use bevy_airtens::airtens_physics::wind::{
 };
 use bevy_airtens::{
     AnchorPull, FigureEightPilot, FlightState, Foil, KeyBindings, KeyboardSteered, Kite,
-    KiteSample, KiteSteering, MarginKind, PhysicsSettings, SPEED_RANGE, SimulationClock,
-    SteeringAngleHold, Tether, Wind,
+    KiteFlight, KiteSample, KiteSteering, MarginKind, PhysicsSettings, SPEED_RANGE,
+    SimulationClock, SteeringAngleHold, Tether, Wind,
 };
 use bevy_egui::input::EguiWantsInput;
 use bevy_egui::{EguiContexts, EguiPrimaryContextPass, egui};
@@ -385,7 +385,7 @@ fn draw_panel(
         Entity,
         &Kite,
         &mut KiteSteering,
-        &FlightState,
+        &KiteFlight,
         Has<KeyboardSteered>,
         Option<&KiteSample>,
         Option<&mut SteeringAngleHold>,
@@ -652,7 +652,7 @@ fn draw_panel(
                     steering.input = input;
                 }
                 ui.horizontal(|ui| {
-                    match state {
+                    match **state {
                         FlightState::Flying => {
                             ui.colored_label(egui::Color32::LIGHT_GREEN, "flying");
                         }
