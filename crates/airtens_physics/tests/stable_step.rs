@@ -174,15 +174,45 @@ fn the_estimate_is_taken_again_every_quarter_second_and_after_a_change() {
         "{} {first}",
         sim.stable_dt()
     );
-    // Back to 6 m/s and a new element: taken at the next advance.
+    // Back to 6 m/s and a new structure (a lone particle, laid out on its
+    // own): its estimate joins at the next advance, the others' stands...
     sim.wind_mut().spec.speed = 6.0;
+    let at_twelve = sim.stable_dt();
     sim.add_particle(Particle::new(1.0, Vector3::new(50.0, 50.0, 0.0)));
     sim.advance(1);
+    assert_eq!(sim.stable_dt(), at_twelve);
+    // ... until its quarter second.
+    sim.advance(steps);
     assert!(
         (sim.stable_dt() - first).abs() < 1e-2 * first,
         "{} {first}",
         sim.stable_dt()
     );
+    // A structure laid out whole (an element added to the foil's) is
+    // estimated whole at once.
+    sim.wind_mut().spec.speed = 12.0;
+    let at_six = sim.stable_dt();
+    sim.advance(1);
+    assert_eq!(sim.stable_dt(), at_six);
+    let corner = sim.particles().map(|(id, _)| id).next().unwrap();
+    let end = sim.add_particle(Particle::new(0.01, Vector3::new(0.0, -1.0, 0.0)));
+    sim.add_cable(airtens_physics::sim::Cable::new(
+        Point::Particle(corner),
+        Point::Particle(end),
+        airtens_physics::spring::SpringParams {
+            rest_length: 2.0,
+            stiffness: 10.0,
+            damping: 0.0,
+        },
+    ));
+    sim.advance(1);
+    assert!(
+        (sim.stable_dt() - 0.5 * at_six).abs() < 2e-2 * at_six,
+        "{} {at_six}",
+        sim.stable_dt()
+    );
+    sim.wind_mut().spec.speed = 6.0;
+    sim.advance(steps);
     // A foil held still limits nothing.
     let corners: Vec<_> = sim.particles().map(|(id, _)| id).take(3).collect();
     for id in corners {

@@ -12,7 +12,7 @@ pub enum StepMode {
     /// Chosen by the rule (the default): the fewest steps per tick that keep
     /// the step within the rule's fraction of the engine's stable step
     /// (`Simulation::stable_step`, taken again every quarter second of
-    /// simulated time and when elements change) and under its accuracy cap
+    /// simulated time, and for a spawned structure after its first tick) and under its accuracy cap
     /// (1 ms in the report's per-step noise). For the reference kite at
     /// Bevy's 64 Hz that is one step per tick. The choice and what set it
     /// are in [`crate::SimulationClock`].

@@ -227,6 +227,10 @@ pub(crate) struct Buffers {
     pub rollback_scratch: Vec<f64>,
     /// Foils that felt a non-finite wind: the foil, where, what, and when.
     pub wind_failures: Vec<(FoilId, Vector3, Vector3, f64)>,
+    /// Whether laying these arrays out refused an element (one that may
+    /// become valid when others change: the world is then laid out again
+    /// whole at the next change, see `relayout`).
+    pub refused: bool,
 }
 
 impl Buffers {

@@ -411,6 +411,29 @@ impl CableLinks {
         }
     }
 
+    /// Moves the links of the structures from `group_start` on (the back of
+    /// the list) into `into`, re-indexed so that particle `first` and
+    /// structure `group_start` become 0.
+    pub(crate) fn split_off_into(
+        &mut self,
+        group_start: usize,
+        first: usize,
+        into: &mut CableLinks,
+    ) {
+        let links = self.links.partition_point(|l| l.group < group_start);
+        let groups = self.groups.partition_point(|g| g.first < links);
+        into.links.clear();
+        into.groups.clear();
+        into.links.extend(self.links.drain(links..).map(|mut l| {
+            l.shift(-(first as isize), -(group_start as isize));
+            l
+        }));
+        into.groups.extend(self.groups.drain(groups..).map(|mut g| {
+            g.first -= links;
+            g
+        }));
+    }
+
     /// Appends `from`'s links (emptying it), re-indexed so that its particle
     /// 0 becomes `first` and its structure 0 becomes `group_first`.
     pub(crate) fn append_from(&mut self, from: &mut CableLinks, first: usize, group_first: usize) {

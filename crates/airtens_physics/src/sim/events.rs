@@ -48,6 +48,24 @@ pub enum ElementId {
     World,
 }
 
+macro_rules! element_id_from {
+    ($($id:ty => $variant:ident),*) => {$(
+        impl From<$id> for ElementId {
+            fn from(id: $id) -> Self {
+                ElementId::$variant(id)
+            }
+        }
+    )*};
+}
+element_id_from!(
+    ParticleId => Particle,
+    RodId => Rod,
+    CableId => Cable,
+    FoilId => Foil,
+    TetherId => Tether,
+    super::elements::ObstacleId => Obstacle
+);
+
 /// A particle (or a rod segment, through its nearer node) touched an
 /// obstacle during an advance: the strongest contact of the advance.
 #[derive(Clone, Copy, Debug, PartialEq)]

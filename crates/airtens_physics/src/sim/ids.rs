@@ -51,7 +51,12 @@ impl<T> fmt::Debug for Id<T> {
 pub struct Slots<T> {
     entries: Vec<(u32, Option<T>)>,
     free: Vec<u32>,
+    /// Handles in the order they were added, removed ones among them until
+    /// they are more than the live ones (then the list is compacted: a
+    /// removal costs O(1) on average, not a pass over the list).
     order: Vec<Id<T>>,
+    /// How many handles in `order` are dead.
+    dead: usize,
 }
 
 impl<T> Default for Slots<T> {
@@ -60,6 +65,7 @@ impl<T> Default for Slots<T> {
             entries: Vec::new(),
             free: Vec::new(),
             order: Vec::new(),
+            dead: 0,
         }
     }
 }
@@ -96,7 +102,13 @@ impl<T> Slots<T> {
         }
         let value = entry.1.take()?;
         self.free.push(id.index);
-        self.order.retain(|&o| o != id);
+        self.dead += 1;
+        if self.dead * 2 > self.order.len() {
+            let entries = &self.entries;
+            self.order
+                .retain(|o| matches!(entries[o.index as usize], (g, Some(_)) if g == o.generation));
+            self.dead = 0;
+        }
         Some(value)
     }
 
@@ -122,21 +134,23 @@ impl<T> Slots<T> {
     }
 
     /// Live handles in the order they were added.
-    pub fn ids(&self) -> &[Id<T>] {
-        &self.order
+    pub fn ids(&self) -> impl Iterator<Item = Id<T>> + '_ {
+        self.iter().map(|(id, _)| id)
     }
 
     /// Live elements in the order they were added.
     pub fn iter(&self) -> impl Iterator<Item = (Id<T>, &T)> {
         self.order
             .iter()
-            .map(|&id| (id, self.get(id).expect("live")))
+            .filter_map(|&id| Some((id, self.get(id)?)))
     }
 
     /// Calls `f` on every live element, mutably, in the order they were added.
     pub fn for_each_mut(&mut self, mut f: impl FnMut(Id<T>, &mut T)) {
         for &id in &self.order {
-            if let Some(value) = self.entries[id.index as usize].1.as_mut() {
+            if let (g, Some(value)) = &mut self.entries[id.index as usize]
+                && *g == id.generation
+            {
                 f(id, value);
             }
         }
@@ -144,21 +158,23 @@ impl<T> Slots<T> {
 
     /// Number of live elements.
     pub fn len(&self) -> usize {
-        self.order.len()
+        self.order.len() - self.dead
     }
 
     /// Whether there are none.
     pub fn is_empty(&self) -> bool {
-        self.order.is_empty()
+        self.len() == 0
     }
 
     /// Removes everything (handles given out so far stay dead).
     pub fn clear(&mut self) {
-        for id in std::mem::take(&mut self.order) {
-            let entry = &mut self.entries[id.index as usize];
-            entry.1 = None;
+        let live: Vec<Id<T>> = self.ids().collect();
+        for id in live {
+            self.entries[id.index as usize].1 = None;
             self.free.push(id.index);
         }
+        self.order.clear();
+        self.dead = 0;
     }
 }
 
@@ -178,7 +194,7 @@ mod tests {
         assert_eq!(s.get(a), None);
         assert_eq!(s.get(c), Some(&"c"));
         // Insertion order, not slot order.
-        assert_eq!(s.ids(), &[b, c]);
+        assert_eq!(s.ids().collect::<Vec<_>>(), [b, c]);
         s.clear();
         assert!(s.is_empty() && s.get(b).is_none());
         let d = s.insert("d");

@@ -7,6 +7,7 @@ use super::buffers::{Buffers, CableRuntime, FoilRuntime, RodRuntime, TetherRunti
 use super::elements::{Cable, Foil, Particle, ParticleId, Point, Rod, RodId, Tether};
 use super::events::{ElementId, ErrorKind, SimulationError};
 use super::ids::Slots;
+use super::relayout::Added;
 use super::settings::{Integrator, Settings};
 use crate::Vector3;
 use crate::attachment::AttachPoint;
@@ -47,11 +48,38 @@ fn refuse(
 /// (particles joined by any element) stored one after the other. Elements
 /// that cannot be simulated are left out with an error each.
 pub(crate) fn compile(e: &Elements, time: f64, errors: &mut Vec<SimulationError>) -> Buffers {
+    compile_only(e, None, time, errors)
+}
+
+/// [`compile`] for the elements in `only` (all when `None`), which must
+/// name no particle or rod outside it; obstacles are laid out only for the
+/// whole world. The structures of `only` are laid out exactly as a
+/// [`compile`] of the world would lay them out after the others.
+pub(crate) fn compile_only(
+    e: &Elements,
+    only: Option<&Added>,
+    time: f64,
+    errors: &mut Vec<SimulationError>,
+) -> Buffers {
+    let errors_before = errors.len();
     let mut ids: Vec<ParticleId> = Vec::with_capacity(e.particles.len());
     let mut index: HashMap<ParticleId, usize> = HashMap::new();
     let mut rods = Vec::new();
     let mut rod_index: HashMap<RodId, (usize, usize)> = HashMap::new();
-    for (rod_id, rod) in e.rods.iter() {
+    // The elements to lay out, each kind in the order they were added.
+    macro_rules! chosen {
+        ($field:ident) => {
+            match only {
+                None => e.$field.iter().collect::<Vec<_>>(),
+                Some(a) => a
+                    .$field
+                    .iter()
+                    .filter_map(|&id| Some((id, e.$field.get(id)?)))
+                    .collect(),
+            }
+        };
+    }
+    for (rod_id, rod) in chosen!(rods) {
         let nodes = rod.nodes();
         let problem = if nodes.len() < 3 {
             Some((
@@ -118,7 +146,7 @@ pub(crate) fn compile(e: &Elements, time: f64, errors: &mut Vec<SimulationError>
     }
     // Rod nodes come first: a particle index below this is a rod's node.
     let rod_nodes = ids.len();
-    for &p in e.particles.ids() {
+    for (p, _) in chosen!(particles) {
         if let std::collections::hash_map::Entry::Vacant(slot) = index.entry(p) {
             slot.insert(ids.len());
             ids.push(p);
@@ -165,7 +193,7 @@ pub(crate) fn compile(e: &Elements, time: f64, errors: &mut Vec<SimulationError>
         };
 
     let mut cables = Vec::new();
-    for (id, c) in e.cables.iter() {
+    for (id, c) in chosen!(cables) {
         let [a, b] = c.ends();
         let element = ElementId::Cable(id);
         match (
@@ -200,7 +228,7 @@ pub(crate) fn compile(e: &Elements, time: f64, errors: &mut Vec<SimulationError>
         }
     }
     let mut foils = Vec::new();
-    for (id, f) in e.foils.iter() {
+    for (id, f) in chosen!(foils) {
         let corners: Result<Vec<AttachPoint>, _> = f
             .corners()
             .iter()
@@ -239,7 +267,7 @@ pub(crate) fn compile(e: &Elements, time: f64, errors: &mut Vec<SimulationError>
     let mut tethers = Vec::new();
     // Particles some line already runs through.
     let mut line_points: HashMap<usize, String> = HashMap::new();
-    for (id, t) in e.tethers.iter() {
+    for (id, t) in chosen!(tethers) {
         let via: Result<Vec<_>, _> = t
             .via()
             .iter()
@@ -385,7 +413,10 @@ pub(crate) fn compile(e: &Elements, time: f64, errors: &mut Vec<SimulationError>
     for (k, r) in rods.iter().enumerate() {
         rod_of[r.first..r.first + r.count].fill(k);
     }
-    let (obstacles, obstacle_index) = lay_out_obstacles(e, time, errors);
+    let (obstacles, obstacle_index) = match only {
+        None => lay_out_obstacles(e, time, errors),
+        Some(_) => Default::default(),
+    };
     let zeros = vec![Vector3::zeros(); n];
     let mut slot_to_index = vec![
         usize::MAX;
@@ -436,6 +467,7 @@ pub(crate) fn compile(e: &Elements, time: f64, errors: &mut Vec<SimulationError>
         tethers,
         obstacles,
         obstacle_index,
+        refused: errors.len() > errors_before,
         ..Default::default()
     }
 }

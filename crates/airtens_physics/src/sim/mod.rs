@@ -45,6 +45,7 @@ mod kite;
 mod layout;
 pub mod margins;
 mod parallel;
+mod relayout;
 mod settings;
 mod stable_step;
 mod step_rule;
@@ -131,6 +132,13 @@ pub struct Simulation {
     obstacles_changed: bool,
     /// Particles the last advance took in from their elements.
     particles_taken_in: usize,
+    /// The first of the structures appended since the stable step was
+    /// estimated (estimated on their own after the advance).
+    fresh_groups: Option<usize>,
+    /// Whether every addition or removal lays the world out again.
+    lay_out_whole: bool,
+    /// What was added and removed since the last layout.
+    log: relayout::ChangeLog,
 }
 
 impl std::fmt::Debug for Simulation {
@@ -169,6 +177,7 @@ macro_rules! element_access {
                 *self.elements.$field.get_mut(id).expect("just added") = element;
             }
             self.$changed = true;
+            self.log.note_added(ElementId::from(id));
             id
         }
 
@@ -176,6 +185,9 @@ macro_rules! element_access {
         pub fn $remove(&mut self, id: $id) -> Option<$kind> {
             let removed = self.elements.$field.remove(id);
             self.$changed |= removed.is_some();
+            if removed.is_some() {
+                self.log.note_removed(ElementId::from(id));
+            }
             removed
         }
 
@@ -304,7 +316,9 @@ impl Simulation {
     }
 
     /// How many particles the last advance took in from their elements: all
-    /// of them after a change of layout, else those handed out by
+    /// of them after the world was laid out whole, the new structures'
+    /// after structures were added on their own (see
+    /// [`Self::lay_out_whole_on_change`]), and those handed out by
     /// [`Self::particle_mut`] since the advance before (a particle handed
     /// out twice counts twice).
     pub fn particles_taken_in(&self) -> usize {
@@ -399,6 +413,7 @@ impl Simulation {
         e.obstacles.clear();
         self.kites.clear();
         self.dirty = true;
+        self.log.whole = true;
     }
 
     /// Adds every element of `blueprint`. Each corner of a foil carries a
@@ -549,6 +564,67 @@ impl Simulation {
         self.kites.insert(Kite::new(parts))
     }
 
+    /// Follows the elements added and removed since the last layout in the
+    /// arrays (see `relayout`), if they allow it: returns how many particles
+    /// it laid out, or `None` when the world must be laid out whole.
+    fn follow_changes(&mut self) -> Option<usize> {
+        let log = std::mem::take(&mut self.log);
+        if self.lay_out_whole || self.buffers.len() == 0 {
+            return None;
+        }
+        let change = self.buffers.change_since_layout(&self.elements, &log)?;
+        self.buffers.remove_groups(&change.removed_groups);
+        if change.added.is_empty() {
+            return Some(0);
+        }
+        let mut fresh = layout::compile_only(
+            &self.elements,
+            Some(&change.added),
+            self.time,
+            &mut self.events.errors,
+        );
+        fresh.load_particles(&self.elements.particles);
+        fresh.load_elements(&self.elements, &self.settings);
+        // The wind each new foil and line segment feels now (the step's own
+        // refresh takes the last substep's).
+        let wind = |x: &crate::Vector3| self.wind_at(x);
+        for f in &mut fresh.foils {
+            let centre = f
+                .corners
+                .iter()
+                .map(|c| c.sample(&fresh.position))
+                .sum::<crate::Vector3>()
+                / 3.0;
+            f.wind = wind(&centre);
+        }
+        for t in &mut fresh.tethers {
+            let mut from = t.anchor;
+            let points: Vec<crate::Vector3> =
+                t.points().map(|p| p.sample(&fresh.position)).collect();
+            for (w, to) in t.segment_winds.iter_mut().zip(points) {
+                *w = wind(&((from + to) * 0.5));
+                from = to;
+            }
+        }
+        fresh.prepare_implicit();
+        let count = fresh.len();
+        let first_group = self.buffers.group_frozen.len();
+        self.fresh_groups = Some(
+            self.fresh_groups
+                .map_or(first_group, |g| g.min(first_group)),
+        );
+        self.buffers.append(fresh);
+        Some(count)
+    }
+
+    /// Lays the whole world out again at every addition or removal, as
+    /// before the arrays followed changes (for comparisons: the
+    /// trajectories are the same, bit for bit, when the changes come between
+    /// advances that step nothing).
+    pub fn lay_out_whole_on_change(&mut self, whole: bool) {
+        self.lay_out_whole = whole;
+    }
+
     /// Removes a kite and every one of its parts.
     pub fn remove_kite(&mut self, id: KiteId) -> Option<Kite> {
         let kite = self.kites.remove(id)?;
@@ -625,13 +701,21 @@ impl Simulation {
     /// kites measured.
     pub fn advance_in(&mut self, steps: u64, pool: &dyn Parallel) -> &Events {
         self.events.clear();
-        let compiled = self.dirty;
+        let mut compiled = false;
+        let mut new_particles = 0;
         if self.dirty {
             self.dirty = false;
-            self.obstacles_changed = false;
-            self.stable_due = true;
-            self.buffers = compile(&self.elements, self.time, &mut self.events.errors);
-        } else if self.obstacles_changed {
+            match self.follow_changes() {
+                Some(added) => new_particles = added,
+                None => {
+                    compiled = true;
+                    self.obstacles_changed = false;
+                    self.stable_due = true;
+                    self.buffers = compile(&self.elements, self.time, &mut self.events.errors);
+                }
+            }
+        }
+        if self.obstacles_changed {
             // Obstacles are not part of the structures' layout: only theirs.
             self.obstacles_changed = false;
             (self.buffers.obstacles, self.buffers.obstacle_index) =
@@ -649,9 +733,10 @@ impl Simulation {
         } else {
             // The arrays hold what the last advance stored; only the
             // particles handed out since may differ.
-            self.particles_taken_in = self
-                .buffers
-                .load_touched_particles(&self.elements.particles, &self.touched_particles);
+            self.particles_taken_in = new_particles
+                + self
+                    .buffers
+                    .load_touched_particles(&self.elements.particles, &self.touched_particles);
         }
         self.touched_particles.clear();
         let given = if self.buffers.given_finite() {
@@ -736,7 +821,13 @@ impl Simulation {
             self.stable = self.buffers.stable_step();
             self.stable_at = self.time;
             self.stable_due = false;
+        } else if let Some(g) = self.fresh_groups.take() {
+            // Structures appended since: the others' estimate stands.
+            let fresh = self.buffers.take_groups_from(g);
+            self.stable = self.stable.min(fresh.stable_step());
+            self.buffers.append(fresh);
         }
+        self.fresh_groups = None;
         self.buffers.store(&mut self.elements);
         let mean_wind = self.wind.spec.mean();
         let (elements, time) = (&self.elements, self.time);

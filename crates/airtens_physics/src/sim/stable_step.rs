@@ -17,9 +17,11 @@ use crate::Vector3;
 use crate::foil::foil_aero_with;
 use crate::implicit::Mat3;
 
-/// Simulated seconds between two estimates (and at the first advance after
-/// elements were added or removed): the foils' damping changes with the
-/// flight, slowly next to a step.
+/// Simulated seconds between two estimates of the whole world (taken also
+/// at the first advance after the world was laid out whole; structures laid
+/// out on their own, a kite spawned, are estimated after their first advance
+/// and join the estimate that stands, and a removal leaves it standing): the
+/// foils' damping changes with the flight, slowly next to a step.
 pub const ESTIMATE_EVERY: f64 = 0.25;
 
 /// What sets the stable step.
@@ -54,7 +56,7 @@ impl Default for StableStep {
 
 impl StableStep {
     /// The shorter of the two.
-    fn min(self, other: StableStep) -> StableStep {
+    pub(crate) fn min(self, other: StableStep) -> StableStep {
         if other.step < self.step { other } else { self }
     }
 }

@@ -420,6 +420,26 @@ impl Buffers {
         }
     }
 
+    /// The implicit step's first terms for newly laid-out structures (these
+    /// arrays, before they join the others'): the tethers' and foils'
+    /// couplings at the current state, each rod factorised with them, and
+    /// the cables' terms, as the step's own refresh would make them.
+    pub(crate) fn prepare_implicit(&mut self) {
+        if self.integrator != Integrator::ImplicitRods {
+            return;
+        }
+        let dt = self.dt;
+        self.refresh_couplings();
+        self.each_rod(|r, p| {
+            // (A failure shows in the step, which refactorises a rod that
+            // is not factorised and freezes its structure.)
+            let _ = r
+                .solver
+                .refactor_if_due(&r.constants, p.x, p.inv_mass, p.coupling, dt);
+        });
+        self.build_cable_links(dt);
+    }
+
     fn integrate(&mut self) {
         let b = self;
         let dt = b.dt;
