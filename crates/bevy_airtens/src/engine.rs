@@ -56,9 +56,9 @@ pub struct PhysicsEngine {
     /// it changes).
     #[reflect(ignore)]
     pub(crate) failed_turbulence: Option<TurbulenceSpec>,
-    /// A shear that was refused (not reported again until it changes).
+    /// The shear last handed to the engine (which checks it).
     #[reflect(ignore)]
-    pub(crate) failed_shear: Option<airtens_physics::wind::Shear>,
+    pub(crate) given_shear: Option<airtens_physics::wind::Shear>,
 }
 
 /// One of the engine's elements (by handle) that an entity is.
@@ -949,8 +949,8 @@ fn same_field(a: &TurbulenceSpec, b: &TurbulenceSpec) -> bool {
     (a.height, a.grid, a.seed) == (b.height, b.grid, b.seed)
 }
 
-/// Whether two shears are the same bit for bit (a NaN one too, so that it
-/// is reported once).
+/// Whether two shears are the same bit for bit (a NaN one too, so that a
+/// refused one is handed over, and reported, once).
 fn identical(a: &Shear, b: &Shear) -> bool {
     let bits = |s: &Shear| match *s {
         Shear::Uniform => (0, 0, 0),
@@ -980,6 +980,8 @@ impl PhysicsEngine {
             self.wind_reseeds = wind.reseeds();
             self.sim
                 .set_wind(WindState::new(wind.spec(), wind.seed()).with_ramp_up(wind.ramp_up));
+            // (A new wind state is uniform until it is given the shear.)
+            self.given_shear = None;
         }
         let turbulence = match &wind.turbulence {
             None => {
@@ -1022,30 +1024,15 @@ impl PhysicsEngine {
             },
         };
         self.turbulence = turbulence.clone();
-        let shear = match wind.shear.validate() {
-            Ok(()) => wind.shear,
-            Err(e) => {
-                if !self
-                    .failed_shear
-                    .is_some_and(|f| identical(&f, &wind.shear))
-                {
-                    self.failed_shear = Some(wind.shear);
-                    let message = format!("{e}; the wind is uniform with height instead");
-                    error!("{message}");
-                    self.pending_errors.push(SimulationError {
-                        kind: ErrorKind::InvalidWind,
-                        entity: Entity::PLACEHOLDER,
-                        time: self.sim.time(),
-                        message,
-                    });
-                }
-                Shear::Uniform
-            }
-        };
         let w = self.sim.wind_mut();
         w.spec = wind.spec();
         w.ramp_up = wind.ramp_up;
-        w.shear = shear;
+        // Only a new shear is handed over: the engine checks it, says once
+        // why it refused one and goes on uniform (until the shear changes).
+        if !self.given_shear.is_some_and(|s| identical(&s, &wind.shear)) {
+            self.given_shear = Some(wind.shear);
+            w.shear = wind.shear;
+        }
         w.gust = wind.gust;
         w.set_field(wind.field.as_ref().map(|f| f.0.clone()));
         let keep = turbulence.map(|(spec, field)| (spec.intensity, field));
