@@ -49,7 +49,7 @@ fn cable_actuator_moves_at_its_speed_limit_and_stops_at_its_limit() {
     let mut app = headless_app(50.0, 10);
     {
         let mut s = app.world_mut().resource_mut::<PhysicsSettings>();
-        s.gravity = DVec3::ZERO;
+        s.set_gravity(DVec3::ZERO);
     }
     let world = app.world_mut();
     let a = world
@@ -100,7 +100,9 @@ fn cable_actuator_moves_at_its_speed_limit_and_stops_at_its_limit() {
 #[test]
 fn tether_reels_in_and_out_and_never_pushes() {
     let mut app = headless_app(50.0, 10);
-    app.world_mut().resource_mut::<PhysicsSettings>().gravity = DVec3::ZERO;
+    app.world_mut()
+        .resource_mut::<PhysicsSettings>()
+        .set_gravity(DVec3::ZERO);
     let world = app.world_mut();
     let anchor = world.spawn(GroundAnchor::at(DVec3::ZERO)).id();
     let kite = world

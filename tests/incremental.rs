@@ -16,7 +16,7 @@ fn paused_app() -> App {
     let mut app = headless_app(64.0, 1);
     let mut settings = app.world_mut().resource_mut::<PhysicsSettings>();
     settings.paused = true;
-    settings.parallel = false;
+    settings.islands = false;
     app
 }
 

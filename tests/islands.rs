@@ -20,7 +20,7 @@ fn six_kites(parallel: bool) -> App {
         Integrator::ImplicitRods,
         4e-3,
     );
-    app.world_mut().resource_mut::<PhysicsSettings>().parallel = parallel;
+    app.world_mut().resource_mut::<PhysicsSettings>().islands = parallel;
     app
 }
 
@@ -147,7 +147,9 @@ fn a_users_force_law_acts_in_every_substep_and_keeps_the_islands() {
             }
         }
     });
-    app.world_mut().resource_mut::<PhysicsSettings>().gravity = DVec3::ZERO;
+    app.world_mut()
+        .resource_mut::<PhysicsSettings>()
+        .set_gravity(DVec3::ZERO);
     let mut island_runs = 0;
     let ticks = 20;
     for _ in 0..ticks {

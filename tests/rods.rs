@@ -45,7 +45,7 @@ fn settle(n: usize, scaling: TorsionScaling) -> (f64, f64) {
     let mut app = headless_app(50.0, 1);
     {
         let mut s = app.world_mut().resource_mut::<PhysicsSettings>();
-        s.gravity = bevy::math::DVec3::ZERO;
+        s.set_gravity(bevy::math::DVec3::ZERO);
         s.ground = false;
     }
     spawn(&mut app, &blueprint);

@@ -44,7 +44,7 @@ fn a_three_rod_kite_through_the_plugin_has_the_engines_parts_and_margins() {
     let (anchor, downwind) = (DVec3::ZERO, DVec3::X);
     let mut app = headless_app(64.0, 1);
     app.world_mut().resource_mut::<PhysicsSettings>().paused = true;
-    app.world_mut().resource_mut::<PhysicsSettings>().parallel = false;
+    app.world_mut().resource_mut::<PhysicsSettings>().islands = false;
     let kite = app
         .world_mut()
         .spawn_kite_design(&design, anchor, downwind)

@@ -348,7 +348,7 @@ pub fn scaling_table(
             let (mut one, mut islands) = (Vec::new(), Vec::new());
             for _ in 0..repeats {
                 for (parallel, out) in [(false, &mut one), (true, &mut islands)] {
-                    app.world_mut().resource_mut::<PhysicsSettings>().parallel = parallel;
+                    app.world_mut().resource_mut::<PhysicsSettings>().islands = parallel;
                     out.push(plugin_step_cost(&mut app, per_run) / count as f64);
                 }
             }

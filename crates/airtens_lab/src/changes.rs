@@ -44,7 +44,7 @@ fn world_of(design: &KiteDesign, nodes: usize, count: usize) -> App {
     let mut app = many_kites_app(design, nodes, count, Integrator::ImplicitRods, dt);
     single_threaded_schedules(&mut app);
     let mut settings = app.world_mut().resource_mut::<PhysicsSettings>();
-    settings.parallel = false;
+    settings.islands = false;
     settings.step = StepMode::default();
     app
 }

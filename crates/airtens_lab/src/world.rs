@@ -109,7 +109,7 @@ pub fn world_app(lab: &Lab, case: WorldCase, step: StepMode) -> (App, Entity) {
     f.tick = DEFAULT_TICK;
     f.step = step;
     let (mut app, kite) = f.app();
-    app.world_mut().resource_mut::<PhysicsSettings>().parallel = false;
+    app.world_mut().resource_mut::<PhysicsSettings>().islands = false;
     app.world_mut()
         .get_mut::<KiteSteering>(kite)
         .expect("the flight's kite steers")

@@ -3,8 +3,9 @@
 
 use airtens_physics::bending::{BendingLaw, TorsionScaling};
 use airtens_physics::foil::FoilModel;
+use airtens_physics::ground::GroundMaterial;
 use airtens_physics::rod::RodSpec;
-use airtens_physics::sim::{FlightState, Integrator, StepLimit, StepRule};
+use airtens_physics::sim::{FlightState, Integrator, Settings, StepLimit, StepRule};
 use airtens_physics::wind::{Shear, WindModel};
 use bevy::reflect::reflect_remote;
 
@@ -127,6 +128,47 @@ pub enum IntegratorReflect {
     ImplicitRods,
     /// The report's symplectic Euler.
     SymplecticEuler,
+}
+
+/// Reflection of [`GroundMaterial`].
+#[reflect_remote(GroundMaterial)]
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct GroundMaterialReflect {
+    /// Fraction of the normal approach speed returned, in `[0, 1]`.
+    pub restitution: f64,
+    /// Coulomb friction coefficient.
+    pub friction: f64,
+    /// Approach speed below which an impact does not bounce, m/s.
+    pub rest_speed: f64,
+}
+
+/// Reflection of [`Settings`] (gravity, a core vector, is not reflected).
+#[reflect_remote(Settings)]
+#[derive(Clone, Debug, PartialEq)]
+pub struct SettingsReflect {
+    /// The physics step (one substep), s.
+    pub dt: f64,
+    /// How the step advances particles.
+    #[reflect(remote = IntegratorReflect)]
+    pub integrator: Integrator,
+    /// Gravity, m/s^2.
+    #[reflect(ignore)]
+    pub gravity: airtens_physics::Vector3,
+    /// Air density, kg/m^3.
+    pub air_density: f64,
+    /// Whether the ground plane `y = 0` exists.
+    pub ground: bool,
+    /// Restitution, friction and rest speed of ground contacts.
+    #[reflect(remote = GroundMaterialReflect)]
+    pub ground_material: GroundMaterial,
+    /// Whether rods collide with each other.
+    pub rod_collisions: bool,
+    /// Restitution of rod-rod contacts.
+    pub rod_restitution: f64,
+    /// Friction coefficient of rod-rod contacts.
+    pub rod_friction: f64,
+    /// Whether structures far apart may step in parallel.
+    pub islands: bool,
 }
 
 /// Reflection of [`Shear`].

@@ -1,8 +1,7 @@
 //! The simulation's settings.
 
 use crate::convert::to_core;
-use airtens_physics::ground::GroundMaterial;
-use airtens_physics::sim::{Integrator, Settings, StepRule};
+use airtens_physics::sim::{Settings, StepRule};
 use bevy::math::DVec3;
 use bevy::prelude::*;
 
@@ -30,19 +29,15 @@ impl Default for StepMode {
     }
 }
 
-/// Settings read every fixed tick.
-#[derive(Resource, Reflect, Clone, Debug, PartialEq)]
+/// Settings read every fixed tick: how long the step is, the clock's
+/// controls, and the engine's own [`Settings`], which this resource wraps
+/// and derefs to (`settings.integrator`, `settings.gravity`,
+/// `settings.ground_material`, `settings.islands`, ...).
+#[derive(Resource, Reflect, Clone, Debug, PartialEq, Deref, DerefMut)]
 #[reflect(Resource)]
 pub struct PhysicsSettings {
     /// How long the physics step is (chosen by default; see [`StepMode`]).
     pub step: StepMode,
-    /// How the step advances particles.
-    #[reflect(remote = crate::reflect_remote::IntegratorReflect)]
-    pub integrator: Integrator,
-    /// Gravity, m/s^2.
-    pub gravity: DVec3,
-    /// Air density, kg/m^3.
-    pub air_density: f64,
     /// Simulated seconds per fixed-tick second (0.1 to 10 in the examples).
     /// The step stays the same; more or fewer steps run per tick.
     pub time_scale: f64,
@@ -50,45 +45,25 @@ pub struct PhysicsSettings {
     pub paused: bool,
     /// Set to run one tick's worth of steps while paused; cleared when done.
     pub single_step: bool,
-    /// Whether the ground plane `y = 0` exists.
-    pub ground: bool,
-    /// Restitution of the ground, in `[0, 1]`.
-    pub ground_restitution: f64,
-    /// Friction coefficient of the ground.
-    pub ground_friction: f64,
-    /// Approach speed below which ground impacts do not bounce, m/s.
-    pub ground_rest_speed: f64,
-    /// Whether rods collide with each other (node spheres against segments).
-    pub rod_collisions: bool,
-    /// Restitution of rod-rod contacts, in `[0, 1]`.
-    pub rod_restitution: f64,
-    /// Friction coefficient of rod-rod contacts.
-    pub rod_friction: f64,
-    /// Whether structures far apart may be stepped in parallel on Bevy's
-    /// compute task pool (with the `parallel` feature; the trajectory is
-    /// the same either way, bit for bit).
-    pub parallel: bool,
+    /// The engine's settings: the integrator, gravity (m/s^2), air density
+    /// (kg/m^3), whether the ground `y = 0` exists and its material, rod
+    /// contacts and their material, and whether structures far apart may
+    /// step in parallel on Bevy's compute task pool (`islands`, with the
+    /// `parallel` feature; the trajectory is the same either way, bit for
+    /// bit). Its `dt` is set every tick from `step`.
+    #[deref]
+    #[reflect(remote = crate::reflect_remote::SettingsReflect)]
+    pub engine: Settings,
 }
 
 impl Default for PhysicsSettings {
     fn default() -> Self {
-        let g = GroundMaterial::default();
         PhysicsSettings {
             step: StepMode::default(),
-            integrator: Integrator::default(),
-            gravity: DVec3::new(0.0, -9.81, 0.0),
-            air_density: 1.225,
             time_scale: 1.0,
             paused: false,
             single_step: false,
-            ground: true,
-            ground_restitution: g.restitution,
-            ground_friction: g.friction,
-            ground_rest_speed: g.rest_speed,
-            rod_collisions: true,
-            rod_restitution: 0.2,
-            rod_friction: 0.3,
-            parallel: true,
+            engine: Settings::default(),
         }
     }
 }
@@ -102,23 +77,16 @@ impl PhysicsSettings {
         }
     }
 
+    /// Sets gravity (`Vec3` or `DVec3`), m/s^2.
+    pub fn set_gravity(&mut self, gravity: impl Into<DVec3>) {
+        self.engine.gravity = to_core(gravity.into());
+    }
+
     /// The engine's settings for a step of `dt`.
     pub fn engine_settings(&self, dt: f64) -> Settings {
         Settings {
             dt,
-            integrator: self.integrator,
-            gravity: to_core(self.gravity),
-            air_density: self.air_density,
-            ground: self.ground,
-            ground_material: GroundMaterial {
-                restitution: self.ground_restitution,
-                friction: self.ground_friction,
-                rest_speed: self.ground_rest_speed,
-            },
-            rod_collisions: self.rod_collisions,
-            rod_restitution: self.rod_restitution,
-            rod_friction: self.rod_friction,
-            islands: self.parallel,
+            ..self.engine.clone()
         }
     }
 }

@@ -119,7 +119,7 @@ pub(crate) fn step(
     };
     *engine.sim.settings_mut() = settings.engine_settings(clock.dt);
     let start = Instant::now();
-    let pool = if settings.parallel { pool() } else { &Serial };
+    let pool = if settings.islands { pool() } else { &Serial };
     engine.sim.advance_in(steps, pool);
     let sim = &engine.sim;
     *timings = PhysicsTimings {
