@@ -21,8 +21,8 @@ use crate::wind::Wind;
 use airtens_physics::analysis::{KiteStability, StabilityError, TrimOptions};
 use airtens_physics::motor::MotorLimits;
 use airtens_physics::sim::{
-    self, CableId, CableMotor, ErrorKind, FoilId, ForceLaw, ForceLawId, KiteId, KiteParts,
-    ObstacleId, ParticleId, Point, RodId, Simulation, SteeredCable, TetherId,
+    self, CableId, CableMotor, ElementId, ErrorKind, FoilId, ForceLaw, ForceLawId, KiteId,
+    KiteParts, ObstacleId, ParticleId, Point, RodId, Simulation, SteeredCable, TetherId,
 };
 use airtens_physics::spring::SpringParams;
 use airtens_physics::wind::{Shear, TurbulenceField, TurbulenceSpec, WindState};
@@ -59,23 +59,6 @@ pub struct PhysicsEngine {
     /// The shear last handed to the engine (which checks it).
     #[reflect(ignore)]
     pub(crate) given_shear: Option<airtens_physics::wind::Shear>,
-}
-
-/// One of the engine's elements (by handle) that an entity is.
-#[derive(Clone, Copy, Debug)]
-pub(crate) enum Element {
-    /// A particle.
-    Particle(ParticleId),
-    /// A rod.
-    Rod(RodId),
-    /// A cable.
-    Cable(CableId),
-    /// A foil.
-    Foil(FoilId),
-    /// A tether.
-    Tether(TetherId),
-    /// A kite.
-    Kite(KiteId),
 }
 
 /// Entities and their handles, in simulation order.
@@ -698,21 +681,23 @@ impl PhysicsEngine {
     /// Binds entities spawned from the engine's own elements to them
     /// (`crate::spawn_blueprint` and the kites' spawns: the engine added
     /// the structure, and its parts were spawned from what it returned).
-    pub(crate) fn bind(&mut self, world: &mut World, parts: &[(Entity, Element)]) {
+    pub(crate) fn bind(&mut self, world: &mut World, parts: &[(Entity, ElementId)]) {
         for &(e, element) in parts {
             match element {
-                Element::Particle(id) => {
+                ElementId::Particle(id) => {
                     name_particle(world, e, self.sim.particle_mut(id).expect("in the engine"));
                     self.record_particle(e, id);
                     if let Some(mut handle) = world.get_mut::<ParticleHandle>(e) {
                         handle.0 = Some(id);
                     }
                 }
-                Element::Rod(id) => self.record_rod(world, e, id),
-                Element::Cable(id) => self.record_cable(world, e, id),
-                Element::Foil(id) => self.record_foil(world, e, id),
-                Element::Tether(id) => self.record_tether(world, e, id),
-                Element::Kite(id) => self.record_kite(world, e, id),
+                ElementId::Rod(id) => self.record_rod(world, e, id),
+                ElementId::Cable(id) => self.record_cable(world, e, id),
+                ElementId::Foil(id) => self.record_foil(world, e, id),
+                ElementId::Tether(id) => self.record_tether(world, e, id),
+                ElementId::Kite(id) => self.record_kite(world, e, id),
+                // (A spawned structure has neither.)
+                ElementId::Obstacle(_) | ElementId::World => {}
             }
         }
     }

@@ -6,7 +6,7 @@
 use crate::attachment::Attachment;
 use crate::cable::{Cable, CableActuator};
 use crate::convert::to_bevy;
-use crate::engine::{Element, PhysicsEngine};
+use crate::engine::PhysicsEngine;
 use crate::foil::Foil;
 use crate::kite::{Kite, SteeredCable};
 use crate::particle::Particle;
@@ -15,7 +15,7 @@ use crate::tether::{GroundAnchor, Tether};
 use airtens_physics::blueprint::Blueprint;
 use airtens_physics::design::{DesignError, KiteBlueprint, KiteDesign};
 use airtens_physics::sim::{
-    BlueprintIds, CableId, KiteParts, ParticleId, Point, RodId, Simulation,
+    BlueprintIds, CableId, ElementId, KiteParts, ParticleId, Point, RodId, Simulation,
 };
 use bevy::math::DVec3;
 use bevy::platform::collections::HashMap;
@@ -61,6 +61,8 @@ struct SpawnedParts {
     foils: Vec<Entity>,
     tethers: Vec<Entity>,
     anchors: Vec<Entity>,
+    /// The entity of each of the engine's particles (free ones and nodes).
+    particle_of: HashMap<ParticleId, Entity>,
 }
 
 /// Adds `built` to the app's engine and spawns its parts as children of
@@ -114,19 +116,19 @@ fn spawn_from(
             .particles
             .iter()
             .chain(parts.rod_nodes.iter().flatten());
-        let mut bound: Vec<(Entity, Element)> = particle_entities
+        let mut bound: Vec<(Entity, ElementId)> = particle_entities
             .zip(particles)
-            .map(|(&e, &id)| (e, Element::Particle(id)))
+            .map(|(&e, &id)| (e, ElementId::Particle(id)))
             .collect();
-        let rods = ids.rods.iter().map(|&id| Element::Rod(id));
-        let cables = ids.cables.iter().map(|&id| Element::Cable(id));
-        let foils = ids.foils.iter().map(|&id| Element::Foil(id));
-        let tethers = ids.tethers.iter().map(|&id| Element::Tether(id));
+        let rods = ids.rods.iter().map(|&id| ElementId::Rod(id));
+        let cables = ids.cables.iter().map(|&id| ElementId::Cable(id));
+        let foils = ids.foils.iter().map(|&id| ElementId::Foil(id));
+        let tethers = ids.tethers.iter().map(|&id| ElementId::Tether(id));
         bound.extend(parts.rods.iter().copied().zip(rods));
         bound.extend(parts.cables.iter().copied().zip(cables));
         bound.extend(parts.foils.iter().copied().zip(foils));
         bound.extend(parts.tethers.iter().copied().zip(tethers));
-        bound.extend(kite.map(|id| (root, Element::Kite(id))));
+        bound.extend(kite.map(|id| (root, ElementId::Kite(id))));
         engine.bind(world, &bound);
     }
 }
@@ -180,7 +182,7 @@ fn spawn_parts(
             world.spawn((name, rod, ChildOf(root))).id()
         })
         .collect();
-    let particle_entity: HashMap<ParticleId, Entity> = ids
+    let particle_of: HashMap<ParticleId, Entity> = ids
         .particles
         .iter()
         .chain(ids.rod_nodes.iter().flatten())
@@ -190,7 +192,7 @@ fn spawn_parts(
     let rod_entity: HashMap<RodId, Entity> =
         ids.rods.iter().copied().zip(rods.iter().copied()).collect();
     let point = |p: Point| match p {
-        Point::Particle(id) => Attachment::Particle(particle_entity[&id]),
+        Point::Particle(id) => Attachment::Particle(particle_of[&id]),
         Point::OnRod { rod, fraction } => Attachment::OnRod {
             rod: rod_entity[&rod],
             fraction,
@@ -276,6 +278,7 @@ fn spawn_parts(
         foils,
         tethers,
         anchors,
+        particle_of,
     }
 }
 
@@ -285,19 +288,6 @@ fn kite_component(parts: &KiteParts, ids: &BlueprintIds, spawned: &SpawnedParts)
     let index = |list: &[RodId], id: RodId| list.iter().position(|&r| r == id).expect("a part");
     let rod = |id: RodId| spawned.rods[index(&ids.rods, id)];
     let nodes = |id: RodId| spawned.rod_nodes[index(&ids.rods, id)].clone();
-    let particle: HashMap<ParticleId, Entity> = ids
-        .particles
-        .iter()
-        .chain(ids.rod_nodes.iter().flatten())
-        .copied()
-        .zip(
-            spawned
-                .particles
-                .iter()
-                .chain(spawned.rod_nodes.iter().flatten())
-                .copied(),
-        )
-        .collect();
     let cable =
         |id: CableId| spawned.cables[ids.cables.iter().position(|&c| c == id).expect("a part")];
     let tether = ids
@@ -313,7 +303,11 @@ fn kite_component(parts: &KiteParts, ids: &BlueprintIds, spawned: &SpawnedParts)
         rods: parts.rods.iter().map(|&r| rod(r)).collect(),
         spine_nodes: nodes(parts.spine),
         spar_nodes: nodes(parts.spar),
-        particles: parts.particles.iter().map(|p| particle[p]).collect(),
+        particles: parts
+            .particles
+            .iter()
+            .map(|p| spawned.particle_of[p])
+            .collect(),
         cables: parts.cables.iter().map(|&c| cable(c)).collect(),
         cable_names: parts.cable_names.clone(),
         foils: parts

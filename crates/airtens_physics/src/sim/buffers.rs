@@ -239,6 +239,39 @@ impl Buffers {
         self.ids.len()
     }
 
+    /// Where the structures from `g` on begin in the element lists: rods,
+    /// cables, foils and tethers (each list is in structure order).
+    pub fn elements_from(&self, g: usize) -> [usize; 4] {
+        let (group, first) = (&self.group, self.group_start[g]);
+        [
+            self.rods.partition_point(|r| r.first < first),
+            self.cables.partition_point(|c| group[c.ends[0].i] < g),
+            self.foils.partition_point(|f| group[f.corners[0].i] < g),
+            self.tethers.partition_point(|t| group[t.end.i] < g),
+        ]
+    }
+
+    /// Moves every element's particle indices by `by` (the arrays were
+    /// re-indexed: split off from others, or about to join them after
+    /// others). The cable terms move on their own.
+    pub fn shift_elements(&mut self, by: isize) {
+        for r in &mut self.rods {
+            r.first = r
+                .first
+                .checked_add_signed(by)
+                .expect("a shifted index stays in range");
+        }
+        for c in &mut self.cables {
+            c.ends = c.ends.map(|p| p.shifted(by));
+        }
+        for f in &mut self.foils {
+            f.corners = f.corners.map(|p| p.shifted(by));
+        }
+        for t in &mut self.tethers {
+            t.shift_points(|p| p.shifted(by));
+        }
+    }
+
     /// Whether every given position, velocity and mass is finite (a quick
     /// test before [`Self::freeze_groups`] looks particle by particle).
     pub fn given_finite(&self) -> bool {

@@ -251,12 +251,17 @@ fn split(b: &mut Buffers, cuts: &[usize], islands: &mut [Island]) {
         d.dv.clear();
         d.dv.resize(p1 - p0, Vector3::zeros());
 
-        let rods = b.rods.partition_point(|r| r.first < p1);
+        // (The islands before this one took their elements already.)
+        let [rods, cables, foils, tethers] = b.elements_from(g1);
         d.rods.clear();
-        d.rods.extend(b.rods.drain(..rods).map(|mut r| {
-            r.first -= p0;
-            r
-        }));
+        d.rods.extend(b.rods.drain(..rods));
+        d.cables.clear();
+        d.cables.extend(b.cables.drain(..cables));
+        d.foils.clear();
+        d.foils.extend(b.foils.drain(..foils));
+        d.tethers.clear();
+        d.tethers.extend(b.tethers.drain(..tethers));
+        d.shift_elements(-(p0 as isize));
         d.rod_of.clear();
         d.rod_of.extend(
             b.rod_of[p0..p1]
@@ -268,25 +273,6 @@ fn split(b: &mut Buffers, cuts: &[usize], islands: &mut [Island]) {
         d.free.clear();
         d.free.extend(b.free[free].iter().map(|i| i - p0));
 
-        let (group, down) = (&b.group, -(p0 as isize));
-        let cables = b.cables.partition_point(|c| group[c.ends[0].i] < g1);
-        d.cables.clear();
-        d.cables.extend(b.cables.drain(..cables).map(|mut c| {
-            c.ends = c.ends.map(|p| p.shifted(down));
-            c
-        }));
-        let foils = b.foils.partition_point(|f| group[f.corners[0].i] < g1);
-        d.foils.clear();
-        d.foils.extend(b.foils.drain(..foils).map(|mut f| {
-            f.corners = f.corners.map(|p| p.shifted(down));
-            f
-        }));
-        let tethers = b.tethers.partition_point(|t| group[t.end.i] < g1);
-        d.tethers.clear();
-        d.tethers.extend(b.tethers.drain(..tethers).map(|mut t| {
-            t.shift_points(|p| p.shifted(down));
-            t
-        }));
         b.cable_links
             .move_front_into(g1, p0, g0, &mut d.cable_links);
 
@@ -315,27 +301,16 @@ fn merge(b: &mut Buffers, islands: &mut [Island]) {
             )*};
         }
         copy_back!(position, velocity, force, inv_mass, pinned, coupling);
-        let (g1, up) = (g0 + d.group_frozen.len(), p0 as isize);
+        let g1 = g0 + d.group_frozen.len();
         b.group_frozen[g0..g1].copy_from_slice(&d.group_frozen);
         for (to, from) in b.group_names[g0..g1].iter_mut().zip(&mut d.group_names) {
             *to = std::mem::take(from);
         }
-        b.rods.extend(d.rods.drain(..).map(|mut r| {
-            r.first += p0;
-            r
-        }));
-        b.cables.extend(d.cables.drain(..).map(|mut c| {
-            c.ends = c.ends.map(|p| p.shifted(up));
-            c
-        }));
-        b.foils.extend(d.foils.drain(..).map(|mut f| {
-            f.corners = f.corners.map(|p| p.shifted(up));
-            f
-        }));
-        b.tethers.extend(d.tethers.drain(..).map(|mut t| {
-            t.shift_points(|p| p.shifted(up));
-            t
-        }));
+        d.shift_elements(p0 as isize);
+        b.rods.append(&mut d.rods);
+        b.cables.append(&mut d.cables);
+        b.foils.append(&mut d.foils);
+        b.tethers.append(&mut d.tethers);
         b.cable_links.append_from(&mut d.cable_links, p0, g0);
         b.wind_failures.append(&mut d.wind_failures);
         b.coupling_age = d.coupling_age;

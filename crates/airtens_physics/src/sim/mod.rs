@@ -817,17 +817,17 @@ impl Simulation {
         }
         self.report_wind_failures();
         let since = self.time - self.stable_at;
+        let fresh_groups = self.fresh_groups.take();
         if self.stable_due || since >= ESTIMATE_EVERY || since.is_nan() {
             self.stable = self.buffers.stable_step();
             self.stable_at = self.time;
             self.stable_due = false;
-        } else if let Some(g) = self.fresh_groups.take() {
+        } else if let Some(g) = fresh_groups {
             // Structures appended since: the others' estimate stands.
             let fresh = self.buffers.take_groups_from(g);
             self.stable = self.stable.min(fresh.stable_step());
             self.buffers.append(fresh);
         }
-        self.fresh_groups = None;
         self.buffers.store(&mut self.elements);
         let mean_wind = self.wind.spec.mean();
         let (elements, time) = (&self.elements, self.time);

@@ -134,15 +134,9 @@ impl Buffers {
             if self.ids[p0..p1].iter().any(|&id| e.particles.contains(id)) {
                 return None;
             }
-            let group = &self.group;
-            let rods = self.rods.partition_point(|r| r.first < p0)
-                ..self.rods.partition_point(|r| r.first < p1);
-            let cables = self.cables.partition_point(|c| group[c.ends[0].i] < g)
-                ..self.cables.partition_point(|c| group[c.ends[0].i] <= g);
-            let foils = self.foils.partition_point(|f| group[f.corners[0].i] < g)
-                ..self.foils.partition_point(|f| group[f.corners[0].i] <= g);
-            let tethers = self.tethers.partition_point(|t| group[t.end.i] < g)
-                ..self.tethers.partition_point(|t| group[t.end.i] <= g);
+            let ([r0, c0, f0, t0], [r1, c1, f1, t1]) =
+                (self.elements_from(g), self.elements_from(g + 1));
+            let (rods, cables, foils, tethers) = (r0..r1, c0..c1, f0..f1, t0..t1);
             let all_gone = self.rods[rods.clone()]
                 .iter()
                 .all(|r| !e.rods.contains(r.id))
@@ -234,13 +228,7 @@ impl Buffers {
                 d.$field = self.$field.split_off(p0);
             )*};
         }
-        // The element lists split where their structures do (each is in
-        // structure order).
-        let group = &self.group;
-        let cables = self.cables.partition_point(|c| group[c.ends[0].i] < g0);
-        let foils = self.foils.partition_point(|f| group[f.corners[0].i] < g0);
-        let tethers = self.tethers.partition_point(|t| group[t.end.i] < g0);
-        let rods = self.rods.partition_point(|r| r.first < p0);
+        let [rods, cables, foils, tethers] = self.elements_from(g0);
         let free = self.free.partition_point(|&i| i < p0);
         take!(
             ids,
@@ -257,7 +245,6 @@ impl Buffers {
             coupling,
             dv
         );
-        let down = -(p0 as isize);
         d.group = self
             .group
             .split_off(p0)
@@ -269,9 +256,10 @@ impl Buffers {
         d.group_frozen = self.group_frozen.split_off(g0);
         d.group_names = self.group_names.split_off(g0);
         d.rods = self.rods.split_off(rods);
-        for r in &mut d.rods {
-            r.first -= p0;
-        }
+        d.cables = self.cables.split_off(cables);
+        d.foils = self.foils.split_off(foils);
+        d.tethers = self.tethers.split_off(tethers);
+        d.shift_elements(-(p0 as isize));
         d.rod_of = self
             .rod_of
             .split_off(p0)
@@ -284,18 +272,6 @@ impl Buffers {
             .into_iter()
             .map(|i| i - p0)
             .collect();
-        d.cables = self.cables.split_off(cables);
-        for c in &mut d.cables {
-            c.ends = c.ends.map(|p| p.shifted(down));
-        }
-        d.foils = self.foils.split_off(foils);
-        for f in &mut d.foils {
-            f.corners = f.corners.map(|p| p.shifted(down));
-        }
-        d.tethers = self.tethers.split_off(tethers);
-        for t in &mut d.tethers {
-            t.shift_points(|p| p.shifted(down));
-        }
         self.cable_links.split_off_into(g0, p0, &mut d.cable_links);
         for id in &d.ids {
             self.slot_to_index[id.index() as usize] = usize::MAX;
@@ -323,7 +299,6 @@ impl Buffers {
     /// stepping counters are dropped: these arrays' stay).
     pub(crate) fn append(&mut self, mut other: Buffers) {
         let (p0, g0, r0) = (self.len(), self.group_frozen.len(), self.rods.len());
-        let up = p0 as isize;
         macro_rules! extend {
             ($($field:ident),*) => {$(
                 self.$field.append(&mut other.$field);
@@ -353,10 +328,11 @@ impl Buffers {
         }
         self.group_start
             .extend(other.group_start.iter().skip(1).map(|p| p + p0));
-        self.rods.extend(other.rods.drain(..).map(|mut r| {
-            r.first += p0;
-            r
-        }));
+        other.shift_elements(p0 as isize);
+        self.rods.append(&mut other.rods);
+        self.cables.append(&mut other.cables);
+        self.foils.append(&mut other.foils);
+        self.tethers.append(&mut other.tethers);
         self.rod_of.extend(
             other
                 .rod_of
@@ -364,18 +340,6 @@ impl Buffers {
                 .map(|&r| if r == usize::MAX { r } else { r + r0 }),
         );
         self.free.extend(other.free.iter().map(|i| i + p0));
-        self.cables.extend(other.cables.drain(..).map(|mut c| {
-            c.ends = c.ends.map(|p| p.shifted(up));
-            c
-        }));
-        self.foils.extend(other.foils.drain(..).map(|mut f| {
-            f.corners = f.corners.map(|p| p.shifted(up));
-            f
-        }));
-        self.tethers.extend(other.tethers.drain(..).map(|mut t| {
-            t.shift_points(|p| p.shifted(up));
-            t
-        }));
         self.cable_links.append_from(&mut other.cable_links, p0, g0);
         for i in p0..self.len() {
             let slot = self.ids[i].index() as usize;
