@@ -50,7 +50,7 @@ fn an_anchor_follows_its_holder_and_feels_the_pull() {
     assert!(pull.tension > 50.0 && (pull.tension - t.tension).abs() < 1e-9);
     assert!((pull.force.length() - t.tension).abs() < 1e-6 * t.tension);
     let sample = app.world().get::<KiteSample>(kite).unwrap().clone();
-    assert!(pull.force.normalize().dot(sample.tether.normalize()) > 0.999);
+    assert!(pull.force.normalize().dot(sample.tether().normalize()) > 0.999);
     // Walking downwind takes wind off the kite: less pull than standing.
     assert!(
         pull.tension < still.tension,

@@ -197,7 +197,7 @@ fn the_same_seed_gives_the_same_flight_bit_for_bit() {
         f.run()
             .samples
             .iter()
-            .map(|s| s.centre_of_mass.to_array().map(f64::to_bits))
+            .map(|s| s.centre_of_mass().to_array().map(f64::to_bits))
             .collect::<Vec<_>>()
     };
     let a = noisy(5);
@@ -252,11 +252,11 @@ fn telemetry_follows_a_tether_tied_to_a_point_along_a_rod() {
     let p = |i: usize| app.world().get::<Particle>(nodes[i]).unwrap().position;
     let expected = (p(4) + p(5)) * 0.5;
     assert!(
-        (sample.tether - expected).length() < 1e-12,
+        (sample.tether() - expected).length() < 1e-12,
         "{:?} vs {expected:?}",
-        sample.tether
+        sample.tether()
     );
-    assert!((sample.tether.length() - 30.0).abs() < 0.1);
+    assert!((sample.tether().length() - 30.0).abs() < 0.1);
 }
 
 #[test]

@@ -145,11 +145,6 @@ pub(crate) fn fly_figure_eights(
         if sample.time <= 0.0 {
             continue;
         }
-        steering.input = pilot.0.input(
-            &to_core(sample.tether),
-            &to_core(sample.velocity),
-            &wind,
-            dt,
-        );
+        steering.input = pilot.0.input(&sample.tether, &sample.velocity, &wind, dt);
     }
 }

@@ -5,7 +5,7 @@ use airtens_physics::bending::{BendingLaw, TorsionScaling};
 use airtens_physics::foil::FoilModel;
 use airtens_physics::ground::GroundMaterial;
 use airtens_physics::rod::RodSpec;
-use airtens_physics::sim::{FlightState, Integrator, Settings, StepLimit, StepRule};
+use airtens_physics::sim::{FlightState, Integrator, KiteSample, Settings, StepLimit, StepRule};
 use airtens_physics::wind::{Shear, WindModel};
 use bevy::reflect::reflect_remote;
 
@@ -238,4 +238,43 @@ pub enum StepLimitReflect {
     MostSubsteps,
     /// Given, not chosen.
     Given,
+}
+
+/// Reflection of [`KiteSample`] (its vectors, core vectors, and its margins
+/// are not reflected: the plugin's sample gives the vectors in Bevy's types).
+#[reflect_remote(KiteSample)]
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct KiteSampleReflect {
+    /// Simulated time, s.
+    pub time: f64,
+    /// Centre of mass, m.
+    #[reflect(ignore)]
+    pub centre_of_mass: airtens_physics::Vector3,
+    /// Velocity of the centre of mass, m/s.
+    #[reflect(ignore)]
+    pub velocity: airtens_physics::Vector3,
+    /// From the anchor to the tether's end, m.
+    #[reflect(ignore)]
+    pub tether: airtens_physics::Vector3,
+    /// Tether tension, N.
+    pub tether_tension: f64,
+    /// Tether elevation, degrees.
+    pub elevation: f64,
+    /// Steering angle, degrees.
+    pub steering_angle: f64,
+    /// The report's oscillation measure, m.
+    pub oscillation: f64,
+    /// Steering input in force, in `[-1, 1]`.
+    pub steering_input: f64,
+    /// Every cable's tension, N.
+    pub cable_tensions: Vec<f64>,
+    /// The kite's windward normal.
+    #[reflect(ignore)]
+    pub normal: airtens_physics::Vector3,
+    /// Each member with a stated limit: its load against it.
+    #[reflect(ignore)]
+    pub margins: Vec<airtens_physics::sim::margins::Margin>,
+    /// Flight state.
+    #[reflect(remote = FlightStateReflect)]
+    pub state: FlightState,
 }

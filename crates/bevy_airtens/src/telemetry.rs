@@ -28,97 +28,66 @@ pub struct KiteFlight(
     #[reflect(remote = crate::reflect_remote::FlightStateReflect)] pub FlightState,
 );
 
-/// One kite's state after a fixed tick: on the kite entity (the latest), in
-/// [`KiteTelemetry`], and sent as a message every tick.
-#[derive(Component, Message, Reflect, Clone, Debug, PartialEq)]
+/// One kite's state after a fixed tick: the engine's sample
+/// ([`sim::KiteSample`]: its time, tensions, angles, margins and state
+/// through `Deref`) with the kite's entity, and its vectors in Bevy's types
+/// ([`KiteSample::centre_of_mass`], [`KiteSample::velocity`],
+/// [`KiteSample::tether`], [`KiteSample::normal`]). On the kite entity (the
+/// latest), in [`KiteTelemetry`], and sent as a message every tick.
+#[derive(Component, Message, Reflect, Clone, Debug, PartialEq, Deref)]
 #[reflect(Component)]
 pub struct KiteSample {
     /// The kite's root entity.
     pub kite: Entity,
-    /// Simulated time, s.
-    pub time: f64,
-    /// Centre of mass, m.
-    pub centre_of_mass: DVec3,
-    /// Velocity of the centre of mass, m/s.
-    pub velocity: DVec3,
-    /// From the anchor to the tether's end, m.
-    pub tether: DVec3,
-    /// Tether tension, N.
-    pub tether_tension: f64,
-    /// Tether elevation, degrees.
-    pub elevation: f64,
-    /// Steering angle (tether against mean wind on the ground; positive to
-    /// the right seen from the anchor facing downwind), degrees.
-    pub steering_angle: f64,
-    /// The report's oscillation measure: horizontal distance of the centre of
-    /// mass from the line through the anchor along the mean wind (positive to
-    /// the right), m.
-    pub oscillation: f64,
-    /// Steering input in force, in `[-1, 1]`.
-    pub steering_input: f64,
-    /// Every cable's tension, N, in the order of [`crate::Kite::cable_names`].
-    pub cable_tensions: Vec<f64>,
-    /// The kite's windward normal (unit).
-    pub normal: DVec3,
-    /// Each member with a stated limit (a rod given as a tube, a cable with
-    /// a breaking strength): its load against it (the engine's margins, not
-    /// reflected).
-    #[reflect(ignore)]
-    pub margins: Vec<MemberMargin>,
-    /// Flight state.
-    #[reflect(remote = crate::reflect_remote::FlightStateReflect)]
-    pub state: FlightState,
-}
-
-impl KiteSample {
-    /// The member nearest its limit (`None` if no member states one); a
-    /// margin that is not a number counts as the smallest
-    /// ([`sim::margins::smallest`]).
-    pub fn smallest_margin(&self) -> Option<&MemberMargin> {
-        sim::margins::smallest(&self.margins)
-    }
+    /// What the engine measured.
+    #[deref]
+    #[reflect(remote = crate::reflect_remote::KiteSampleReflect)]
+    pub engine: sim::KiteSample,
 }
 
 impl Default for KiteSample {
     fn default() -> Self {
         KiteSample {
             kite: Entity::PLACEHOLDER,
-            time: 0.0,
-            centre_of_mass: DVec3::ZERO,
-            velocity: DVec3::ZERO,
-            tether: DVec3::ZERO,
-            tether_tension: 0.0,
-            elevation: 0.0,
-            steering_angle: 0.0,
-            oscillation: 0.0,
-            steering_input: 0.0,
-            cable_tensions: Vec::new(),
-            normal: DVec3::ZERO,
-            margins: Vec::new(),
-            state: FlightState::Flying,
+            engine: sim::KiteSample::default(),
         }
     }
 }
 
 impl KiteSample {
-    /// The engine's sample of `kite`, in Bevy's types.
+    /// The engine's sample of `kite`.
     pub fn from_engine(kite: Entity, s: &sim::KiteSample) -> Self {
         KiteSample {
             kite,
-            time: s.time,
-            centre_of_mass: to_bevy(&s.centre_of_mass),
-            velocity: to_bevy(&s.velocity),
-            tether: to_bevy(&s.tether),
-            tether_tension: s.tether_tension,
-            elevation: s.elevation,
-            steering_angle: s.steering_angle,
-            oscillation: s.oscillation,
-            steering_input: s.steering_input,
-            cable_tensions: s.cable_tensions.clone(),
-            normal: to_bevy(&s.normal),
-            margins: s.margins.clone(),
-            state: s.state,
+            engine: s.clone(),
         }
+    }
+
+    /// Centre of mass, m.
+    pub fn centre_of_mass(&self) -> DVec3 {
+        to_bevy(&self.engine.centre_of_mass)
+    }
+
+    /// Velocity of the centre of mass, m/s.
+    pub fn velocity(&self) -> DVec3 {
+        to_bevy(&self.engine.velocity)
+    }
+
+    /// From the anchor to the tether's end, m.
+    pub fn tether(&self) -> DVec3 {
+        to_bevy(&self.engine.tether)
+    }
+
+    /// The kite's windward normal (unit, or zero if its rods are degenerate).
+    pub fn normal(&self) -> DVec3 {
+        to_bevy(&self.engine.normal)
+    }
+
+    /// The member nearest its limit (`None` if no member states one); a
+    /// margin that is not a number counts as the smallest
+    /// ([`sim::margins::smallest`]).
+    pub fn smallest_margin(&self) -> Option<&MemberMargin> {
+        sim::margins::smallest(&self.engine.margins)
     }
 }
 

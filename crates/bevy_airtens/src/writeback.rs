@@ -262,21 +262,31 @@ pub(crate) fn publish(
             peak_force: c.peak_force,
         }
     }));
-    telemetry.samples.clear();
+    // (The samples already held are overwritten in place: their lists keep
+    // their allocations.)
+    let mut kept = 0;
     for &(e, id) in &engine.maps.kites {
         let Some(kite) = sim.kite(id) else { continue };
         let Some(s) = kite.sample() else { continue };
-        let sample = KiteSample::from_engine(e, s);
         if let Ok((mut on_kite, mut state)) = kites.get_mut(e) {
-            *on_kite = sample.clone();
+            on_kite.kite = e;
+            on_kite.engine.clone_from(s);
             let now = kite.state;
             if **state != now {
                 **state = now;
             }
         }
-        samples.write(sample.clone());
-        telemetry.samples.push(sample);
+        samples.write(KiteSample::from_engine(e, s));
+        match telemetry.samples.get_mut(kept) {
+            Some(held) => {
+                held.kite = e;
+                held.engine.clone_from(s);
+            }
+            None => telemetry.samples.push(KiteSample::from_engine(e, s)),
+        }
+        kept += 1;
     }
+    telemetry.samples.truncate(kept);
     crashes.write_batch(events.crashes.iter().map(|c| KiteCrashed {
         kite: entity_of(sim, ElementId::Kite(c.kite)),
         time: c.time,

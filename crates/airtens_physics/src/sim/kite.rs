@@ -180,7 +180,7 @@ pub struct KiteParts {
 }
 
 /// One kite's state after an advance.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Debug, Default, PartialEq)]
 pub struct KiteSample {
     /// Simulated time, s.
     pub time: f64,
@@ -212,6 +212,31 @@ pub struct KiteSample {
     pub margins: Vec<Margin>,
     /// Flight state.
     pub state: FlightState,
+}
+
+impl Clone for KiteSample {
+    fn clone(&self) -> Self {
+        let mut copy = KiteSample::default();
+        copy.clone_from(self);
+        copy
+    }
+
+    /// Field by field: the lists keep their allocations.
+    fn clone_from(&mut self, s: &Self) {
+        self.time = s.time;
+        self.centre_of_mass = s.centre_of_mass;
+        self.velocity = s.velocity;
+        self.tether = s.tether;
+        self.tether_tension = s.tether_tension;
+        self.elevation = s.elevation;
+        self.steering_angle = s.steering_angle;
+        self.oscillation = s.oscillation;
+        self.steering_input = s.steering_input;
+        self.cable_tensions.clone_from(&s.cable_tensions);
+        self.normal = s.normal;
+        self.margins.clone_from(&s.margins);
+        self.state = s.state;
+    }
 }
 
 impl KiteSample {
