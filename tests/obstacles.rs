@@ -35,9 +35,7 @@ fn a_kite_falls_onto_a_box_entity_and_rests_on_it() {
         .world_mut()
         .spawn((
             Name::new("crate"),
-            Obstacle::new(ObstacleShape::Cuboid {
-                half_extents: DVec3::new(20.0, 1.0, 20.0),
-            }),
+            Obstacle::new(ObstacleShape::cuboid(DVec3::new(20.0, 1.0, 20.0))),
             Transform::from_xyz(20.0, (top - 1.0) as f32, 0.0),
         ))
         .id();

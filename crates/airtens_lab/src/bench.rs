@@ -612,9 +612,7 @@ pub fn obstacle_table(
                         half_length: 2.0,
                     }
                 } else {
-                    ObstacleShape::Cuboid {
-                        half_extents: bevy::math::DVec3::new(0.5, 2.0, 0.5),
-                    }
+                    ObstacleShape::cuboid(bevy::math::DVec3::new(0.5, 2.0, 0.5))
                 };
                 app.world_mut().spawn((Obstacle::new(shape), at));
             }

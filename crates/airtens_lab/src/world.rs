@@ -119,9 +119,7 @@ pub fn world_app(lab: &Lab, case: WorldCase, step: StepMode) -> (App, Entity) {
             radius: 0.1,
             half_length: 2.0,
         },
-        ObstacleShape::Cuboid {
-            half_extents: bevy::math::DVec3::new(0.5, 2.0, 0.5),
-        },
+        ObstacleShape::cuboid(bevy::math::DVec3::new(0.5, 2.0, 0.5)),
     ];
     for k in 0..case.obstacles {
         app.world_mut()

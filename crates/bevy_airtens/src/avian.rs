@@ -16,7 +16,7 @@
 //!
 //! Add [`AirtensAvianPlugin`] after avian's `PhysicsPlugins` and ours.
 
-use crate::obstacle::{Obstacle, ObstacleShape};
+use crate::obstacle::{Obstacle, ObstacleShape, ObstacleShapes};
 use crate::tether::{AnchorFollows, AnchorPull, GroundAnchor};
 use avian3d::parry::shape::TypedShape;
 use avian3d::prelude::{Collider, Forces, Friction, Restitution, RigidBody, Sensor};
@@ -51,13 +51,11 @@ pub fn obstacle_shape(collider: &Collider) -> Result<ObstacleShape, String> {
         TypedShape::Ball(b) => ObstacleShape::Sphere {
             radius: v(b.radius),
         },
-        TypedShape::Cuboid(c) => ObstacleShape::Cuboid {
-            half_extents: DVec3::new(
-                v(c.half_extents.x),
-                v(c.half_extents.y),
-                v(c.half_extents.z),
-            ),
-        },
+        TypedShape::Cuboid(c) => ObstacleShape::cuboid(DVec3::new(
+            v(c.half_extents.x),
+            v(c.half_extents.y),
+            v(c.half_extents.z),
+        )),
         TypedShape::Cylinder(c) => ObstacleShape::Cylinder {
             radius: v(c.radius),
             half_length: v(c.half_height),
@@ -74,9 +72,9 @@ pub fn obstacle_shape(collider: &Collider) -> Result<ObstacleShape, String> {
                 half_length: v(a.y.abs()),
             }
         }
-        TypedShape::HalfSpace(h) => ObstacleShape::HalfSpace {
-            normal: DVec3::new(v(h.normal.x), v(h.normal.y), v(h.normal.z)),
-        },
+        TypedShape::HalfSpace(h) => {
+            ObstacleShape::half_space(DVec3::new(v(h.normal.x), v(h.normal.y), v(h.normal.z)))
+        }
         _ => return Err(format!("a {:?}", shape.shape_type())),
     })
 }

@@ -35,7 +35,7 @@ mod tests {
         assert_eq!(
             ObstacleShape::cuboid(Vec3::splat(0.5)),
             ObstacleShape::Cuboid {
-                half_extents: DVec3::splat(0.5)
+                half_extents: airtens_physics::Vector3::repeat(0.5)
             }
         );
         assert_eq!(

@@ -623,7 +623,7 @@ impl PhysicsEngine {
             else {
                 continue;
             };
-            let mut obstacle = sim::Obstacle::new(o.shape.to_core(), motion.placement());
+            let mut obstacle = sim::Obstacle::new(o.shape.clone(), motion.placement());
             obstacle.material.restitution = o.restitution;
             obstacle.material.friction = o.friction;
             obstacle.label = label(world, e);
@@ -860,7 +860,7 @@ pub(crate) fn sync_in(
             r.material.restitution = o.restitution;
             r.material.friction = o.friction;
             if o.is_changed() {
-                r.shape = o.shape.to_core();
+                r.shape.clone_from(&o.shape);
             }
         }
     }

@@ -78,7 +78,7 @@ pub use engine::{KiteAnalysis, PhysicsEngine};
 pub use foil::{Foil, FoilState};
 pub use kite::{Kite, KiteSteering, SteeredCable, spawn_kite, spawn_kite_design};
 pub use messages::{GroundContact, RodContact, SimulationError, StructureFrozen};
-pub use obstacle::{Obstacle, ObstacleContact, ObstacleMotion, ObstacleShape};
+pub use obstacle::{Obstacle, ObstacleContact, ObstacleMotion, ObstacleShape, ObstacleShapes};
 pub use particle::{Particle, ParticleHandle};
 pub use plugin::{AirtensAppExt, AirtensPlugin, AirtensPlugins, AirtensSystems};
 pub use reflect_remote::{
@@ -139,10 +139,10 @@ pub mod prelude {
         ControlSystems, ErrorKind, FigureEightPilot, FlightState, Foil, FoilState, ForceContext,
         ForceLaw, GroundAnchor, GroundContact, Integrator, Kite, KiteAssetPlugin, KiteCrashed,
         KiteDesignAsset, KiteFlight, KiteSample, KiteSpawnFailed, KiteSteering, KiteTelemetry,
-        MarginKind, MemberMargin, Obstacle, ObstacleContact, ObstacleShape, Particle,
-        PhysicsEngine, PhysicsSettings, Rod, RodContact, SimulationClock, SimulationError,
-        SpawnKite, SteeringAngleHold, StepLimit, StepMode, StepRule, Structure, StructureFrozen,
-        Tether, Wind, spawn_blueprint, spawn_kite, spawn_kite_design,
+        MarginKind, MemberMargin, Obstacle, ObstacleContact, ObstacleShape, ObstacleShapes,
+        Particle, PhysicsEngine, PhysicsSettings, Rod, RodContact, SimulationClock,
+        SimulationError, SpawnKite, SteeringAngleHold, StepLimit, StepMode, StepRule, Structure,
+        StructureFrozen, Tether, Wind, spawn_blueprint, spawn_kite, spawn_kite_design,
     };
     #[cfg(feature = "keyboard")]
     pub use crate::{KeyBindings, KeyboardSteered, KiteKeyboardPlugin};

@@ -11,126 +11,55 @@ use bevy::math::{DQuat, DVec3};
 use bevy::prelude::*;
 
 /// An obstacle's shape, in the entity's frame (scale is not applied: give
-/// the sizes here).
-#[derive(Reflect, Clone, Debug, PartialEq)]
-pub enum ObstacleShape {
-    /// Everything below the plane through the origin with this upward
-    /// normal (sloped ground).
-    HalfSpace {
-        /// Outward normal.
-        normal: DVec3,
-    },
-    /// A box centred on the origin.
-    Cuboid {
-        /// Half its size along each axis, m.
-        half_extents: DVec3,
-    },
-    /// A ball.
-    Sphere {
-        /// Radius, m.
-        radius: f64,
-    },
-    /// A capsule along the local Y axis.
-    Capsule {
-        /// Radius, m.
-        radius: f64,
-        /// Half the length of its axis, m.
-        half_length: f64,
-    },
-    /// A cylinder along the local Y axis (a pole, a trunk).
-    Cylinder {
-        /// Radius, m.
-        radius: f64,
-        /// Half its height, m.
-        half_length: f64,
-    },
-    /// Terrain: heights on a grid in X and Z centred on the origin, `rows`
-    /// along Z by `columns` along X, `spacing` apart.
-    HeightField {
-        /// Heights, row by row, m.
-        heights: Vec<f64>,
-        /// Samples along Z.
-        rows: usize,
-        /// Samples along X.
-        columns: usize,
-        /// Distance between samples, m.
-        spacing: f64,
-    },
+/// the sizes here): the engine's [`Shape`], itself. Build one from Bevy's
+/// types with [`ObstacleShapes`] (`ObstacleShape::cuboid(Vec3::splat(0.5))`).
+pub use airtens_physics::obstacle::Shape as ObstacleShape;
+
+/// Obstacle shapes from Bevy's types: sizes as `Vec3` or `DVec3`, `f32` or
+/// `f64` (in the prelude, so `ObstacleShape::cylinder(0.1, 2.0)` works).
+pub trait ObstacleShapes {
+    /// A box of `half_extents`, m.
+    fn cuboid(half_extents: impl Into<DVec3>) -> Self;
+    /// A ball of `radius`, m.
+    fn sphere(radius: impl Into<f64>) -> Self;
+    /// A cylinder along the local Y axis, `radius` and `half_length`, m.
+    fn cylinder(radius: impl Into<f64>, half_length: impl Into<f64>) -> Self;
+    /// A capsule along the local Y axis, `radius` and `half_length`, m.
+    fn capsule(radius: impl Into<f64>, half_length: impl Into<f64>) -> Self;
+    /// Everything below the plane through the origin with upward `normal`.
+    fn half_space(normal: impl Into<DVec3>) -> Self;
 }
 
-impl ObstacleShape {
-    /// A box of `half_extents` (`Vec3` or `DVec3`), m.
-    pub fn cuboid(half_extents: impl Into<DVec3>) -> Self {
-        ObstacleShape::Cuboid {
-            half_extents: half_extents.into(),
+impl ObstacleShapes for Shape {
+    fn cuboid(half_extents: impl Into<DVec3>) -> Self {
+        Shape::Cuboid {
+            half_extents: to_core(half_extents.into()),
         }
     }
 
-    /// A ball of `radius`, m.
-    pub fn sphere(radius: impl Into<f64>) -> Self {
-        ObstacleShape::Sphere {
+    fn sphere(radius: impl Into<f64>) -> Self {
+        Shape::Sphere {
             radius: radius.into(),
         }
     }
 
-    /// A cylinder along the local Y axis, `radius` and `half_length`, m.
-    pub fn cylinder(radius: impl Into<f64>, half_length: impl Into<f64>) -> Self {
-        ObstacleShape::Cylinder {
+    fn cylinder(radius: impl Into<f64>, half_length: impl Into<f64>) -> Self {
+        Shape::Cylinder {
             radius: radius.into(),
             half_length: half_length.into(),
         }
     }
 
-    /// A capsule along the local Y axis, `radius` and `half_length`, m.
-    pub fn capsule(radius: impl Into<f64>, half_length: impl Into<f64>) -> Self {
-        ObstacleShape::Capsule {
+    fn capsule(radius: impl Into<f64>, half_length: impl Into<f64>) -> Self {
+        Shape::Capsule {
             radius: radius.into(),
             half_length: half_length.into(),
         }
     }
 
-    /// Everything below the plane through the origin with upward `normal`.
-    pub fn half_space(normal: impl Into<DVec3>) -> Self {
-        ObstacleShape::HalfSpace {
-            normal: normal.into(),
-        }
-    }
-
-    /// The core's shape.
-    pub fn to_core(&self) -> Shape {
-        match self {
-            ObstacleShape::HalfSpace { normal } => Shape::HalfSpace {
-                normal: to_core(*normal),
-            },
-            ObstacleShape::Cuboid { half_extents } => Shape::Cuboid {
-                half_extents: to_core(*half_extents),
-            },
-            ObstacleShape::Sphere { radius } => Shape::Sphere { radius: *radius },
-            ObstacleShape::Capsule {
-                radius,
-                half_length,
-            } => Shape::Capsule {
-                radius: *radius,
-                half_length: *half_length,
-            },
-            ObstacleShape::Cylinder {
-                radius,
-                half_length,
-            } => Shape::Cylinder {
-                radius: *radius,
-                half_length: *half_length,
-            },
-            ObstacleShape::HeightField {
-                heights,
-                rows,
-                columns,
-                spacing,
-            } => Shape::HeightField {
-                heights: heights.clone(),
-                rows: *rows,
-                columns: *columns,
-                spacing: *spacing,
-            },
+    fn half_space(normal: impl Into<DVec3>) -> Self {
+        Shape::HalfSpace {
+            normal: to_core(normal.into()),
         }
     }
 }
@@ -150,6 +79,7 @@ impl ObstacleShape {
 )]
 pub struct Obstacle {
     /// Its shape.
+    #[reflect(remote = crate::reflect_remote::ShapeReflect)]
     pub shape: ObstacleShape,
     /// Fraction of the approach speed returned, in `[0, 1]`.
     pub restitution: f64,

@@ -4,6 +4,7 @@
 use airtens_physics::bending::{BendingLaw, TorsionScaling};
 use airtens_physics::foil::FoilModel;
 use airtens_physics::ground::GroundMaterial;
+use airtens_physics::obstacle::Shape;
 use airtens_physics::rod::RodSpec;
 use airtens_physics::sim::{FlightState, Integrator, KiteSample, Settings, StepLimit, StepRule};
 use airtens_physics::wind::{Shear, WindModel};
@@ -277,4 +278,53 @@ pub struct KiteSampleReflect {
     /// Flight state.
     #[reflect(remote = FlightStateReflect)]
     pub state: FlightState,
+}
+
+/// Reflection of [`Shape`] (a box's half extents and a half space's
+/// normal, core vectors, are not reflected).
+#[reflect_remote(Shape)]
+#[derive(Clone, Debug, PartialEq)]
+pub enum ShapeReflect {
+    /// Everything below the plane through the origin with this normal.
+    HalfSpace {
+        /// Outward normal.
+        #[reflect(ignore)]
+        normal: airtens_physics::Vector3,
+    },
+    /// A box centred on the origin.
+    Cuboid {
+        /// Half its size along each axis, m.
+        #[reflect(ignore)]
+        half_extents: airtens_physics::Vector3,
+    },
+    /// A ball centred on the origin.
+    Sphere {
+        /// Radius, m.
+        radius: f64,
+    },
+    /// A capsule along Y.
+    Capsule {
+        /// Radius, m.
+        radius: f64,
+        /// Half the length of its axis, m.
+        half_length: f64,
+    },
+    /// A cylinder along Y.
+    Cylinder {
+        /// Radius, m.
+        radius: f64,
+        /// Half its height, m.
+        half_length: f64,
+    },
+    /// Terrain: heights on a grid.
+    HeightField {
+        /// Heights, row by row, m.
+        heights: Vec<f64>,
+        /// Samples along Z.
+        rows: usize,
+        /// Samples along X.
+        columns: usize,
+        /// Distance between samples, m.
+        spacing: f64,
+    },
 }
