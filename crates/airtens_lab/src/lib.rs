@@ -9,6 +9,7 @@
 
 pub mod bench;
 pub mod changes;
+pub mod checked;
 pub mod eights;
 pub mod envelope;
 pub mod experiments;

@@ -18,6 +18,7 @@
 //! airtens_lab smallest-stable  # the smallest size that flies, by bisection
 //! ```
 
+use airtens_lab::checked::{above, count, within};
 use airtens_lab::experiments::{
     Lab, WindCase, convergence, failure, fly_turn, stability, write_steer, write_tensions,
 };
@@ -53,42 +54,42 @@ struct Common {
     #[arg(long, global = true, default_value = "out")]
     out: PathBuf,
     /// Seed of the wind noise.
-    #[arg(long, global = true, default_value_t = 1)]
+    #[arg(long, global = true, default_value_t = 1, value_parser = count(0u64, u64::MAX))]
     seed: u64,
     /// Nodes per rod.
-    #[arg(long, global = true, default_value_t = 10)]
+    #[arg(long, global = true, default_value_t = 10, value_parser = count(3usize, 200))]
     nodes: usize,
     /// Physics step, s. Without it the step is chosen as the plugin chooses
     /// it by default: the fewest steps per 64 Hz tick within the engine's
     /// stable step and the 40 ms accuracy cap, at most 1 ms in the report's
     /// per-step noise (whose effect depends on the step; given, it must be
     /// at most 1e-3 s there); `impact` takes its own converged 1e-5 s.
-    #[arg(long, global = true)]
+    #[arg(long, global = true, value_parser = above(0.0, 0.05, "s"))]
     dt: Option<f64>,
     /// Winds to fly in (default: the report's noise and gusts for
     /// `stability`, and steady wind too for the turn).
     #[arg(long, global = true, value_delimiter = ',')]
     winds: Option<Vec<WindArg>>,
     /// Mean wind speed, m/s.
-    #[arg(long, global = true, default_value_t = 6.0)]
+    #[arg(long, global = true, default_value_t = 6.0, value_parser = within(0.0, 60.0, "m/s"))]
     wind: f64,
     /// Lowest speed of the report's uniform noise, m/s.
-    #[arg(long, global = true, default_value_t = 5.0)]
+    #[arg(long, global = true, default_value_t = 5.0, value_parser = within(0.0, 60.0, "m/s"))]
     noise_min: f64,
     /// Highest speed of the report's uniform noise, m/s.
-    #[arg(long, global = true, default_value_t = 7.0)]
+    #[arg(long, global = true, default_value_t = 7.0, value_parser = within(0.0, 60.0, "m/s"))]
     noise_max: f64,
     /// Gusts: standard deviation of the speed, m/s (0.58 matches the uniform 5-7 noise).
-    #[arg(long, global = true, default_value_t = 0.58)]
+    #[arg(long, global = true, default_value_t = 0.58, value_parser = within(0.0, 30.0, "m/s"))]
     gust_speed: f64,
     /// Gusts: standard deviation of the direction, degrees.
-    #[arg(long, global = true, default_value_t = 5.0)]
+    #[arg(long, global = true, default_value_t = 5.0, value_parser = within(0.0, 90.0, "degrees"))]
     gust_direction: f64,
     /// Gusts: correlation time, s.
-    #[arg(long, global = true, default_value_t = 2.0)]
+    #[arg(long, global = true, default_value_t = 2.0, value_parser = above(0.0, 3600.0, "s"))]
     gust_time: f64,
     /// Worker threads (0: one per core).
-    #[arg(long, global = true, default_value_t = 0)]
+    #[arg(long, global = true, default_value_t = 0, value_parser = count(0usize, 1024))]
     threads: usize,
     /// Integrator of the experiments: `implicit` (rods implicit) or
     /// `explicit` (the report's symplectic Euler).
@@ -104,24 +105,25 @@ struct Common {
     #[arg(long, global = true, default_value = "A", value_parser = parse_class)]
     turbulence_class: TurbulenceClass,
     /// A given turbulence intensity sigma_1 / V instead of the category's.
-    #[arg(long, global = true)]
+    #[arg(long, global = true, value_parser = within(0.0, 1.0, ""))]
     turbulence_intensity: Option<f64>,
     /// The height that sets the turbulence's length scales (IEC's hub height), m.
-    #[arg(long, global = true, default_value_t = 25.0)]
+    #[arg(long, global = true, default_value_t = 25.0, value_parser = above(0.0, 1000.0, "m"))]
     turbulence_height: f64,
     /// Turbulence grid cells along, across and up the wind.
     #[arg(
         long,
         global = true,
         value_delimiter = ',',
-        default_value = "2048,32,32"
+        default_value = "2048,32,32",
+        value_parser = count(1usize, 1 << 16)
     )]
     turbulence_cells: Vec<usize>,
     /// Turbulence grid spacing, m.
-    #[arg(long, global = true, default_value_t = 2.0)]
+    #[arg(long, global = true, default_value_t = 2.0, value_parser = above(0.0, 1000.0, "m"))]
     turbulence_spacing: f64,
     /// When the IEC operating gust and direction change begin, s.
-    #[arg(long, global = true, default_value_t = 30.0)]
+    #[arg(long, global = true, default_value_t = 30.0, value_parser = within(0.0, 1e7, "s"))]
     gust_start: f64,
     /// The foil model, overriding the design's: `report` (the report's
     /// curves) or `flat-plate` (a flat plate of the sail's aspect ratio).
@@ -228,10 +230,10 @@ enum Command {
     /// The held steering angle and tether tension at several N (convergence in N).
     Converge {
         /// Nodes per rod to compare.
-        #[arg(long, value_delimiter = ',', default_value = "10,20,40")]
+        #[arg(long, value_delimiter = ',', default_value = "10,20,40", value_parser = count(3usize, 200))]
         resolutions: Vec<usize>,
         /// Seconds of full input from launch.
-        #[arg(long, default_value_t = 60.0)]
+        #[arg(long, default_value_t = 60.0, value_parser = above(0.0, 1e7, "s"))]
         duration: f64,
     },
     /// Speed: time per step, stable step and accuracy at several N with both
@@ -246,14 +248,14 @@ enum Command {
     /// modes there, least stable first.
     Trim {
         /// Modes to list.
-        #[arg(long, default_value_t = 12)]
+        #[arg(long, default_value_t = 12, value_parser = count(1usize, 100_000))]
         modes: usize,
         /// List only the modes under this frequency, Hz.
-        #[arg(long, default_value_t = airtens_lab::envelope::FLIGHT_MODE_MAX_HZ)]
+        #[arg(long, default_value_t = airtens_lab::envelope::FLIGHT_MODE_MAX_HZ, value_parser = above(0.0, 1e4, "Hz"))]
         below_hz: f64,
         /// Steering input held, in [-1, 1] (the turned trim: the steering
         /// angle the kite holds).
-        #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
+        #[arg(long, default_value_t = 0.0, allow_negative_numbers = true, value_parser = within(-1.0, 1.0, ""))]
         input: f64,
     },
     /// The flight envelope: trim, least-damped mode and flights against
@@ -263,61 +265,61 @@ enum Command {
     /// a pole and the ground, over seeded orientations and speeds.
     Impact {
         /// Cases per kite (wall, pole and ground in turn).
-        #[arg(long, default_value_t = 210)]
+        #[arg(long, default_value_t = 210, value_parser = count(1usize, 1_000_000))]
         cases: usize,
         /// Cases flown again at half the step to show the figures converged
         /// (the first ones; 0: all).
-        #[arg(long, default_value_t = 0)]
+        #[arg(long, default_value_t = 0, value_parser = count(0usize, 1_000_000))]
         convergence_cases: usize,
     },
     /// The tether's weight and drag: the kite on a massless line, a
     /// sagging chain and a chain in the wind, at each length.
     Line {
         /// Line lengths, m.
-        #[arg(long, value_delimiter = ',', default_values_t = [30.0, 100.0])]
+        #[arg(long, value_delimiter = ',', default_values_t = [30.0, 100.0], value_parser = above(0.0, 1e4, "m"))]
         lengths: Vec<f64>,
         /// Segments of the chain.
-        #[arg(long, default_value_t = 30)]
+        #[arg(long, default_value_t = 30, value_parser = count(1usize, 1000))]
         segments: usize,
     },
     /// The steering-angle hold's step response against open-loop full
     /// input, in steady wind and gusts.
     Track {
         /// The step, degrees.
-        #[arg(long, default_value_t = 15.0)]
+        #[arg(long, default_value_t = 15.0, value_parser = within(-90.0, 90.0, "degrees"))]
         target: f64,
         /// The kite's steady angle at full input, degrees (for the tuning).
-        #[arg(long, default_value_t = 20.0)]
+        #[arg(long, default_value_t = 20.0, value_parser = above(0.0, 90.0, "degrees"))]
         authority: f64,
         /// Its dead time after a step of the input, s.
-        #[arg(long, default_value_t = 2.0)]
+        #[arg(long, default_value_t = 2.0, value_parser = within(0.0, 600.0, "s"))]
         delay: f64,
         /// Its time constant after the dead time, s.
-        #[arg(long, default_value_t = 2.0)]
+        #[arg(long, default_value_t = 2.0, value_parser = above(0.0, 3600.0, "s"))]
         lag: f64,
         /// Fly figure-eights instead of the step (eights.csv, .md, .png).
         #[arg(long)]
         figure_eight: bool,
         /// The eight's centre: azimuth, degrees.
-        #[arg(long, default_value_t = 0.0)]
+        #[arg(long, default_value_t = 0.0, value_parser = within(-90.0, 90.0, "degrees"))]
         centre_azimuth: f64,
         /// The eight's centre: elevation, degrees.
-        #[arg(long, default_value_t = 62.0)]
+        #[arg(long, default_value_t = 62.0, value_parser = within(0.0, 90.0, "degrees"))]
         centre_elevation: f64,
         /// The eight's width, degrees of azimuth.
-        #[arg(long, default_value_t = 60.0)]
+        #[arg(long, default_value_t = 60.0, value_parser = above(0.0, 180.0, "degrees"))]
         width: f64,
         /// The eight's height, degrees of elevation.
-        #[arg(long, default_value_t = 8.0)]
+        #[arg(long, default_value_t = 8.0, value_parser = above(0.0, 90.0, "degrees"))]
         height: f64,
         /// Seconds per loop of the azimuth follower's target.
-        #[arg(long, default_value_t = 30.0)]
+        #[arg(long, default_value_t = 30.0, value_parser = above(0.0, 3600.0, "s"))]
         period: f64,
         /// How far ahead the azimuth follower aims, in loops.
-        #[arg(long, default_value_t = 0.05)]
+        #[arg(long, default_value_t = 0.05, value_parser = within(0.0, 1.0, "loops"))]
         look_ahead: f64,
         /// Minutes of figure-eights (after the 20 s climb).
-        #[arg(long, default_value_t = 10.0)]
+        #[arg(long, default_value_t = 10.0, value_parser = above(0.0, 1e5, "minutes"))]
         minutes: f64,
     },
     /// Every combination of parameter ranges and seeds, one CSV row per
@@ -328,39 +330,39 @@ enum Command {
         #[arg(long = "param", required = true)]
         params: Vec<String>,
         /// Wind seeds per combination.
-        #[arg(long, default_value_t = 1)]
+        #[arg(long, default_value_t = 1, value_parser = count(1u64, 1_000_000))]
         seeds: u64,
         /// Seconds flown.
-        #[arg(long, default_value_t = 60.0)]
+        #[arg(long, default_value_t = 60.0, value_parser = above(0.0, 1e7, "s"))]
         duration: f64,
         /// Steering input held from 10 s.
-        #[arg(long, default_value_t = 1.0)]
+        #[arg(long, default_value_t = 1.0, value_parser = within(-1.0, 1.0, ""))]
         input: f64,
         /// This process's shard, I/N (else SLURM_ARRAY_TASK_ID and _COUNT,
         /// or JOB_COMPLETION_INDEX with --shards).
         #[arg(long)]
         shard: Option<String>,
         /// The number of shards, with JOB_COMPLETION_INDEX.
-        #[arg(long)]
+        #[arg(long, value_parser = count(1usize, 1_000_000))]
         shards: Option<usize>,
     },
     /// The smallest size that flies the whole run in every seed, by
     /// bisection.
     SmallestStable {
         /// Smallest size tried, m.
-        #[arg(long, default_value_t = 1.5)]
+        #[arg(long, default_value_t = 1.5, value_parser = above(0.0, 100.0, "m"))]
         from: f64,
         /// Largest size tried, m.
-        #[arg(long, default_value_t = 5.8)]
+        #[arg(long, default_value_t = 5.8, value_parser = above(0.0, 100.0, "m"))]
         to: f64,
         /// Wind seeds per size.
-        #[arg(long, default_value_t = 4)]
+        #[arg(long, default_value_t = 4, value_parser = count(1u64, 1_000_000))]
         seeds: u64,
         /// Seconds flown.
-        #[arg(long, default_value_t = 60.0)]
+        #[arg(long, default_value_t = 60.0, value_parser = above(0.0, 1e7, "s"))]
         duration: f64,
         /// Stop when the bracket is this narrow, m.
-        #[arg(long, default_value_t = 0.05)]
+        #[arg(long, default_value_t = 0.05, value_parser = above(0.0, 100.0, "m"))]
         tolerance: f64,
     },
     /// Joins sweep shard files into sweep.csv and sweep.png in --out.
@@ -381,31 +383,31 @@ enum Command {
 #[derive(Args, Clone)]
 struct BenchArgs {
     /// Nodes per rod to time.
-    #[arg(long, value_delimiter = ',', default_value = "5,10,20,40")]
+    #[arg(long, value_delimiter = ',', default_value = "5,10,20,40", value_parser = count(3usize, 200))]
     resolutions: Vec<usize>,
     /// The implicit integrator's step, s (the same at every N).
-    #[arg(long, default_value_t = 16e-3)]
+    #[arg(long, default_value_t = 16e-3, value_parser = above(0.0, 0.05, "s"))]
     implicit_dt: f64,
     /// Explicit rows run at this fraction of the plugin's stability estimate.
-    #[arg(long, default_value_t = 0.9)]
+    #[arg(long, default_value_t = 0.9, value_parser = above(0.0, 1.0, ""))]
     explicit_fraction: f64,
     /// Steps per timing run.
-    #[arg(long, default_value_t = 20_000)]
+    #[arg(long, default_value_t = 20_000, value_parser = count(1usize, 1_000_000_000))]
     steps: usize,
     /// Timing runs per configuration (the median is reported).
-    #[arg(long, default_value_t = 9)]
+    #[arg(long, default_value_t = 9, value_parser = count(1usize, 10_000))]
     repeats: usize,
     /// Seconds of full right input for the steady turn of each row (0 skips).
-    #[arg(long, default_value_t = 60.0)]
+    #[arg(long, default_value_t = 60.0, value_parser = within(0.0, 1e7, "s"))]
     accuracy_seconds: f64,
     /// Skip the search for the largest stable step.
     #[arg(long)]
     no_stability_search: bool,
     /// Kites per world for the scaling table.
-    #[arg(long, value_delimiter = ',', default_value = "1,8,64,256")]
+    #[arg(long, value_delimiter = ',', default_value = "1,8,64,256", value_parser = count(1usize, 1_000_000))]
     kites: Vec<usize>,
     /// Nodes per rod in the scaling and wind tables.
-    #[arg(long, default_value_t = 20)]
+    #[arg(long, default_value_t = 20, value_parser = count(3usize, 200))]
     scaling_nodes: usize,
     /// Skip the table of step cost per wind model.
     #[arg(long)]
@@ -432,56 +434,57 @@ struct BenchArgs {
     #[arg(long)]
     churn: bool,
     /// Kites flying in the churn soak.
-    #[arg(long, default_value_t = 100)]
+    #[arg(long, default_value_t = 100, value_parser = count(1usize, 1_000_000))]
     churn_kites: usize,
     /// Simulated seconds of the churn soak.
-    #[arg(long, default_value_t = 3600.0)]
+    #[arg(long, default_value_t = 3600.0, value_parser = above(0.0, 1e7, "s"))]
     churn_seconds: f64,
     /// Kites per world for the changes table.
-    #[arg(long, value_delimiter = ',', default_value = "10,100,400,1000")]
+    #[arg(long, value_delimiter = ',', default_value = "10,100,400,1000", value_parser = count(1usize, 1_000_000))]
     change_kites: Vec<usize>,
     /// Simulated seconds per timing run of the world table.
-    #[arg(long, default_value_t = 40.0)]
+    #[arg(long, default_value_t = 40.0, value_parser = above(0.0, 1e7, "s"))]
     world_seconds: f64,
     /// Seconds of full right input for the world table's turns (the turn
     /// settles slowly: 90 s puts the steady wind's within 0.1% of its end).
-    #[arg(long, default_value_t = 90.0)]
+    #[arg(long, default_value_t = 90.0, value_parser = above(0.0, 1e7, "s"))]
     world_turn_seconds: f64,
 }
 
 #[derive(Args, Clone)]
 struct EnvelopeArgs {
     /// Kite sizes (spine length), m (default: the design's own).
-    #[arg(long, value_delimiter = ',')]
+    #[arg(long, value_delimiter = ',', value_parser = above(0.0, 100.0, "m"))]
     sizes: Option<Vec<f64>>,
     /// The analysis' wind speeds: from,to,step in m/s.
-    #[arg(long, value_delimiter = ',', default_value = "2,14,0.25")]
+    #[arg(long, value_delimiter = ',', default_value = "2,14,0.25", value_parser = within(0.0, 60.0, "m/s"))]
     speeds: Vec<f64>,
     /// Wind speeds to fly, m/s.
     #[arg(
         long,
         value_delimiter = ',',
-        default_value = "2,3,4,5,6,7,8,9,10,11,12,13,14"
+        default_value = "2,3,4,5,6,7,8,9,10,11,12,13,14",
+        value_parser = within(0.0, 60.0, "m/s")
     )]
     flight_speeds: Vec<f64>,
     /// Seconds per flight.
-    #[arg(long, default_value_t = 120.0)]
+    #[arg(long, default_value_t = 120.0, value_parser = above(0.0, 1e7, "s"))]
     flight_duration: f64,
-    /// Gust seeds per speed and integrator.
-    #[arg(long, default_value_t = 2)]
+    /// Gust seeds per speed and integrator (0: the steady flights only).
+    #[arg(long, default_value_t = 2, value_parser = count(0usize, 1_000_000))]
     seeds: usize,
     /// Integrators to fly.
     #[arg(long, value_delimiter = ',', default_value = "implicit,explicit")]
     integrators: Vec<IntegratorArg>,
     /// The implicit flights' step, s (default: chosen, as the plugin does).
-    #[arg(long)]
+    #[arg(long, value_parser = above(0.0, 0.05, "s"))]
     implicit_dt: Option<f64>,
     /// The explicit flights' step, s (default: chosen, as the plugin does:
     /// half its stability bound).
-    #[arg(long)]
+    #[arg(long, value_parser = above(0.0, 0.05, "s"))]
     explicit_dt: Option<f64>,
     /// Sideways launch offset, degrees (seeds the asymmetric modes).
-    #[arg(long, default_value_t = 2.0)]
+    #[arg(long, default_value_t = 2.0, value_parser = within(-90.0, 90.0, "degrees"))]
     yaw_kick: f64,
     /// Only the analysis, no flights.
     #[arg(long)]
@@ -491,31 +494,31 @@ struct EnvelopeArgs {
 #[derive(Args, Clone)]
 struct StabilityArgs {
     /// Kite sizes (spine length), m.
-    #[arg(long, value_delimiter = ',', default_value = "2.9,3.3,3.9,5.8")]
+    #[arg(long, value_delimiter = ',', default_value = "2.9,3.3,3.9,5.8", value_parser = above(0.0, 100.0, "m"))]
     sizes: Vec<f64>,
     /// Simulated seconds per size.
-    #[arg(long, default_value_t = 120.0)]
+    #[arg(long, default_value_t = 120.0, value_parser = above(0.0, 1e7, "s"))]
     duration: f64,
     /// Sideways launch offset of the size study, degrees (excites the
     /// sideways modes that speed-only noise cannot).
-    #[arg(long, default_value_t = 10.0)]
+    #[arg(long, default_value_t = 10.0, value_parser = within(-90.0, 90.0, "degrees"))]
     yaw_kick: f64,
     /// Wind seeds per size (from --seed on); with more than one,
     /// `stability_summary.md` gives crashes and spans over the seeds.
-    #[arg(long, default_value_t = 1)]
+    #[arg(long, default_value_t = 1, value_parser = count(1usize, 1_000_000))]
     seeds: usize,
 }
 
 #[derive(Args, Clone)]
 struct TurnArgs {
     /// When full right input starts, s.
-    #[arg(long, default_value_t = 20.0)]
+    #[arg(long, default_value_t = 20.0, value_parser = within(0.0, 1e7, "s"))]
     turn_start: f64,
     /// When it is released, s.
-    #[arg(long, default_value_t = 100.0)]
+    #[arg(long, default_value_t = 100.0, value_parser = within(0.0, 1e7, "s"))]
     turn_end: f64,
     /// Simulated seconds.
-    #[arg(long, default_value_t = 160.0)]
+    #[arg(long, default_value_t = 160.0, value_parser = above(0.0, 1e7, "s"))]
     turn_duration: f64,
 }
 
@@ -1452,4 +1455,70 @@ fn bench(lab: &Lab, b: &BenchArgs) -> Result<(), String> {
     print!("{md}");
     println!("wrote {}", lab.out.join("bench.md").display());
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use clap::CommandFactory;
+    use clap::error::ErrorKind;
+
+    /// Every option that takes a value refuses `NaN` unless it takes a
+    /// name, a path or a list of words: an option for a number added
+    /// without its check at the door fails here.
+    #[test]
+    fn every_numeric_option_refuses_nan() {
+        let words = ["design", "out", "param", "shard"];
+        let cli = Cli::command();
+        let mut refused = 0;
+        for sub in cli.get_subcommands() {
+            let global = cli.get_arguments().map(|a| (a, true));
+            for (arg, is_global) in global.chain(sub.get_arguments().map(|a| (a, false))) {
+                let Some(long) = arg.get_long() else { continue };
+                if !arg.get_action().takes_values() {
+                    continue;
+                }
+                let flag = format!("--{long}=NaN");
+                let args = if is_global {
+                    ["airtens_lab", flag.as_str(), sub.get_name()]
+                } else {
+                    ["airtens_lab", sub.get_name(), flag.as_str()]
+                };
+                let kind = Cli::try_parse_from(args).err().map(|e| e.kind());
+                let refused_here = matches!(
+                    kind,
+                    Some(ErrorKind::ValueValidation | ErrorKind::InvalidValue)
+                );
+                assert!(
+                    refused_here || words.contains(&long),
+                    "{} --{long} takes NaN ({kind:?})",
+                    sub.get_name()
+                );
+                refused += usize::from(refused_here);
+            }
+        }
+        assert!(refused > 100, "{refused} refusals");
+    }
+
+    /// Every command's defaults pass their own range checks (clap parses a
+    /// default through the option's parser).
+    #[test]
+    fn every_commands_defaults_pass_the_checks_at_the_door() {
+        let names: Vec<String> = Cli::command()
+            .get_subcommands()
+            .map(|c| c.get_name().to_owned())
+            .collect();
+        assert!(names.len() > 10, "{names:?}");
+        for name in names {
+            if let Err(e) = Cli::try_parse_from(["airtens_lab", &name]) {
+                assert!(
+                    !matches!(
+                        e.kind(),
+                        ErrorKind::ValueValidation | ErrorKind::InvalidValue
+                    ),
+                    "{name}: {e}"
+                );
+            }
+        }
+    }
 }

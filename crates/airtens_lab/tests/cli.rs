@@ -310,3 +310,30 @@ fn the_world_bench_writes_its_table_and_ends_on_the_machine_readable_line() {
         );
     }
 }
+
+#[test]
+fn numbers_that_are_not_finite_or_out_of_range_are_refused_at_the_door() {
+    for (bad, flag, range) in [
+        (["--wind", "1e308"], "--wind", "[0, 60] m/s, got 1e308"),
+        (["--wind", "NaN"], "--wind", "[0, 60] m/s"),
+        (["--dt", "0"], "--dt", "(0, 0.05] s"),
+        (["--nodes", "2"], "--nodes", "[3, 200]"),
+        (["--gust-time", "inf"], "--gust-time", "(0, 3600] s"),
+    ] {
+        let mut args = bad.to_vec();
+        args.extend(["--winds", "steady", "steer"]);
+        let (code, stderr) = lab(&args);
+        assert_eq!(code, 2, "{bad:?}: {stderr}");
+        assert!(
+            stderr.contains(flag) && stderr.contains(range),
+            "{bad:?}: {stderr}"
+        );
+    }
+    // A command's own option too.
+    let (code, stderr) = lab(&["track", "--figure-eight", "--width", "NaN"]);
+    assert_eq!(code, 2, "{stderr}");
+    assert!(
+        stderr.contains("--width") && stderr.contains("(0, 180] degrees"),
+        "{stderr}"
+    );
+}
