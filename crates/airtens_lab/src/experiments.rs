@@ -204,12 +204,19 @@ impl Lab {
         }
     }
 
-    /// A flight of the design at `size` in `case`, seeded with the lab's seed.
-    pub fn flight(&self, size: f64, case: WindCase, duration: f64) -> Flight {
-        let mut design = self.design.scaled_to(size).with_nodes(self.nodes);
+    /// `design` as the lab flies it: its rods at [`Lab::nodes`], and the
+    /// foil model of `--foil-model` when one is given.
+    pub fn fly_as(&self, design: KiteDesign) -> KiteDesign {
+        let mut design = design.with_nodes(self.nodes);
         if let Some(model) = self.foil_model {
             design.foil_model = model;
         }
+        design
+    }
+
+    /// A flight of the design at `size` in `case`, seeded with the lab's seed.
+    pub fn flight(&self, size: f64, case: WindCase, duration: f64) -> Flight {
+        let design = self.fly_as(self.design.scaled_to(size));
         let mut f = Flight::new(design, duration);
         f.wind = self.wind(case);
         f.shear = self.shear;
@@ -731,4 +738,65 @@ pub fn convergence(lab: &Lab, nodes: &[usize], duration: f64) -> Vec<Convergence
             }
         })
         .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use airtens_physics::wind::{Intensity, TurbulenceGrid};
+
+    /// The lab of the command line's defaults, flying `design`.
+    fn lab(design: KiteDesign) -> Lab {
+        Lab {
+            design,
+            nodes: 7,
+            dt: None,
+            seed: 1,
+            wind_speed: 6.0,
+            noise: (5.0, 7.0),
+            gusts: (0.58, 5.0, 2.0),
+            yaw_kick: 0.0,
+            shear: Shear::Uniform,
+            turbulence: TurbulenceSpec {
+                intensity: Intensity::Class(TurbulenceClass::A),
+                height: 25.0,
+                grid: TurbulenceGrid {
+                    cells: [256, 16, 16],
+                    spacing: [2.0; 3],
+                },
+                seed: 1,
+            },
+            gust_class: TurbulenceClass::A,
+            gust_start: 30.0,
+            foil_model: None,
+            threads: 1,
+            integrator: airtens_physics::sim::Integrator::ImplicitRods,
+            out: "out".into(),
+        }
+    }
+
+    /// `--foil-model` reaches every design the lab flies (a flight's, and
+    /// the line study's through `fly_as`), and `--nodes` with it.
+    #[test]
+    fn the_foil_model_and_nodes_given_reach_the_flown_design() {
+        let design = KiteDesign::load(concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/../../assets/kites/reference.kite.ron"
+        ))
+        .expect("the reference design loads");
+        let mut lab = lab(design.clone());
+        assert_eq!(lab.fly_as(design.clone()).foil_model, design.foil_model);
+        let other = match design.foil_model {
+            FoilModel::Report => FoilModel::FlatPlate,
+            _ => FoilModel::Report,
+        };
+        lab.foil_model = Some(other);
+        let flown = lab.fly_as(design.clone());
+        assert_eq!(flown.foil_model, other);
+        let mut expected = design.clone().with_nodes(7);
+        expected.foil_model = other;
+        assert_eq!(flown, expected);
+        let flight = lab.flight(design.size, WindCase::Steady, 1.0);
+        assert_eq!(flight.design.foil_model, other);
+    }
 }

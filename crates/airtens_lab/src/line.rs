@@ -99,7 +99,7 @@ pub struct LineRow {
 
 /// Flies the lab's design on a line of `length` modelled as `model`.
 pub fn fly_line(lab: &Lab, length: f64, model: &LineModel) -> Result<LineRow, String> {
-    let mut design = lab.design.clone().with_nodes(lab.nodes);
+    let mut design = lab.fly_as(lab.design.clone());
     let t = &mut design.tether;
     // The same line material at any length: EA and the damping per metre stay.
     let (ea, damping) = (t.stiffness * t.length, t.damping * t.length);

@@ -367,7 +367,8 @@ enum Command {
     },
     /// Joins sweep shard files into sweep.csv and sweep.png in --out.
     Merge {
-        /// The shard files (sweep.shard-I-of-N.csv).
+        /// The shard files (sweep.shard-I-of-N.csv), or folders holding
+        /// them (a Slurm job's output folder).
         #[arg(required = true)]
         files: Vec<PathBuf>,
     },
@@ -605,6 +606,14 @@ fn check_flights(failures: Vec<String>, total: usize) -> Result<(), String> {
 
 fn run(cli: Cli) -> Result<(), String> {
     let c = &cli.common;
+    // Merging shard files reads no design and flies nothing.
+    if let Command::Merge { files } = &cli.command {
+        std::fs::create_dir_all(&c.out).map_err(|e| format!("{}: {e}", c.out.display()))?;
+        for path in airtens_lab::sweep::merge(&c.out, files)? {
+            println!("wrote {}", path.display());
+        }
+        return Ok(());
+    }
     let design = KiteDesign::load(&c.design).map_err(|e| e.to_string())?;
     if c.nodes < 3 {
         return Err(format!("--nodes must be at least 3, got {}", c.nodes));
@@ -929,11 +938,7 @@ fn run(cli: Cli) -> Result<(), String> {
             print!("{md}");
             wrote(&["smallest_stable.md"]);
         }
-        Command::Merge { files } => {
-            for path in airtens_lab::sweep::merge(&lab.out, files)? {
-                println!("wrote {}", path.display());
-            }
-        }
+        Command::Merge { .. } => unreachable!("merged above"),
         Command::Line { lengths, segments } => {
             if *segments < 2 {
                 return Err(format!(

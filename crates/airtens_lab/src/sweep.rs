@@ -477,10 +477,44 @@ fn write_outputs(out: &Path, header: &str, rows: &[String]) -> Result<Vec<PathBu
     Ok(wrote)
 }
 
-/// Joins shard files into `sweep.csv` and `sweep.png` in `out`: every shard
-/// of one sweep, each once; anything else is an error naming the file and
-/// nothing is written.
-pub fn merge(out: &Path, files: &[PathBuf]) -> Result<Vec<PathBuf>, String> {
+/// The shard files among `paths`: a file as it is, a folder as the
+/// `sweep.shard-I-of-N.csv` files in it (sorted by name); a folder with none
+/// is an error naming it.
+pub fn shard_files(paths: &[PathBuf]) -> Result<Vec<PathBuf>, String> {
+    let mut files = Vec::new();
+    for path in paths {
+        if !path.is_dir() {
+            files.push(path.clone());
+            continue;
+        }
+        let entries =
+            std::fs::read_dir(path).map_err(|e| usage(format!("{}: {e}", path.display())))?;
+        let mut found: Vec<PathBuf> = entries
+            .filter_map(Result::ok)
+            .map(|e| e.path())
+            .filter(|p| {
+                p.file_name()
+                    .and_then(|n| n.to_str())
+                    .is_some_and(|n| n.starts_with("sweep.shard-") && n.ends_with(".csv"))
+            })
+            .collect();
+        if found.is_empty() {
+            return Err(usage(format!(
+                "{}: a folder with no sweep.shard-I-of-N.csv in it",
+                path.display()
+            )));
+        }
+        found.sort();
+        files.extend(found);
+    }
+    Ok(files)
+}
+
+/// Joins shard files (or the shard files in folders, see [`shard_files`])
+/// into `sweep.csv` and `sweep.png` in `out`: every shard of one sweep, each
+/// once; anything else is an error naming the file and nothing is written.
+pub fn merge(out: &Path, paths: &[PathBuf]) -> Result<Vec<PathBuf>, String> {
+    let files = &shard_files(paths)?;
     if files.is_empty() {
         return Err(usage("merge needs the shard files".into()));
     }

@@ -82,6 +82,28 @@ fn shards_merge_into_the_unsharded_run_and_bad_arguments_exit_2() {
             "{file} differs"
         );
     }
+    // The folder the shards are in (what a Slurm job leaves), merged with
+    // no design file to be found: the same bytes.
+    let from_folder = dir.join("from_folder");
+    ok(Command::new(LAB)
+        .args(["--design", "no/such/design.kite.ron", "--out"])
+        .arg(&from_folder)
+        .arg("merge")
+        .arg(&shards)
+        .output()
+        .unwrap());
+    for file in ["sweep.csv", "sweep.png"] {
+        assert_eq!(
+            std::fs::read(whole.join(file)).unwrap(),
+            std::fs::read(from_folder.join(file)).unwrap(),
+            "{file} differs when merged from the folder"
+        );
+    }
+    let empty = dir.join("empty");
+    std::fs::create_dir_all(&empty).unwrap();
+    let o = merge(std::slice::from_ref(&empty));
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("no sweep.shard-I-of-N.csv"));
     let csv = std::fs::read_to_string(whole.join("sweep.csv")).unwrap();
     assert_eq!(csv.lines().count(), 5, "{csv}");
     assert!(csv.starts_with("run,steering.stroke,wind.speed,seed,crashed"));
