@@ -74,14 +74,18 @@ fn shards_merge_into_the_unsharded_run_and_bad_arguments_exit_2() {
             .output()
             .unwrap()
     };
+    let same_as_whole = |other: &Path| {
+        for file in ["sweep.csv", "sweep.png"] {
+            assert_eq!(
+                std::fs::read(whole.join(file)).unwrap(),
+                std::fs::read(other.join(file)).unwrap(),
+                "{file} differs in {}",
+                other.display()
+            );
+        }
+    };
     ok(merge(&[shard(2), shard(0), shard(1)]));
-    for file in ["sweep.csv", "sweep.png"] {
-        assert_eq!(
-            std::fs::read(whole.join(file)).unwrap(),
-            std::fs::read(merged.join(file)).unwrap(),
-            "{file} differs"
-        );
-    }
+    same_as_whole(&merged);
     // The folder the shards are in (what a Slurm job leaves), merged with
     // no design file to be found: the same bytes.
     let from_folder = dir.join("from_folder");
@@ -92,13 +96,7 @@ fn shards_merge_into_the_unsharded_run_and_bad_arguments_exit_2() {
         .arg(&shards)
         .output()
         .unwrap());
-    for file in ["sweep.csv", "sweep.png"] {
-        assert_eq!(
-            std::fs::read(whole.join(file)).unwrap(),
-            std::fs::read(from_folder.join(file)).unwrap(),
-            "{file} differs when merged from the folder"
-        );
-    }
+    same_as_whole(&from_folder);
     let empty = dir.join("empty");
     std::fs::create_dir_all(&empty).unwrap();
     let o = merge(std::slice::from_ref(&empty));
