@@ -292,7 +292,7 @@ enum Command {
         #[arg(long, default_value_t = 20.0, value_parser = above(0.0, 90.0, "degrees"))]
         authority: f64,
         /// Its dead time after a step of the input, s.
-        #[arg(long, default_value_t = 2.0, value_parser = within(0.0, 600.0, "s"))]
+        #[arg(long, default_value_t = 2.0, value_parser = above(0.0, 600.0, "s"))]
         delay: f64,
         /// Its time constant after the dead time, s.
         #[arg(long, default_value_t = 2.0, value_parser = above(0.0, 3600.0, "s"))]
@@ -614,15 +614,8 @@ fn run(cli: Cli) -> Result<(), String> {
         }
         return Ok(());
     }
+    // (Every number was checked where it was parsed: see `checked`.)
     let design = KiteDesign::load(&c.design).map_err(|e| e.to_string())?;
-    if c.nodes < 3 {
-        return Err(format!("--nodes must be at least 3, got {}", c.nodes));
-    }
-    if let Some(dt) = c.dt
-        && !(dt > 0.0 && dt <= 0.05)
-    {
-        return Err(format!("--dt must be in (0, 0.05] s, got {dt}"));
-    }
     std::fs::create_dir_all(&c.out).map_err(|e| format!("{}: {e}", c.out.display()))?;
     let lab = Lab {
         design,
@@ -815,30 +808,12 @@ fn run(cli: Cli) -> Result<(), String> {
             look_ahead,
             minutes,
         } => {
-            let positive = |name: &str, v: f64| {
-                if v.is_finite() && v > 0.0 {
-                    Ok(())
-                } else {
-                    Err(format!("--{name} must be positive and finite, got {v}"))
-                }
-            };
-            positive("authority", *authority)?;
-            positive("delay", *delay)?;
-            positive("lag", *lag)?;
             let tuning = airtens_lab::track::Tuning {
                 authority: *authority,
                 delay: *delay,
                 lag: *lag,
             };
             if *figure_eight {
-                let usage = airtens_lab::sweep::USAGE;
-                positive("period", *period).map_err(|e| format!("{usage}{e}"))?;
-                positive("minutes", *minutes).map_err(|e| format!("{usage}{e}"))?;
-                if !look_ahead.is_finite() || *look_ahead < 0.0 {
-                    return Err(format!(
-                        "{usage}--look-ahead must be finite and not negative, got {look_ahead}"
-                    ));
-                }
                 let path = airtens_physics::guidance::FigureEight {
                     centre: airtens_physics::guidance::WindowPoint {
                         azimuth: *centre_azimuth,
@@ -847,7 +822,8 @@ fn run(cli: Cli) -> Result<(), String> {
                     width: *width,
                     height: *height,
                 };
-                path.check().map_err(|e| format!("{usage}{e}"))?;
+                path.check()
+                    .map_err(|e| format!("{}{e}", airtens_lab::sweep::USAGE))?;
                 let plan = airtens_lab::eights::EightPlan {
                     path,
                     period: *period,
@@ -880,17 +856,11 @@ fn run(cli: Cli) -> Result<(), String> {
                 .iter()
                 .map(|p| Param::parse(p, &lab.design))
                 .collect::<Result<Vec<_>, _>>()?;
-            if *seeds == 0 {
-                return Err(format!("{USAGE}--seeds must be at least 1"));
-            }
             if !(duration.is_finite() && *duration > airtens_lab::sweep::STEER_AT) {
                 return Err(format!(
                     "{USAGE}--duration must be longer than {} s, got {duration}",
                     airtens_lab::sweep::STEER_AT
                 ));
-            }
-            if !(input.is_finite() && input.abs() <= 1.0) {
-                return Err(format!("{USAGE}--input must be in [-1, 1], got {input}"));
             }
             let wind = one_wind(c, WindCase::Steady)?;
             let shard = shard_from(shard.as_deref(), *shards)?;
@@ -913,15 +883,9 @@ fn run(cli: Cli) -> Result<(), String> {
             tolerance,
         } => {
             use airtens_lab::sweep::USAGE;
-            let finite_positive = |v: f64| v.is_finite() && v > 0.0;
-            if !(finite_positive(*from) && finite_positive(*to) && from < to) {
+            if from >= to {
                 return Err(format!(
-                    "{USAGE}--from and --to must be sizes with 0 < from < to, got {from} and {to}"
-                ));
-            }
-            if *seeds == 0 || !finite_positive(*duration) || !finite_positive(*tolerance) {
-                return Err(format!(
-                    "{USAGE}--seeds, --duration and --tolerance must be positive"
+                    "{USAGE}--from and --to must be sizes with from < to, got {from} and {to}"
                 ));
             }
             let wind = one_wind(c, WindCase::Gusts)?;
@@ -1018,9 +982,6 @@ fn run(cli: Cli) -> Result<(), String> {
 
 /// Prints the trim at the lab's wind and its modes; errs if there is none.
 fn trim(lab: &Lab, modes: usize, below_hz: f64, input: f64) -> Result<(), String> {
-    if !(-1.0..=1.0).contains(&input) {
-        return Err(format!("--input must be in [-1, 1], got {input}"));
-    }
     let (mut sim, id) = airtens_lab::envelope::kite_sim(lab, lab.design.size, lab.wind_speed)?;
     if let Some(k) = sim.kite_mut(id) {
         k.input = input;
@@ -1205,9 +1166,6 @@ fn live_bytes() -> usize {
 /// when a world went unhealthy or did not fly its turn.
 fn world_bench(lab: &Lab, b: &BenchArgs) -> Result<(), String> {
     use airtens_lab::world::*;
-    if !(b.world_seconds > 0.0 && b.world_turn_seconds > 0.0) {
-        return Err("--world-seconds and --world-turn-seconds must be positive".to_owned());
-    }
     if lab.dt.is_some() {
         return Err(
             "bench --world measures the plugin's default (chosen) step: drop --dt".to_owned(),
@@ -1266,24 +1224,10 @@ fn world_bench(lab: &Lab, b: &BenchArgs) -> Result<(), String> {
 fn bench(lab: &Lab, b: &BenchArgs) -> Result<(), String> {
     use airtens_harness::{SUBSTEPS, Workload, steady_turn};
     use airtens_lab::bench::*;
-    if !(b.implicit_dt > 0.0 && b.implicit_dt <= 0.05) {
-        return Err(format!(
-            "--implicit-dt must be in (0, 0.05] s, got {}",
-            b.implicit_dt
-        ));
-    }
-    if let Some(&n) = b.resolutions.iter().find(|&&n| n < 3) {
-        return Err(format!(
-            "--resolutions: a rod needs at least 3 nodes, got {n}"
-        ));
-    }
     if b.world {
         return world_bench(lab, b);
     }
     if b.churn {
-        if !(b.churn_seconds > 0.0 && b.churn_seconds.is_finite()) {
-            return Err("--churn-seconds must be positive".to_owned());
-        }
         let r = airtens_lab::changes::churn_soak(
             &lab.design,
             b.scaling_nodes,
