@@ -228,14 +228,7 @@ enum Command {
     /// Cable tensions during the turn (Figure 5).
     Tensions(TurnArgs),
     /// The held steering angle and tether tension at several N (convergence in N).
-    Converge {
-        /// Nodes per rod to compare.
-        #[arg(long, value_delimiter = ',', default_value = "10,20,40", value_parser = count(3usize, 200))]
-        resolutions: Vec<usize>,
-        /// Seconds of full input from launch.
-        #[arg(long, default_value_t = 60.0, value_parser = above(0.0, 1e7, "s"))]
-        duration: f64,
-    },
+    Converge(ConvergeArgs),
     /// Speed: time per step, stable step and accuracy at several N with both
     /// integrators; cost per kite as kites are added; memory per kite.
     Bench(BenchArgs),
@@ -246,125 +239,26 @@ enum Command {
     Foils,
     /// The trim at --wind (a Newton solve on the whole structure) and the
     /// modes there, least stable first.
-    Trim {
-        /// Modes to list.
-        #[arg(long, default_value_t = 12, value_parser = count(1usize, 100_000))]
-        modes: usize,
-        /// List only the modes under this frequency, Hz.
-        #[arg(long, default_value_t = airtens_lab::envelope::FLIGHT_MODE_MAX_HZ, value_parser = above(0.0, 1e4, "Hz"))]
-        below_hz: f64,
-        /// Steering input held, in [-1, 1] (the turned trim: the steering
-        /// angle the kite holds).
-        #[arg(long, default_value_t = 0.0, allow_negative_numbers = true, value_parser = within(-1.0, 1.0, ""))]
-        input: f64,
-    },
+    Trim(TrimArgs),
     /// The flight envelope: trim, least-damped mode and flights against
     /// wind speed (and size).
     Envelope(EnvelopeArgs),
     /// The collision study: the reference kite and a rigid one into a wall,
     /// a pole and the ground, over seeded orientations and speeds.
-    Impact {
-        /// Cases per kite (wall, pole and ground in turn).
-        #[arg(long, default_value_t = 210, value_parser = count(1usize, 1_000_000))]
-        cases: usize,
-        /// Cases flown again at half the step to show the figures converged
-        /// (the first ones; 0: all).
-        #[arg(long, default_value_t = 0, value_parser = count(0usize, 1_000_000))]
-        convergence_cases: usize,
-    },
+    Impact(ImpactArgs),
     /// The tether's weight and drag: the kite on a massless line, a
     /// sagging chain and a chain in the wind, at each length.
-    Line {
-        /// Line lengths, m.
-        #[arg(long, value_delimiter = ',', default_values_t = [30.0, 100.0], value_parser = above(0.0, 1e4, "m"))]
-        lengths: Vec<f64>,
-        /// Segments of the chain.
-        #[arg(long, default_value_t = 30, value_parser = count(1usize, 1000))]
-        segments: usize,
-    },
+    Line(LineArgs),
     /// The steering-angle hold's step response against open-loop full
     /// input, in steady wind and gusts.
-    Track {
-        /// The step, degrees.
-        #[arg(long, default_value_t = 15.0, value_parser = within(-90.0, 90.0, "degrees"))]
-        target: f64,
-        /// The kite's steady angle at full input, degrees (for the tuning).
-        #[arg(long, default_value_t = 20.0, value_parser = above(0.0, 90.0, "degrees"))]
-        authority: f64,
-        /// Its dead time after a step of the input, s.
-        #[arg(long, default_value_t = 2.0, value_parser = above(0.0, 600.0, "s"))]
-        delay: f64,
-        /// Its time constant after the dead time, s.
-        #[arg(long, default_value_t = 2.0, value_parser = above(0.0, 3600.0, "s"))]
-        lag: f64,
-        /// Fly figure-eights instead of the step (eights.csv, .md, .png).
-        #[arg(long)]
-        figure_eight: bool,
-        /// The eight's centre: azimuth, degrees.
-        #[arg(long, default_value_t = 0.0, value_parser = within(-90.0, 90.0, "degrees"))]
-        centre_azimuth: f64,
-        /// The eight's centre: elevation, degrees.
-        #[arg(long, default_value_t = 62.0, value_parser = within(0.0, 90.0, "degrees"))]
-        centre_elevation: f64,
-        /// The eight's width, degrees of azimuth.
-        #[arg(long, default_value_t = 60.0, value_parser = above(0.0, 180.0, "degrees"))]
-        width: f64,
-        /// The eight's height, degrees of elevation.
-        #[arg(long, default_value_t = 8.0, value_parser = above(0.0, 90.0, "degrees"))]
-        height: f64,
-        /// Seconds per loop of the azimuth follower's target.
-        #[arg(long, default_value_t = 30.0, value_parser = above(0.0, 3600.0, "s"))]
-        period: f64,
-        /// How far ahead the azimuth follower aims, in loops.
-        #[arg(long, default_value_t = 0.05, value_parser = within(0.0, 1.0, "loops"))]
-        look_ahead: f64,
-        /// Minutes of figure-eights (after the 20 s climb).
-        #[arg(long, default_value_t = 10.0, value_parser = above(0.0, 1e5, "minutes"))]
-        minutes: f64,
-    },
+    Track(TrackArgs),
     /// Every combination of parameter ranges and seeds, one CSV row per
     /// run (sweep.csv, and sweep.png for two parameters), or one shard of
     /// it (--shard I/N, or a Slurm array's or an indexed Job's index).
-    Sweep {
-        /// PATH=LO:HI:N (N values from LO to HI), repeated.
-        #[arg(long = "param", required = true)]
-        params: Vec<String>,
-        /// Wind seeds per combination.
-        #[arg(long, default_value_t = 1, value_parser = count(1u64, 1_000_000))]
-        seeds: u64,
-        /// Seconds flown.
-        #[arg(long, default_value_t = 60.0, value_parser = above(0.0, 1e7, "s"))]
-        duration: f64,
-        /// Steering input held from 10 s.
-        #[arg(long, default_value_t = 1.0, value_parser = within(-1.0, 1.0, ""))]
-        input: f64,
-        /// This process's shard, I/N (else SLURM_ARRAY_TASK_ID and _COUNT,
-        /// or JOB_COMPLETION_INDEX with --shards).
-        #[arg(long)]
-        shard: Option<String>,
-        /// The number of shards, with JOB_COMPLETION_INDEX.
-        #[arg(long, value_parser = count(1usize, 1_000_000))]
-        shards: Option<usize>,
-    },
+    Sweep(SweepArgs),
     /// The smallest size that flies the whole run in every seed, by
     /// bisection.
-    SmallestStable {
-        /// Smallest size tried, m.
-        #[arg(long, default_value_t = 1.5, value_parser = above(0.0, 100.0, "m"))]
-        from: f64,
-        /// Largest size tried, m.
-        #[arg(long, default_value_t = 5.8, value_parser = above(0.0, 100.0, "m"))]
-        to: f64,
-        /// Wind seeds per size.
-        #[arg(long, default_value_t = 4, value_parser = count(1u64, 1_000_000))]
-        seeds: u64,
-        /// Seconds flown.
-        #[arg(long, default_value_t = 60.0, value_parser = above(0.0, 1e7, "s"))]
-        duration: f64,
-        /// Stop when the bracket is this narrow, m.
-        #[arg(long, default_value_t = 0.05, value_parser = above(0.0, 100.0, "m"))]
-        tolerance: f64,
-    },
+    SmallestStable(SmallestStableArgs),
     /// Joins sweep shard files into sweep.csv and sweep.png in --out.
     Merge {
         /// The shard files (sweep.shard-I-of-N.csv), or folders holding
@@ -379,6 +273,133 @@ enum Command {
         #[command(flatten)]
         turn: TurnArgs,
     },
+}
+
+#[derive(Args, Clone)]
+struct ConvergeArgs {
+    /// Nodes per rod to compare.
+    #[arg(long, value_delimiter = ',', default_value = "10,20,40", value_parser = count(3usize, 200))]
+    resolutions: Vec<usize>,
+    /// Seconds of full input from launch.
+    #[arg(long, default_value_t = 60.0, value_parser = above(0.0, 1e7, "s"))]
+    duration: f64,
+}
+
+#[derive(Args, Clone)]
+struct TrimArgs {
+    /// Modes to list.
+    #[arg(long, default_value_t = 12, value_parser = count(1usize, 100_000))]
+    modes: usize,
+    /// List only the modes under this frequency, Hz.
+    #[arg(long, default_value_t = airtens_lab::envelope::FLIGHT_MODE_MAX_HZ, value_parser = above(0.0, 1e4, "Hz"))]
+    below_hz: f64,
+    /// Steering input held, in [-1, 1] (the turned trim: the steering
+    /// angle the kite holds).
+    #[arg(long, default_value_t = 0.0, allow_negative_numbers = true, value_parser = within(-1.0, 1.0, ""))]
+    input: f64,
+}
+
+#[derive(Args, Clone)]
+struct ImpactArgs {
+    /// Cases per kite (wall, pole and ground in turn).
+    #[arg(long, default_value_t = 210, value_parser = count(1usize, 1_000_000))]
+    cases: usize,
+    /// Cases flown again at half the step to show the figures converged
+    /// (the first ones; 0: all).
+    #[arg(long, default_value_t = 0, value_parser = count(0usize, 1_000_000))]
+    convergence_cases: usize,
+}
+
+#[derive(Args, Clone)]
+struct LineArgs {
+    /// Line lengths, m.
+    #[arg(long, value_delimiter = ',', default_values_t = [30.0, 100.0], value_parser = above(0.0, 1e4, "m"))]
+    lengths: Vec<f64>,
+    /// Segments of the chain.
+    #[arg(long, default_value_t = 30, value_parser = count(1usize, 1000))]
+    segments: usize,
+}
+
+#[derive(Args, Clone)]
+struct TrackArgs {
+    /// The step, degrees.
+    #[arg(long, default_value_t = 15.0, value_parser = within(-90.0, 90.0, "degrees"))]
+    target: f64,
+    /// The kite's steady angle at full input, degrees (for the tuning).
+    #[arg(long, default_value_t = 20.0, value_parser = above(0.0, 90.0, "degrees"))]
+    authority: f64,
+    /// Its dead time after a step of the input, s.
+    #[arg(long, default_value_t = 2.0, value_parser = above(0.0, 600.0, "s"))]
+    delay: f64,
+    /// Its time constant after the dead time, s.
+    #[arg(long, default_value_t = 2.0, value_parser = above(0.0, 3600.0, "s"))]
+    lag: f64,
+    /// Fly figure-eights instead of the step (eights.csv, .md, .png).
+    #[arg(long)]
+    figure_eight: bool,
+    /// The eight's centre: azimuth, degrees.
+    #[arg(long, default_value_t = 0.0, value_parser = within(-90.0, 90.0, "degrees"))]
+    centre_azimuth: f64,
+    /// The eight's centre: elevation, degrees.
+    #[arg(long, default_value_t = 62.0, value_parser = within(0.0, 90.0, "degrees"))]
+    centre_elevation: f64,
+    /// The eight's width, degrees of azimuth.
+    #[arg(long, default_value_t = 60.0, value_parser = above(0.0, 180.0, "degrees"))]
+    width: f64,
+    /// The eight's height, degrees of elevation.
+    #[arg(long, default_value_t = 8.0, value_parser = above(0.0, 90.0, "degrees"))]
+    height: f64,
+    /// Seconds per loop of the azimuth follower's target.
+    #[arg(long, default_value_t = 30.0, value_parser = above(0.0, 3600.0, "s"))]
+    period: f64,
+    /// How far ahead the azimuth follower aims, in loops.
+    #[arg(long, default_value_t = 0.05, value_parser = within(0.0, 1.0, "loops"))]
+    look_ahead: f64,
+    /// Minutes of figure-eights (after the 20 s climb).
+    #[arg(long, default_value_t = 10.0, value_parser = above(0.0, 1e5, "minutes"))]
+    minutes: f64,
+}
+
+#[derive(Args, Clone)]
+struct SweepArgs {
+    /// PATH=LO:HI:N (N values from LO to HI), repeated.
+    #[arg(long = "param", required = true)]
+    params: Vec<String>,
+    /// Wind seeds per combination.
+    #[arg(long, default_value_t = 1, value_parser = count(1u64, 1_000_000))]
+    seeds: u64,
+    /// Seconds flown.
+    #[arg(long, default_value_t = 60.0, value_parser = above(0.0, 1e7, "s"))]
+    duration: f64,
+    /// Steering input held from 10 s.
+    #[arg(long, default_value_t = 1.0, value_parser = within(-1.0, 1.0, ""))]
+    input: f64,
+    /// This process's shard, I/N (else SLURM_ARRAY_TASK_ID and _COUNT,
+    /// or JOB_COMPLETION_INDEX with --shards).
+    #[arg(long)]
+    shard: Option<String>,
+    /// The number of shards, with JOB_COMPLETION_INDEX.
+    #[arg(long, value_parser = count(1usize, 1_000_000))]
+    shards: Option<usize>,
+}
+
+#[derive(Args, Clone)]
+struct SmallestStableArgs {
+    /// Smallest size tried, m.
+    #[arg(long, default_value_t = 1.5, value_parser = above(0.0, 100.0, "m"))]
+    from: f64,
+    /// Largest size tried, m.
+    #[arg(long, default_value_t = 5.8, value_parser = above(0.0, 100.0, "m"))]
+    to: f64,
+    /// Wind seeds per size.
+    #[arg(long, default_value_t = 4, value_parser = count(1u64, 1_000_000))]
+    seeds: u64,
+    /// Seconds flown.
+    #[arg(long, default_value_t = 60.0, value_parser = above(0.0, 1e7, "s"))]
+    duration: f64,
+    /// Stop when the bracket is this narrow, m.
+    #[arg(long, default_value_t = 0.05, value_parser = above(0.0, 100.0, "m"))]
+    tolerance: f64,
 }
 
 #[derive(Args, Clone)]
@@ -614,6 +635,29 @@ fn run(cli: Cli) -> Result<(), String> {
         }
         return Ok(());
     }
+    let lab = &lab_from(c)?;
+    match &cli.command {
+        Command::Stability(s) => run_stability(lab, c, s),
+        Command::Steer(t) => run_turn(lab, c, t, false),
+        Command::Tensions(t) => run_turn(lab, c, t, true),
+        Command::Converge(a) => run_converge(lab, c, a),
+        Command::Bench(b) => bench(lab, b),
+        Command::Trim(a) => trim(lab, a.modes, a.below_hz, a.input),
+        Command::Envelope(e) => envelope(lab, e),
+        Command::Impact(a) => run_impact(lab, a),
+        Command::Track(a) => run_track(lab, a),
+        Command::Sweep(a) => run_sweep_command(lab, c, a),
+        Command::SmallestStable(a) => run_smallest(lab, c, a),
+        Command::Merge { .. } => unreachable!("merged above"),
+        Command::Line(a) => run_line(lab, a),
+        Command::Wind => run_wind(lab),
+        Command::Foils => run_foils(lab),
+        Command::Reproduce { stability, turn } => run_reproduce(lab, c, stability, turn),
+    }
+}
+
+/// The lab the command line describes: its design loaded, its output folder made.
+fn lab_from(c: &Common) -> Result<Lab, String> {
     // (Every number was checked where it was parsed: see `checked`.)
     let design = KiteDesign::load(&c.design).map_err(|e| e.to_string())?;
     std::fs::create_dir_all(&c.out).map_err(|e| format!("{}: {e}", c.out.display()))?;
@@ -653,330 +697,376 @@ fn run(cli: Cli) -> Result<(), String> {
         out: c.out.clone(),
     };
     lab.turbulence.validate().map_err(|e| e.to_string())?;
-    let size_winds = [WindCase::Noise, WindCase::Gusts];
-    let turn_winds = [WindCase::Steady, WindCase::Noise, WindCase::Gusts];
-    let turn_of = |t: &TurnArgs, winds: &[WindCase]| {
-        fly_turn(&lab, winds, (t.turn_start, t.turn_end), t.turn_duration)
-    };
-    let size_failures = |runs: &[airtens_lab::experiments::SizeRun]| {
-        runs.iter()
-            .filter_map(|r| {
-                failure(
-                    &format!("{} m kite in {}", r.size, r.wind.name()),
-                    &r.record,
-                )
-            })
-            .collect::<Vec<_>>()
-    };
-    let turn_failures = |t: &airtens_lab::experiments::TurnRuns| {
-        t.runs
-            .iter()
-            .filter_map(|(w, r)| failure(&format!("the turn in {}", w.name()), r))
-            .collect::<Vec<_>>()
-    };
-    let steps_of = |records: Vec<&airtens_harness::FlightRecord>| {
-        println!(
-            "steps: {}",
-            airtens_harness::StepsTaken::of_all(records).describe()
-        );
-    };
-    let wrote = |names: &[&str]| {
-        for n in names {
-            println!("wrote {}", lab.out.join(n).display());
-        }
-    };
-    match &cli.command {
-        Command::Stability(s) => {
-            let winds = winds(c, &size_winds)?;
-            let runs = stability(
-                &lab.with_yaw_kick(s.yaw_kick),
-                &winds,
-                &s.sizes,
-                s.duration,
-                s.seeds,
-            )?;
-            for r in &runs {
-                println!(
-                    "{:>12} {:>4} m seed {}: {}, oscillation span {:.2} m{}",
-                    r.wind.name(),
-                    r.size,
-                    r.seed,
-                    r.record
-                        .crashed_at
-                        .map_or("no crash".into(), |t| format!("crashed at {t:.1} s")),
-                    r.oscillation_span(SETTLE),
-                    airtens_lab::summary::margin_note(r.record.smallest_margin.as_ref())
-                );
-            }
-            steps_of(runs.iter().map(|r| &r.record).collect());
-            wrote(&["stability.csv", "stability.png"]);
-            if s.seeds > 1 {
-                print!(
-                    "{}",
-                    airtens_lab::experiments::seed_summary(
-                        &runs,
-                        airtens_lab::experiments::SEED_SUMMARY_SETTLE
-                    )
-                );
-                wrote(&["stability_summary.md"]);
-            }
-            check_flights(size_failures(&runs), runs.len())?;
-        }
-        Command::Steer(t) => {
-            let runs = turn_of(t, &winds(c, &turn_winds)?);
-            write_steer(&lab, &runs)?;
-            steps_of(runs.runs.iter().map(|(_, r)| r).collect());
-            wrote(&["steer.csv", "steer.png"]);
-            check_flights(turn_failures(&runs), runs.runs.len())?;
-        }
-        Command::Tensions(t) => {
-            let runs = turn_of(t, &winds(c, &turn_winds)?);
-            write_tensions(&lab, &runs)?;
-            steps_of(runs.runs.iter().map(|(_, r)| r).collect());
-            wrote(&["tensions.csv", "tensions.png"]);
-            check_flights(turn_failures(&runs), runs.runs.len())?;
-        }
-        Command::Converge {
-            resolutions,
-            duration,
-        } => {
-            if c.winds.is_some() {
-                return Err("converge flies in steady wind only; drop --winds".into());
-            }
-            let runs = convergence(&lab, resolutions, *duration);
-            println!("| N | dt (ms) | steering angle (deg) | tether tension (N) | wall (s) |");
-            println!("|---|---|---|---|---|");
-            for r in &runs {
-                println!(
-                    "| {} | {:.4} | {:.3} | {:.2} | {:.1} |{}",
-                    r.nodes,
-                    r.dt * 1e3,
-                    r.angle,
-                    r.tension,
-                    r.wall,
-                    if r.failure.is_some() { " FAILED" } else { "" }
-                );
-            }
-            let failed: Vec<String> = runs.iter().filter_map(|r| r.failure.clone()).collect();
-            check_flights(failed, runs.len())?;
-        }
-        Command::Bench(b) => bench(&lab, b)?,
-        Command::Trim {
-            modes,
-            below_hz,
-            input,
-        } => trim(&lab, *modes, *below_hz, *input)?,
-        Command::Envelope(e) => envelope(&lab, e)?,
-        Command::Impact {
-            cases,
-            convergence_cases,
-        } => {
-            if *cases < 3 || convergence_cases > cases {
-                return Err(format!(
-                    "--cases must be at least 3 and --convergence-cases at most --cases, got \
-                     {cases} and {convergence_cases}"
-                ));
-            }
-            let again = if *convergence_cases == 0 {
-                *cases
-            } else {
-                *convergence_cases
-            };
-            let (md, converged) = airtens_lab::impact::impact_study(&lab, *cases, again)?;
-            print!("{md}");
-            std::fs::write(lab.out.join("impact.md"), &md).map_err(|e| e.to_string())?;
-            wrote(&["impact.csv", "impact.md", "impact.png"]);
-            if !converged {
-                return Err(
-                    "a median moved by 5 % or more when the step was halved: the figures have not \
-                     converged; try a smaller --dt"
-                        .into(),
-                );
-            }
-        }
-        Command::Track {
-            target,
-            authority,
-            delay,
-            lag,
-            figure_eight,
-            centre_azimuth,
-            centre_elevation,
-            width,
-            height,
-            period,
-            look_ahead,
-            minutes,
-        } => {
-            let tuning = airtens_lab::track::Tuning {
-                authority: *authority,
-                delay: *delay,
-                lag: *lag,
-            };
-            if *figure_eight {
-                let path = airtens_physics::guidance::FigureEight {
-                    centre: airtens_physics::guidance::WindowPoint {
-                        azimuth: *centre_azimuth,
-                        elevation: *centre_elevation,
-                    },
-                    width: *width,
-                    height: *height,
-                };
-                path.check()
-                    .map_err(|e| format!("{}{e}", airtens_lab::sweep::USAGE))?;
-                let plan = airtens_lab::eights::EightPlan {
-                    path,
-                    period: *period,
-                    look_ahead: *look_ahead,
-                    tuning,
-                    duration: airtens_lab::eights::JOIN_AT + 60.0 * minutes,
-                };
-                let md = airtens_lab::eights::eights_study(&lab, &plan)?;
-                print!("{md}");
-                wrote(&["eights.csv", "eights.md", "eights.png"]);
-                return Ok(());
-            }
-            if !target.is_finite() || *target == 0.0 {
-                return Err(format!("--target must be finite and not 0, got {target}"));
-            }
-            let md = airtens_lab::track::track_study(&lab, *target, tuning)?;
-            print!("{md}");
-            wrote(&["track.csv", "track.md", "track.png"]);
-        }
-        Command::Sweep {
-            params,
-            seeds,
-            duration,
-            input,
-            shard,
-            shards,
-        } => {
-            use airtens_lab::sweep::{Param, Sweep, USAGE, run_sweep, shard_from};
-            let params = params
-                .iter()
-                .map(|p| Param::parse(p, &lab.design))
-                .collect::<Result<Vec<_>, _>>()?;
-            if !(duration.is_finite() && *duration > airtens_lab::sweep::STEER_AT) {
-                return Err(format!(
-                    "{USAGE}--duration must be longer than {} s, got {duration}",
-                    airtens_lab::sweep::STEER_AT
-                ));
-            }
-            let wind = one_wind(c, WindCase::Steady)?;
-            let shard = shard_from(shard.as_deref(), *shards)?;
-            let sweep = Sweep {
-                params,
-                seeds: *seeds,
-                duration: *duration,
-                input: *input,
-                wind,
-            };
-            for path in run_sweep(&lab, &sweep, shard)? {
-                println!("wrote {}", path.display());
-            }
-        }
-        Command::SmallestStable {
-            from,
-            to,
-            seeds,
-            duration,
-            tolerance,
-        } => {
-            use airtens_lab::sweep::USAGE;
-            if from >= to {
-                return Err(format!(
-                    "{USAGE}--from and --to must be sizes with from < to, got {from} and {to}"
-                ));
-            }
-            let wind = one_wind(c, WindCase::Gusts)?;
-            let found = airtens_lab::smallest::smallest_stable(
-                &lab,
-                wind,
-                (*from, *to),
-                *seeds,
-                *duration,
-                *tolerance,
-            );
-            let md = airtens_lab::smallest::report(&found, wind, *seeds, *duration);
-            std::fs::write(lab.out.join("smallest_stable.md"), &md).map_err(|e| e.to_string())?;
-            print!("{md}");
-            wrote(&["smallest_stable.md"]);
-        }
-        Command::Merge { .. } => unreachable!("merged above"),
-        Command::Line { lengths, segments } => {
-            if *segments < 2 {
-                return Err(format!(
-                    "--segments must be at least 2 (a chain), got {segments}"
-                ));
-            }
-            print!(
-                "{}",
-                airtens_lab::line::line_study(&lab, lengths, *segments)?
-            );
-            wrote(&["line.csv", "line.md", "line.png"]);
-        }
-        Command::Wind => {
-            print!("{}", airtens_lab::turbulence::turbulence_report(&lab)?);
-            wrote(&[
-                "turbulence.md",
-                "turbulence_spectra.csv",
-                "turbulence_spectra.png",
-                "turbulence_correlation.csv",
-                "turbulence_correlation.png",
-                "turbulence_slices.png",
-            ]);
-        }
-        Command::Foils => {
-            airtens_lab::foil_curves::foil_curves(&lab)?;
-            println!(
-                "| sail of the {} m kite, steady {} m/s, 60 s | angle of attack (deg) | aspect ratio |",
-                lab.design.size, lab.wind_speed
-            );
-            println!("|---|---|---|");
-            for (name, alpha, aspect) in airtens_lab::foil_curves::operating_points(&lab, 60.0) {
-                println!("| {name} | {alpha:.1} | {aspect:.2} |");
-            }
-            wrote(&["foils.csv", "foils.png"]);
-        }
-        Command::Reproduce { stability: s, turn } => {
-            if c.winds.is_some() {
-                return Err(
-                    "reproduce flies every wind of the report's figures; drop --winds".into(),
-                );
-            }
-            let runs = stability(
-                &lab.with_yaw_kick(s.yaw_kick),
-                &winds(c, &size_winds)?,
-                &s.sizes,
-                s.duration,
-                s.seeds,
-            )?;
-            let turn = turn_of(turn, &winds(c, &turn_winds)?);
-            write_steer(&lab, &turn)?;
-            write_tensions(&lab, &turn)?;
-            let md = summary(&runs, &turn, SETTLE)?;
-            std::fs::write(lab.out.join("summary.md"), &md).map_err(|e| e.to_string())?;
-            print!("{md}");
-            steps_of(
-                runs.iter()
-                    .map(|r| &r.record)
-                    .chain(turn.runs.iter().map(|(_, r)| r))
-                    .collect(),
-            );
-            wrote(&[
-                "stability.csv",
-                "stability.png",
-                "steer.csv",
-                "steer.png",
-                "tensions.csv",
-                "tensions.png",
-                "summary.md",
-            ]);
-            let mut failed = size_failures(&runs);
-            failed.extend(turn_failures(&turn));
-            check_flights(failed, runs.len() + turn.runs.len())?;
-        }
+    Ok(lab)
+}
+
+/// The winds of the size study, unless --winds says.
+const SIZE_WINDS: [WindCase; 2] = [WindCase::Noise, WindCase::Gusts];
+
+/// The winds of the turn, unless --winds says.
+const TURN_WINDS: [WindCase; 3] = [WindCase::Steady, WindCase::Noise, WindCase::Gusts];
+
+/// The turn of `t` in `winds`.
+fn turn_of(lab: &Lab, t: &TurnArgs, winds: &[WindCase]) -> airtens_lab::experiments::TurnRuns {
+    fly_turn(lab, winds, (t.turn_start, t.turn_end), t.turn_duration)
+}
+
+/// The size study's failed flights, named.
+fn size_failures(runs: &[airtens_lab::experiments::SizeRun]) -> Vec<String> {
+    runs.iter()
+        .filter_map(|r| {
+            failure(
+                &format!("{} m kite in {}", r.size, r.wind.name()),
+                &r.record,
+            )
+        })
+        .collect()
+}
+
+/// The turn's failed flights, named.
+fn turn_failures(t: &airtens_lab::experiments::TurnRuns) -> Vec<String> {
+    t.runs
+        .iter()
+        .filter_map(|(w, r)| failure(&format!("the turn in {}", w.name()), r))
+        .collect()
+}
+
+/// Prints the steps the flights took.
+fn steps_of(records: Vec<&airtens_harness::FlightRecord>) {
+    println!(
+        "steps: {}",
+        airtens_harness::StepsTaken::of_all(records).describe()
+    );
+}
+
+/// Prints the files written into the lab's output folder.
+fn wrote(lab: &Lab, names: &[&str]) {
+    for n in names {
+        println!("wrote {}", lab.out.join(n).display());
     }
+}
+
+/// `stability`: the size study.
+fn run_stability(lab: &Lab, c: &Common, s: &StabilityArgs) -> Result<(), String> {
+    let winds = winds(c, &SIZE_WINDS)?;
+    let runs = stability(
+        &lab.with_yaw_kick(s.yaw_kick),
+        &winds,
+        &s.sizes,
+        s.duration,
+        s.seeds,
+    )?;
+    for r in &runs {
+        println!(
+            "{:>12} {:>4} m seed {}: {}, oscillation span {:.2} m{}",
+            r.wind.name(),
+            r.size,
+            r.seed,
+            r.record
+                .crashed_at
+                .map_or("no crash".into(), |t| format!("crashed at {t:.1} s")),
+            r.oscillation_span(SETTLE),
+            airtens_lab::summary::margin_note(r.record.smallest_margin.as_ref())
+        );
+    }
+    steps_of(runs.iter().map(|r| &r.record).collect());
+    wrote(lab, &["stability.csv", "stability.png"]);
+    if s.seeds > 1 {
+        print!(
+            "{}",
+            airtens_lab::experiments::seed_summary(
+                &runs,
+                airtens_lab::experiments::SEED_SUMMARY_SETTLE
+            )
+        );
+        wrote(lab, &["stability_summary.md"]);
+    }
+    check_flights(size_failures(&runs), runs.len())?;
+    Ok(())
+}
+
+/// `converge`: the held angle and tension at several N.
+fn run_converge(lab: &Lab, c: &Common, a: &ConvergeArgs) -> Result<(), String> {
+    let ConvergeArgs {
+        resolutions,
+        duration,
+    } = a;
+    if c.winds.is_some() {
+        return Err("converge flies in steady wind only; drop --winds".into());
+    }
+    let runs = convergence(lab, resolutions, *duration);
+    println!("| N | dt (ms) | steering angle (deg) | tether tension (N) | wall (s) |");
+    println!("|---|---|---|---|---|");
+    for r in &runs {
+        println!(
+            "| {} | {:.4} | {:.3} | {:.2} | {:.1} |{}",
+            r.nodes,
+            r.dt * 1e3,
+            r.angle,
+            r.tension,
+            r.wall,
+            if r.failure.is_some() { " FAILED" } else { "" }
+        );
+    }
+    let failed: Vec<String> = runs.iter().filter_map(|r| r.failure.clone()).collect();
+    check_flights(failed, runs.len())?;
+    Ok(())
+}
+
+/// `impact`: the collision study.
+fn run_impact(lab: &Lab, a: &ImpactArgs) -> Result<(), String> {
+    let ImpactArgs {
+        cases,
+        convergence_cases,
+    } = a;
+    if *cases < 3 || convergence_cases > cases {
+        return Err(format!(
+            "--cases must be at least 3 and --convergence-cases at most --cases, got \
+                 {cases} and {convergence_cases}"
+        ));
+    }
+    let again = if *convergence_cases == 0 {
+        *cases
+    } else {
+        *convergence_cases
+    };
+    let (md, converged) = airtens_lab::impact::impact_study(lab, *cases, again)?;
+    print!("{md}");
+    std::fs::write(lab.out.join("impact.md"), &md).map_err(|e| e.to_string())?;
+    wrote(lab, &["impact.csv", "impact.md", "impact.png"]);
+    if !converged {
+        return Err(
+            "a median moved by 5 % or more when the step was halved: the figures have not \
+                 converged; try a smaller --dt"
+                .into(),
+        );
+    }
+    Ok(())
+}
+
+/// `track`: the angle hold's step response, or figure-eights.
+fn run_track(lab: &Lab, a: &TrackArgs) -> Result<(), String> {
+    let TrackArgs {
+        target,
+        authority,
+        delay,
+        lag,
+        figure_eight,
+        centre_azimuth,
+        centre_elevation,
+        width,
+        height,
+        period,
+        look_ahead,
+        minutes,
+    } = a;
+    let tuning = airtens_lab::track::Tuning {
+        authority: *authority,
+        delay: *delay,
+        lag: *lag,
+    };
+    if *figure_eight {
+        let path = airtens_physics::guidance::FigureEight {
+            centre: airtens_physics::guidance::WindowPoint {
+                azimuth: *centre_azimuth,
+                elevation: *centre_elevation,
+            },
+            width: *width,
+            height: *height,
+        };
+        path.check()
+            .map_err(|e| format!("{}{e}", airtens_lab::sweep::USAGE))?;
+        let plan = airtens_lab::eights::EightPlan {
+            path,
+            period: *period,
+            look_ahead: *look_ahead,
+            tuning,
+            duration: airtens_lab::eights::JOIN_AT + 60.0 * minutes,
+        };
+        let md = airtens_lab::eights::eights_study(lab, &plan)?;
+        print!("{md}");
+        wrote(lab, &["eights.csv", "eights.md", "eights.png"]);
+        return Ok(());
+    }
+    if !target.is_finite() || *target == 0.0 {
+        return Err(format!("--target must be finite and not 0, got {target}"));
+    }
+    let md = airtens_lab::track::track_study(lab, *target, tuning)?;
+    print!("{md}");
+    wrote(lab, &["track.csv", "track.md", "track.png"]);
+    Ok(())
+}
+
+/// `sweep`: every combination of parameter ranges, or one shard of it.
+fn run_sweep_command(lab: &Lab, c: &Common, a: &SweepArgs) -> Result<(), String> {
+    use airtens_lab::sweep::{Param, Sweep, USAGE, run_sweep, shard_from};
+    let SweepArgs {
+        params,
+        seeds,
+        duration,
+        input,
+        shard,
+        shards,
+    } = a;
+    let params = params
+        .iter()
+        .map(|p| Param::parse(p, &lab.design))
+        .collect::<Result<Vec<_>, _>>()?;
+    if !(duration.is_finite() && *duration > airtens_lab::sweep::STEER_AT) {
+        return Err(format!(
+            "{USAGE}--duration must be longer than {} s, got {duration}",
+            airtens_lab::sweep::STEER_AT
+        ));
+    }
+    let wind = one_wind(c, WindCase::Steady)?;
+    let shard = shard_from(shard.as_deref(), *shards)?;
+    let sweep = Sweep {
+        params,
+        seeds: *seeds,
+        duration: *duration,
+        input: *input,
+        wind,
+    };
+    for path in run_sweep(lab, &sweep, shard)? {
+        println!("wrote {}", path.display());
+    }
+    Ok(())
+}
+
+/// `smallest-stable`: the smallest size that flies every seed.
+fn run_smallest(lab: &Lab, c: &Common, a: &SmallestStableArgs) -> Result<(), String> {
+    use airtens_lab::sweep::USAGE;
+    let SmallestStableArgs {
+        from,
+        to,
+        seeds,
+        duration,
+        tolerance,
+    } = a;
+    if from >= to {
+        return Err(format!(
+            "{USAGE}--from and --to must be sizes with from < to, got {from} and {to}"
+        ));
+    }
+    let wind = one_wind(c, WindCase::Gusts)?;
+    let found = airtens_lab::smallest::smallest_stable(
+        lab,
+        wind,
+        (*from, *to),
+        *seeds,
+        *duration,
+        *tolerance,
+    );
+    let md = airtens_lab::smallest::report(&found, wind, *seeds, *duration);
+    std::fs::write(lab.out.join("smallest_stable.md"), &md).map_err(|e| e.to_string())?;
+    print!("{md}");
+    wrote(lab, &["smallest_stable.md"]);
+    Ok(())
+}
+
+/// `line`: the tether's weight and drag.
+fn run_line(lab: &Lab, a: &LineArgs) -> Result<(), String> {
+    let LineArgs { lengths, segments } = a;
+    if *segments < 2 {
+        return Err(format!(
+            "--segments must be at least 2 (a chain), got {segments}"
+        ));
+    }
+    print!(
+        "{}",
+        airtens_lab::line::line_study(lab, lengths, *segments)?
+    );
+    wrote(lab, &["line.csv", "line.md", "line.png"]);
+    Ok(())
+}
+
+/// `wind`: the turbulence field against its model.
+fn run_wind(lab: &Lab) -> Result<(), String> {
+    print!("{}", airtens_lab::turbulence::turbulence_report(lab)?);
+    wrote(
+        lab,
+        &[
+            "turbulence.md",
+            "turbulence_spectra.csv",
+            "turbulence_spectra.png",
+            "turbulence_correlation.csv",
+            "turbulence_correlation.png",
+            "turbulence_slices.png",
+        ],
+    );
+    Ok(())
+}
+
+/// `foils`: lift and drag of both foil models.
+fn run_foils(lab: &Lab) -> Result<(), String> {
+    airtens_lab::foil_curves::foil_curves(lab)?;
+    println!(
+        "| sail of the {} m kite, steady {} m/s, 60 s | angle of attack (deg) | aspect ratio |",
+        lab.design.size, lab.wind_speed
+    );
+    println!("|---|---|---|");
+    for (name, alpha, aspect) in airtens_lab::foil_curves::operating_points(lab, 60.0) {
+        println!("| {name} | {alpha:.1} | {aspect:.2} |");
+    }
+    wrote(lab, &["foils.csv", "foils.png"]);
+    Ok(())
+}
+
+/// `reproduce`: the size study, the turn and the summary beside the report.
+fn run_reproduce(lab: &Lab, c: &Common, s: &StabilityArgs, turn: &TurnArgs) -> Result<(), String> {
+    if c.winds.is_some() {
+        return Err("reproduce flies every wind of the report's figures; drop --winds".into());
+    }
+    let runs = stability(
+        &lab.with_yaw_kick(s.yaw_kick),
+        &winds(c, &SIZE_WINDS)?,
+        &s.sizes,
+        s.duration,
+        s.seeds,
+    )?;
+    let turn = turn_of(lab, turn, &winds(c, &TURN_WINDS)?);
+    write_steer(lab, &turn)?;
+    write_tensions(lab, &turn)?;
+    let md = summary(&runs, &turn, SETTLE)?;
+    std::fs::write(lab.out.join("summary.md"), &md).map_err(|e| e.to_string())?;
+    print!("{md}");
+    steps_of(
+        runs.iter()
+            .map(|r| &r.record)
+            .chain(turn.runs.iter().map(|(_, r)| r))
+            .collect(),
+    );
+    wrote(
+        lab,
+        &[
+            "stability.csv",
+            "stability.png",
+            "steer.csv",
+            "steer.png",
+            "tensions.csv",
+            "tensions.png",
+            "summary.md",
+        ],
+    );
+    let mut failed = size_failures(&runs);
+    failed.extend(turn_failures(&turn));
+    check_flights(failed, runs.len() + turn.runs.len())?;
+    Ok(())
+}
+
+/// `steer` and `tensions`: the turn, and what each writes of it.
+fn run_turn(lab: &Lab, c: &Common, t: &TurnArgs, tensions: bool) -> Result<(), String> {
+    let runs = turn_of(lab, t, &winds(c, &TURN_WINDS)?);
+    let files = if tensions {
+        write_tensions(lab, &runs)?;
+        ["tensions.csv", "tensions.png"]
+    } else {
+        write_steer(lab, &runs)?;
+        ["steer.csv", "steer.png"]
+    };
+    steps_of(runs.runs.iter().map(|(_, r)| r).collect());
+    wrote(lab, &files);
+    check_flights(turn_failures(&runs), runs.runs.len())?;
     Ok(())
 }
 
@@ -1221,6 +1311,85 @@ fn world_bench(lab: &Lab, b: &BenchArgs) -> Result<(), String> {
     }
 }
 
+/// `bench --churn`: the churn soak, written to `churn.md`; fails on an
+/// error, a non-finite state or a growing heap.
+fn churn_bench(lab: &Lab, b: &BenchArgs) -> Result<(), String> {
+    let r = airtens_lab::changes::churn_soak(
+        &lab.design,
+        b.scaling_nodes,
+        b.churn_kites,
+        b.churn_seconds,
+        Some(&live_bytes),
+        |what| eprintln!("churn: {what}"),
+    );
+    let mib = |b: usize| b as f64 / 1048576.0;
+    let heap = r.heap.map_or(
+        "not measured (under two minutes)".to_owned(),
+        |[a, h, b]| format!("{:.2} -> {:.2} -> {:.2} MiB", mib(a), mib(h), mib(b)),
+    );
+    let md = format!(
+        "Churn soak ({}, N = {}, the chosen step, one core): {} kites flying for {:.0} s of \
+         simulated time while one kite and one obstacle were spawned and the previous ones \
+         despawned every simulated second ({} of each), in {:.0} s of wall time. Errors: {}. \
+         Every particle finite at every check: {}. Heap after the first minute, half way and \
+         at the end: {heap}{}.\n",
+        lab.design.name,
+        b.scaling_nodes,
+        r.kites,
+        r.seconds,
+        r.churned,
+        r.wall_seconds,
+        r.errors.len(),
+        if r.finite { "yes" } else { "no" },
+        if r.heap_flat() {
+            " (flat over the second half)"
+        } else {
+            " (it grew over the second half)"
+        },
+    );
+    std::fs::write(lab.out.join("churn.md"), &md).map_err(|e| e.to_string())?;
+    print!("{md}");
+    for e in r.errors.iter().take(10) {
+        eprintln!("error: {e}");
+    }
+    println!(
+        "churn: {} kites, {} spawned and despawned over {:.2} h, heap {heap}",
+        r.kites,
+        r.churned,
+        r.seconds / 3600.0
+    );
+    if r.passed() {
+        Ok(())
+    } else {
+        Err("the churn soak failed: an error, a non-finite state or a growing heap".to_owned())
+    }
+}
+
+/// `bench --changes`: what a change to the world costs, written to
+/// `changes.md`.
+fn changes_bench(lab: &Lab, b: &BenchArgs) -> Result<(), String> {
+    let rows = airtens_lab::changes::change_table(
+        &lab.design,
+        b.scaling_nodes,
+        &b.change_kites,
+        b.repeats.max(1),
+        |what| eprintln!("changes: {what}"),
+    );
+    let md = format!(
+        "Changes to the world ({}, N = {}, the chosen step, one core): the plugin's systems \
+         per 64 Hz tick, the engine's step in it, and the extra time of the tick a kite or an \
+         obstacle is spawned or despawned in (medians of {} changes each).\n\n{}",
+        lab.design.name,
+        b.scaling_nodes,
+        b.repeats.max(1),
+        airtens_lab::changes::change_markdown(&rows)
+    );
+    std::fs::write(lab.out.join("changes.md"), &md).map_err(|e| e.to_string())?;
+    print!("{md}");
+    println!("wrote {}", lab.out.join("changes.md").display());
+    Ok(())
+}
+
 fn bench(lab: &Lab, b: &BenchArgs) -> Result<(), String> {
     use airtens_harness::{SUBSTEPS, Workload, steady_turn};
     use airtens_lab::bench::*;
@@ -1228,77 +1397,10 @@ fn bench(lab: &Lab, b: &BenchArgs) -> Result<(), String> {
         return world_bench(lab, b);
     }
     if b.churn {
-        let r = airtens_lab::changes::churn_soak(
-            &lab.design,
-            b.scaling_nodes,
-            b.churn_kites,
-            b.churn_seconds,
-            Some(&live_bytes),
-            |what| eprintln!("churn: {what}"),
-        );
-        let mib = |b: usize| b as f64 / 1048576.0;
-        let heap = r.heap.map_or(
-            "not measured (under two minutes)".to_owned(),
-            |[a, h, b]| format!("{:.2} -> {:.2} -> {:.2} MiB", mib(a), mib(h), mib(b)),
-        );
-        let md = format!(
-            "Churn soak ({}, N = {}, the chosen step, one core): {} kites flying for {:.0} s of \
-             simulated time while one kite and one obstacle were spawned and the previous ones \
-             despawned every simulated second ({} of each), in {:.0} s of wall time. Errors: {}. \
-             Every particle finite at every check: {}. Heap after the first minute, half way and \
-             at the end: {heap}{}.\n",
-            lab.design.name,
-            b.scaling_nodes,
-            r.kites,
-            r.seconds,
-            r.churned,
-            r.wall_seconds,
-            r.errors.len(),
-            if r.finite { "yes" } else { "no" },
-            if r.heap_flat() {
-                " (flat over the second half)"
-            } else {
-                " (it grew over the second half)"
-            },
-        );
-        std::fs::write(lab.out.join("churn.md"), &md).map_err(|e| e.to_string())?;
-        print!("{md}");
-        for e in r.errors.iter().take(10) {
-            eprintln!("error: {e}");
-        }
-        println!(
-            "churn: {} kites, {} spawned and despawned over {:.2} h, heap {heap}",
-            r.kites,
-            r.churned,
-            r.seconds / 3600.0
-        );
-        return if r.passed() {
-            Ok(())
-        } else {
-            Err("the churn soak failed: an error, a non-finite state or a growing heap".to_owned())
-        };
+        return churn_bench(lab, b);
     }
     if b.changes {
-        let rows = airtens_lab::changes::change_table(
-            &lab.design,
-            b.scaling_nodes,
-            &b.change_kites,
-            b.repeats.max(1),
-            |what| eprintln!("changes: {what}"),
-        );
-        let md = format!(
-            "Changes to the world ({}, N = {}, the chosen step, one core): the plugin's systems \
-             per 64 Hz tick, the engine's step in it, and the extra time of the tick a kite or an \
-             obstacle is spawned or despawned in (medians of {} changes each).\n\n{}",
-            lab.design.name,
-            b.scaling_nodes,
-            b.repeats.max(1),
-            airtens_lab::changes::change_markdown(&rows)
-        );
-        std::fs::write(lab.out.join("changes.md"), &md).map_err(|e| e.to_string())?;
-        print!("{md}");
-        println!("wrote {}", lab.out.join("changes.md").display());
-        return Ok(());
+        return changes_bench(lab, b);
     }
     let plan = BenchPlan {
         design: lab.design.clone(),
