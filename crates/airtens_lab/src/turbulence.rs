@@ -88,14 +88,31 @@ pub fn turbulence_report(lab: &Lab) -> Result<String, String> {
         lab.wind_speed,
         100.0 * sigma_1 / lab.wind_speed
     );
-    // Standard deviations and slopes.
     let nyquist = PI / grid.spacing[0];
+    let spectra: Vec<Vec<(f64, f64)>> = (0..3).map(|c| field.along_wind_spectrum(c)).collect();
+    slopes_table(&mut md, &spectra, &lengths, &sigma, nyquist);
+    write_spectra(lab, &spectra, &lengths)?;
+    correlation_table(&mut md, lab, &field, nyquist)?;
+    write_slices(lab, &field, sigma_1)?;
+    lookup_cost(&mut md, &field);
+    std::fs::write(lab.path("turbulence.md"), &md).map_err(|e| e.to_string())?;
+    Ok(md)
+}
+
+/// The standard deviations and spectral slopes against Kaimal's.
+fn slopes_table(
+    md: &mut String,
+    spectra: &[Vec<(f64, f64)>],
+    lengths: &[f64; 3],
+    sigma: &[f64; 3],
+    nyquist: f64,
+) {
+    let md = &mut *md;
     let _ = writeln!(
         md,
         "| component | Kaimal length (m) | sigma / sigma_1: target | measured | spectral slope over (rad/m) | measured | Kaimal's (-5/3 far in the inertial range) |"
     );
     let _ = writeln!(md, "|---|---|---|---|---|---|---|");
-    let spectra: Vec<Vec<(f64, f64)>> = (0..3).map(|c| field.along_wind_spectrum(c)).collect();
     for c in 0..3 {
         // From where the Kaimal form is near its inertial slope (3 k L / pi
         // about 20) or a tenth of Nyquist, to 0.4 Nyquist (below where the
@@ -123,7 +140,12 @@ pub fn turbulence_report(lab: &Lab) -> Result<String, String> {
             log_slope(&model, range)
         );
     }
-    // Spectra.
+}
+
+/// The along-wind spectra against Kaimal's (`turbulence_spectra.csv`,
+/// `.png`).
+fn write_spectra(lab: &Lab, spectra: &[Vec<(f64, f64)>], lengths: &[f64; 3]) -> Result<(), String> {
+    let spec = lab.turbulence;
     let mut csv = csv_file(
         &lab.path("turbulence_spectra.csv"),
         &[
@@ -184,7 +206,19 @@ pub fn turbulence_report(lab: &Lab) -> Result<String, String> {
             series,
         },
     )?;
-    // Cross-wind correlation of u.
+    Ok(())
+}
+
+/// The cross-wind correlation of u against the grid's and the continuum's
+/// models (a table, `turbulence_correlation.csv`, `.png`).
+fn correlation_table(
+    md: &mut String,
+    lab: &Lab,
+    field: &TurbulenceField,
+    nyquist: f64,
+) -> Result<(), String> {
+    let (spec, grid) = (lab.turbulence, lab.turbulence.grid);
+    let md = &mut *md;
     let _ = writeln!(
         md,
         "\n| separation across the wind (m) | correlation of u, measured | this grid's model | continuum model (IEC coherence) |"
@@ -233,7 +267,13 @@ pub fn turbulence_report(lab: &Lab) -> Result<String, String> {
             ],
         }],
     )?;
-    // Slices of u in m/s: along x across at mid height, and across x up.
+    Ok(())
+}
+
+/// Slices of u in m/s: along x across at mid height, and across x up
+/// (`turbulence_slices.png`).
+fn write_slices(lab: &Lab, field: &TurbulenceField, sigma_1: f64) -> Result<(), String> {
+    let grid = lab.turbulence.grid;
     let along = grid.cells[0].min(256);
     let mid = grid.cells[2] as isize / 2;
     let plan: Vec<Vec<f64>> = (0..grid.cells[1])
@@ -275,7 +315,12 @@ pub fn turbulence_report(lab: &Lab) -> Result<String, String> {
             },
         ],
     )?;
-    // What a lookup costs.
+    Ok(())
+}
+
+/// What a lookup costs, timed.
+fn lookup_cost(md: &mut String, field: &TurbulenceField) {
+    let md = &mut *md;
     let samples = 1_000_000;
     let start = std::time::Instant::now();
     let mut sum = 0.0;
@@ -290,8 +335,6 @@ pub fn turbulence_report(lab: &Lab) -> Result<String, String> {
         md,
         "\nOne lookup (trilinear, three components): {ns:.0} ns (the mean of {samples} lookups scattered over the grid, so mostly cache misses)."
     );
-    std::fs::write(lab.path("turbulence.md"), &md).map_err(|e| e.to_string())?;
-    Ok(md)
 }
 
 #[cfg(test)]
