@@ -483,6 +483,20 @@ pub fn write_envelope(
     flights: &[FlightVerdict],
 ) -> Result<String, String> {
     let io = |e: std::io::Error| e.to_string();
+    write_trim_csvs(lab, points)?;
+    write_flights_csv(lab, flights)?;
+    plot_modes(lab, plan, points)?;
+    let mut md = String::new();
+    onsets_and_growth(&mut md, lab, plan, points, onsets);
+    size_tables(&mut md, plan, points, flights);
+    std::fs::write(lab.path("envelope.md"), &md).map_err(io)?;
+    Ok(md)
+}
+
+/// `envelope.csv` (a row per trim) and `envelope_modes.csv` (a row per
+/// flight mode at each trim).
+fn write_trim_csvs(lab: &Lab, points: &[TrimPoint]) -> Result<(), String> {
+    let io = |e: std::io::Error| e.to_string();
     let mut csv = String::from(
         "size_m,wind_m_s,trimmed,elevation_deg,tension_n,newton_steps,least_mode,least_growth_per_s,\
          least_frequency_hz,least_damping_ratio,largest_growth_any_mode_per_s,analysis_s,error\n",
@@ -528,6 +542,12 @@ pub fn write_envelope(
     }
     std::fs::write(lab.path("envelope.csv"), csv).map_err(io)?;
     std::fs::write(lab.path("envelope_modes.csv"), modes_csv).map_err(io)?;
+    Ok(())
+}
+
+/// `envelope_flights.csv`: a row per flight and its verdict.
+fn write_flights_csv(lab: &Lab, flights: &[FlightVerdict]) -> Result<(), String> {
+    let io = |e: std::io::Error| e.to_string();
     let mut fcsv = String::from(
         "size_m,wind_m_s,wind_model,seed,integrator,verdict,mean_angle_deg,angle_span_deg,\
          swing_deg,lowest_elevation_deg,crashed_at_s\n",
@@ -550,8 +570,12 @@ pub fn write_envelope(
         );
     }
     std::fs::write(lab.path("envelope_flights.csv"), fcsv).map_err(io)?;
+    Ok(())
+}
 
-    // Root-locus style: each flight mode's growth rate against the wind.
+/// `envelope.png`, root-locus style: each flight mode's growth rate against
+/// the wind, a panel per size.
+fn plot_modes(lab: &Lab, plan: &EnvelopePlan, points: &[TrimPoint]) -> Result<(), String> {
     let mut panels = Vec::new();
     for &size in &plan.sizes {
         let mut by_kind: Vec<Series> = Vec::new();
@@ -594,8 +618,19 @@ pub fn write_envelope(
         });
     }
     line_charts(&lab.path("envelope.png"), &panels)?;
+    Ok(())
+}
 
-    let mut md = String::new();
+/// The markdown's head: what was done, each size's onset, and every run of
+/// speeds at which a flight mode grows.
+fn onsets_and_growth(
+    md: &mut String,
+    lab: &Lab,
+    plan: &EnvelopePlan,
+    points: &[TrimPoint],
+    onsets: &[Onset],
+) {
+    let md = &mut *md;
     let _ = writeln!(
         md,
         "Flight envelope of {} (N = {}): trim and least-damped flight mode (under {} Hz) \
@@ -637,6 +672,17 @@ pub fn write_envelope(
             );
         }
     }
+}
+
+/// A table per size: each wind's trim and least-damped mode beside the
+/// flights' verdicts.
+fn size_tables(
+    md: &mut String,
+    plan: &EnvelopePlan,
+    points: &[TrimPoint],
+    flights: &[FlightVerdict],
+) {
+    let md = &mut *md;
     let headers: Vec<String> = plan
         .integrators
         .iter()
@@ -701,6 +747,4 @@ pub fn write_envelope(
             let _ = writeln!(md, "| {} | {analysis} | {} |", p.speed, cells.join(" | "));
         }
     }
-    std::fs::write(lab.path("envelope.md"), &md).map_err(io)?;
-    Ok(md)
 }
