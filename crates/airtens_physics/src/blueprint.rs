@@ -387,6 +387,39 @@ impl StructureBuilder {
 
     /// Validates everything and resolves names.
     pub fn build(self) -> Result<Blueprint, BuildError> {
+        self.check_names()?;
+        for p in &self.particles {
+            check_particle(p)?;
+        }
+        let mut bp = Blueprint {
+            name: self.name.clone(),
+            particles: self.particles.clone(),
+            rods: self.placed_rods()?,
+            cables: vec![],
+            foils: vec![],
+            tethers: vec![],
+        };
+        for c in &self.cables {
+            let cable = cable_of(&bp, c)?;
+            bp.cables.push(cable);
+        }
+        for f in &self.foils {
+            let foil = foil_of(&bp, f)?;
+            bp.foils.push(foil);
+        }
+        for t in &self.tethers {
+            add_tether(&mut bp, t)?;
+        }
+        if bp.total_mass() <= 0.0 {
+            return Err(BuildError::NoMass {
+                structure: self.name.clone(),
+            });
+        }
+        Ok(bp)
+    }
+
+    /// Every element named, each name once.
+    fn check_names(&self) -> Result<(), BuildError> {
         let all = self
             .particles
             .iter()
@@ -408,29 +441,11 @@ impl StructureBuilder {
                 });
             }
         }
-        for p in &self.particles {
-            if !(p.mass > 0.0 && p.mass.is_finite()) {
-                return Err(BuildError::invalid(
-                    format!("particle '{}'", p.name),
-                    "mass",
-                    "positive",
-                    p.mass,
-                ));
-            }
-            if !(p.radius >= 0.0 && p.radius.is_finite()) {
-                return Err(BuildError::invalid(
-                    format!("particle '{}'", p.name),
-                    "radius",
-                    "zero or positive",
-                    p.radius,
-                ));
-            }
-            if !p.position.iter().all(|c| c.is_finite()) {
-                return Err(BuildError::NonFinitePosition {
-                    element: format!("particle '{}'", p.name),
-                });
-            }
-        }
+        Ok(())
+    }
+
+    /// The rods checked and placed, each with its nodes' positions.
+    fn placed_rods(&self) -> Result<Vec<(RodEntry, Vec<Vector3>)>, BuildError> {
         let mut rods = Vec::with_capacity(self.rods.len());
         for r in &self.rods {
             r.spec.validate(&r.name)?;
@@ -477,189 +492,213 @@ impl StructureBuilder {
                 nodes,
             ));
         }
-        let mut bp = Blueprint {
-            name: self.name.clone(),
-            particles: self.particles.clone(),
-            rods,
-            cables: vec![],
-            foils: vec![],
-            tethers: vec![],
-        };
-        let resolve =
-            |bp: &Blueprint, element: String, p: &PointRef| -> Result<BlueprintPoint, BuildError> {
-                match p {
-                    PointRef::Particle(name) => bp
-                        .particles
-                        .iter()
-                        .position(|q| &q.name == name)
-                        .map(BlueprintPoint::Particle)
-                        .ok_or_else(|| BuildError::UnknownPoint {
-                            element,
-                            point: p.clone(),
-                        }),
-                    PointRef::OnRod { rod, fraction } => {
-                        let index = bp
-                            .rods
-                            .iter()
-                            .position(|(r, _)| &r.name == rod)
-                            .ok_or_else(|| BuildError::UnknownPoint {
-                                element: element.clone(),
-                                point: p.clone(),
-                            })?;
-                        if !(0.0..=1.0).contains(fraction) {
-                            return Err(BuildError::invalid(
-                                element,
-                                "rod fraction",
-                                "in [0, 1]",
-                                *fraction,
-                            ));
-                        }
-                        Ok(BlueprintPoint::OnRod {
-                            rod: index,
-                            fraction: *fraction,
-                        })
-                    }
-                }
-            };
-        for c in &self.cables {
-            let label = format!("cable '{}'", c.name);
-            let ends = [
-                resolve(&bp, format!("{label} end a"), &c.a)?,
-                resolve(&bp, format!("{label} end b"), &c.b)?,
-            ];
-            if ends[0] == ends[1] {
-                return Err(BuildError::RepeatedPoint {
-                    element: label,
-                    point: c.a.clone(),
-                });
-            }
-            if !(c.stiffness > 0.0 && c.stiffness.is_finite()) {
-                return Err(BuildError::invalid(
-                    label,
-                    "stiffness",
-                    "positive",
-                    c.stiffness,
-                ));
-            }
-            if !(c.damping >= 0.0 && c.damping.is_finite()) {
-                return Err(BuildError::invalid(
-                    label,
-                    "damping",
-                    "zero or positive",
-                    c.damping,
-                ));
-            }
-            let built = (bp.position(&ends[0]) - bp.position(&ends[1])).norm();
-            let rest = match c.rest {
-                RestLength::Metres(m) => m,
-                RestLength::OfBuiltLength(f) => f * built,
-            };
-            if !(rest > 0.0 && rest.is_finite()) {
-                return Err(BuildError::invalid(label, "rest length", "positive", rest));
-            }
-            if let Some(m) = &c.actuator
-                && !(m.max_speed >= 0.0
-                    && m.min_length > 0.0
-                    && m.min_length <= m.max_length
-                    && m.max_length.is_finite())
-            {
-                return Err(BuildError::BadMotor { element: label });
-            }
-            let params = SpringParams {
-                rest_length: rest,
-                stiffness: c.stiffness,
-                damping: c.damping,
-            };
-            bp.cables.push((c.clone(), ends, params));
-        }
-        for f in &self.foils {
-            let label = format!("foil '{}'", f.name);
-            let mut corners = [BlueprintPoint::Particle(0); 3];
-            for (k, p) in f.corners.iter().enumerate() {
-                corners[k] = resolve(&bp, format!("{label} corner {}", k + 1), p)?;
-                if corners[..k].contains(&corners[k]) {
-                    return Err(BuildError::RepeatedPoint {
-                        element: label,
-                        point: p.clone(),
-                    });
-                }
-            }
-            let x = corners.map(|c| bp.position(&c));
-            let area = triangle_area(&x);
-            let scale = (x[1] - x[0])
-                .norm()
-                .max((x[2] - x[0]).norm())
-                .max((x[2] - x[1]).norm());
-            if area.is_nan() || area <= 1e-9 * scale * scale {
-                return Err(BuildError::DegenerateFoil {
-                    foil: f.name.clone(),
-                    area,
-                });
-            }
-            if let Some(m) = f.split_masses
-                && !m.iter().all(|&m| m > 0.0 && m.is_finite())
-            {
-                return Err(BuildError::invalid(
-                    label,
-                    "split masses",
-                    "positive",
-                    m.iter().cloned().fold(f64::INFINITY, f64::min),
-                ));
-            }
-            if !(f.mass >= 0.0 && f.mass.is_finite()) {
-                return Err(BuildError::invalid(
-                    label,
-                    "mass",
-                    "zero or positive",
-                    f.mass,
-                ));
-            }
-            bp.foils.push((f.clone(), corners));
-        }
-        for t in &self.tethers {
-            let label = format!("tether '{}'", t.name);
-            let end = resolve(&bp, format!("{label} end"), &t.end)?;
-            if !(t.spring.stiffness > 0.0 && t.spring.stiffness.is_finite()) {
-                return Err(BuildError::invalid(
-                    label,
-                    "stiffness",
-                    "positive",
-                    t.spring.stiffness,
-                ));
-            }
-            if !(t.spring.rest_length > 0.0 && t.spring.rest_length.is_finite()) {
-                return Err(BuildError::invalid(
-                    label,
-                    "length",
-                    "positive",
-                    t.spring.rest_length,
-                ));
-            }
-            if !(t.spring.damping >= 0.0 && t.spring.damping.is_finite()) {
-                return Err(BuildError::invalid(
-                    label,
-                    "damping",
-                    "zero or positive",
-                    t.spring.damping,
-                ));
-            }
-            if !t.anchor.iter().all(|c| c.is_finite()) {
-                return Err(BuildError::NonFinitePosition { element: label });
-            }
-            let via = add_line_points(&mut bp, &label, t, &end)?;
-            bp.tethers.push(BlueprintTether {
-                entry: t.clone(),
-                end,
-                via,
-            });
-        }
-        if bp.total_mass() <= 0.0 {
-            return Err(BuildError::NoMass {
-                structure: self.name.clone(),
-            });
-        }
-        Ok(bp)
+        Ok(rods)
     }
+}
+
+/// A particle's mass, radius and position checked.
+fn check_particle(p: &ParticleEntry) -> Result<(), BuildError> {
+    if !(p.mass > 0.0 && p.mass.is_finite()) {
+        return Err(BuildError::invalid(
+            format!("particle '{}'", p.name),
+            "mass",
+            "positive",
+            p.mass,
+        ));
+    }
+    if !(p.radius >= 0.0 && p.radius.is_finite()) {
+        return Err(BuildError::invalid(
+            format!("particle '{}'", p.name),
+            "radius",
+            "zero or positive",
+            p.radius,
+        ));
+    }
+    if !p.position.iter().all(|c| c.is_finite()) {
+        return Err(BuildError::NonFinitePosition {
+            element: format!("particle '{}'", p.name),
+        });
+    }
+    Ok(())
+}
+
+/// Where a point of an element is in the blueprint, or why it is nowhere.
+fn resolve(bp: &Blueprint, element: String, p: &PointRef) -> Result<BlueprintPoint, BuildError> {
+    match p {
+        PointRef::Particle(name) => bp
+            .particles
+            .iter()
+            .position(|q| &q.name == name)
+            .map(BlueprintPoint::Particle)
+            .ok_or_else(|| BuildError::UnknownPoint {
+                element,
+                point: p.clone(),
+            }),
+        PointRef::OnRod { rod, fraction } => {
+            let index = bp
+                .rods
+                .iter()
+                .position(|(r, _)| &r.name == rod)
+                .ok_or_else(|| BuildError::UnknownPoint {
+                    element: element.clone(),
+                    point: p.clone(),
+                })?;
+            if !(0.0..=1.0).contains(fraction) {
+                return Err(BuildError::invalid(
+                    element,
+                    "rod fraction",
+                    "in [0, 1]",
+                    *fraction,
+                ));
+            }
+            Ok(BlueprintPoint::OnRod {
+                rod: index,
+                fraction: *fraction,
+            })
+        }
+    }
+}
+
+/// A cable checked, its ends resolved and its spring made.
+fn cable_of(
+    bp: &Blueprint,
+    c: &CableEntry,
+) -> Result<(CableEntry, [BlueprintPoint; 2], SpringParams), BuildError> {
+    let label = format!("cable '{}'", c.name);
+    let ends = [
+        resolve(bp, format!("{label} end a"), &c.a)?,
+        resolve(bp, format!("{label} end b"), &c.b)?,
+    ];
+    if ends[0] == ends[1] {
+        return Err(BuildError::RepeatedPoint {
+            element: label,
+            point: c.a.clone(),
+        });
+    }
+    if !(c.stiffness > 0.0 && c.stiffness.is_finite()) {
+        return Err(BuildError::invalid(
+            label,
+            "stiffness",
+            "positive",
+            c.stiffness,
+        ));
+    }
+    if !(c.damping >= 0.0 && c.damping.is_finite()) {
+        return Err(BuildError::invalid(
+            label,
+            "damping",
+            "zero or positive",
+            c.damping,
+        ));
+    }
+    let built = (bp.position(&ends[0]) - bp.position(&ends[1])).norm();
+    let rest = match c.rest {
+        RestLength::Metres(m) => m,
+        RestLength::OfBuiltLength(f) => f * built,
+    };
+    if !(rest > 0.0 && rest.is_finite()) {
+        return Err(BuildError::invalid(label, "rest length", "positive", rest));
+    }
+    if let Some(m) = &c.actuator
+        && !(m.max_speed >= 0.0
+            && m.min_length > 0.0
+            && m.min_length <= m.max_length
+            && m.max_length.is_finite())
+    {
+        return Err(BuildError::BadMotor { element: label });
+    }
+    let params = SpringParams {
+        rest_length: rest,
+        stiffness: c.stiffness,
+        damping: c.damping,
+    };
+    Ok((c.clone(), ends, params))
+}
+
+/// A foil checked and its corners resolved.
+fn foil_of(bp: &Blueprint, f: &FoilEntry) -> Result<(FoilEntry, [BlueprintPoint; 3]), BuildError> {
+    let label = format!("foil '{}'", f.name);
+    let mut corners = [BlueprintPoint::Particle(0); 3];
+    for (k, p) in f.corners.iter().enumerate() {
+        corners[k] = resolve(bp, format!("{label} corner {}", k + 1), p)?;
+        if corners[..k].contains(&corners[k]) {
+            return Err(BuildError::RepeatedPoint {
+                element: label,
+                point: p.clone(),
+            });
+        }
+    }
+    let x = corners.map(|c| bp.position(&c));
+    let area = triangle_area(&x);
+    let scale = (x[1] - x[0])
+        .norm()
+        .max((x[2] - x[0]).norm())
+        .max((x[2] - x[1]).norm());
+    if area.is_nan() || area <= 1e-9 * scale * scale {
+        return Err(BuildError::DegenerateFoil {
+            foil: f.name.clone(),
+            area,
+        });
+    }
+    if let Some(m) = f.split_masses
+        && !m.iter().all(|&m| m > 0.0 && m.is_finite())
+    {
+        return Err(BuildError::invalid(
+            label,
+            "split masses",
+            "positive",
+            m.iter().cloned().fold(f64::INFINITY, f64::min),
+        ));
+    }
+    if !(f.mass >= 0.0 && f.mass.is_finite()) {
+        return Err(BuildError::invalid(
+            label,
+            "mass",
+            "zero or positive",
+            f.mass,
+        ));
+    }
+    Ok((f.clone(), corners))
+}
+
+/// A tether checked, its end resolved and its line's points added.
+fn add_tether(bp: &mut Blueprint, t: &TetherEntry) -> Result<(), BuildError> {
+    let label = format!("tether '{}'", t.name);
+    let end = resolve(bp, format!("{label} end"), &t.end)?;
+    if !(t.spring.stiffness > 0.0 && t.spring.stiffness.is_finite()) {
+        return Err(BuildError::invalid(
+            label,
+            "stiffness",
+            "positive",
+            t.spring.stiffness,
+        ));
+    }
+    if !(t.spring.rest_length > 0.0 && t.spring.rest_length.is_finite()) {
+        return Err(BuildError::invalid(
+            label,
+            "length",
+            "positive",
+            t.spring.rest_length,
+        ));
+    }
+    if !(t.spring.damping >= 0.0 && t.spring.damping.is_finite()) {
+        return Err(BuildError::invalid(
+            label,
+            "damping",
+            "zero or positive",
+            t.spring.damping,
+        ));
+    }
+    if !t.anchor.iter().all(|c| c.is_finite()) {
+        return Err(BuildError::NonFinitePosition { element: label });
+    }
+    let via = add_line_points(bp, &label, t, &end)?;
+    bp.tethers.push(BlueprintTether {
+        entry: t.clone(),
+        end,
+        via,
+    });
+    Ok(())
 }
 
 /// What is wrong with a structure, naming the element.
