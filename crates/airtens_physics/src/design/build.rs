@@ -100,6 +100,34 @@ impl KiteDesign {
     /// [`KiteDesign::from_ron`] for that).
     pub fn build(&self, pose: &KitePose, anchor: Vector3) -> Result<KiteBlueprint, DesignError> {
         self.check()?;
+        let mut blueprint = self
+            .structure(pose, anchor)
+            .build()
+            .map_err(|e| build_error(self, e))?;
+        self.spread_sail_mass(&mut blueprint)?;
+        let steering = self.steering_plan(&mut blueprint)?;
+        let limits = self.member_limits(&blueprint);
+        let rod_index = |name: &str| {
+            blueprint
+                .rods
+                .iter()
+                .position(|(r, _)| r.name == name)
+                .expect("checked")
+        };
+        Ok(KiteBlueprint {
+            spine: rod_index(&self.spine),
+            spar: rod_index(&self.spar),
+            steering,
+            size: self.size,
+            wind_ramp: self.launch.wind_ramp,
+            limits,
+            blueprint,
+        })
+    }
+
+    /// The structure of points, rods, cables, sails and tether at `pose`,
+    /// its tether anchored at `anchor` (checked when it is built).
+    fn structure(&self, pose: &KitePose, anchor: Vector3) -> StructureBuilder {
         let mut b = StructureBuilder::new(&self.name);
         for p in &self.points {
             b = b.particle(&p.name, pose.to_world(p.position), p.mass, p.radius);
@@ -190,8 +218,13 @@ impl KiteDesign {
                 },
             },
         });
-        let mut blueprint = b.build().map_err(|e| build_error(self, e))?;
-        self.spread_sail_mass(&mut blueprint)?;
+        b
+    }
+
+    /// The steered cables with their gains and rest lengths; each one's
+    /// actuator limited to the stroke (an error when the stroke would
+    /// shorten a cable to nothing).
+    fn steering_plan(&self, blueprint: &mut Blueprint) -> Result<SteeringPlan, DesignError> {
         let mut plan = SteeringPlan {
             cables: vec![],
             stroke: self.steering.stroke,
@@ -221,14 +254,12 @@ impl KiteDesign {
             });
             plan.cables.push((index, *gain, params.rest_length));
         }
-        let rod_index = |name: &str| {
-            blueprint
-                .rods
-                .iter()
-                .position(|(r, _)| r.name == name)
-                .expect("checked")
-        };
-        let limits = MemberLimits {
+        Ok(plan)
+    }
+
+    /// What each rod (a tube) and cable (with a breaking strength) can take.
+    fn member_limits(&self, blueprint: &Blueprint) -> MemberLimits {
+        MemberLimits {
             rods: blueprint
                 .rods
                 .iter()
@@ -253,16 +284,7 @@ impl KiteDesign {
                         .and_then(|d| d.breaking_strength)
                 })
                 .collect(),
-        };
-        Ok(KiteBlueprint {
-            spine: rod_index(&self.spine),
-            spar: rod_index(&self.spar),
-            steering: plan,
-            size: self.size,
-            wind_ramp: self.launch.wind_ramp,
-            limits,
-            blueprint,
-        })
+        }
     }
 }
 
