@@ -292,31 +292,7 @@ impl Simulation {
         let positions = eq.positions_at(&x);
         let residual = largest_force(&f);
         drop(eq);
-        for &(id, p) in &positions {
-            if let Some(particle) = self.particle_mut(id)
-                && !particle.frozen
-                && particle.mass > 0.0
-            {
-                particle.position = p;
-                particle.velocity = Vector3::zeros();
-            }
-        }
-        for (&(id, tension, length), &(_, pull)) in tethers.iter().zip(&pulls) {
-            if let Some(t) = self.tether_mut(id) {
-                t.tension = tension;
-                t.length = length;
-                t.pull = pull;
-            }
-        }
-        for &(id, tension, length) in &cables {
-            if let Some(c) = self.cable_mut(id) {
-                c.tension = tension;
-                c.length = length;
-                if let Some(m) = c.motor {
-                    c.spring.rest_length = m.target_length;
-                }
-            }
-        }
+        self.place_at_trim(&positions, &tethers, &pulls, &cables);
         self.measure_kites();
         Ok(Trim {
             iterations,
@@ -326,5 +302,42 @@ impl Simulation {
             cables,
             wind_speed: speed,
         })
+    }
+
+    /// Puts the trim into the elements: the particles (not frozen, not
+    /// massless) at their places at rest, the tethers' and cables' tensions,
+    /// lengths and pulls, and each motor's cable at its target.
+    fn place_at_trim(
+        &mut self,
+        positions: &[(ParticleId, Vector3)],
+        tethers: &[(TetherId, f64, f64)],
+        pulls: &[(TetherId, Vector3)],
+        cables: &[(CableId, f64, f64)],
+    ) {
+        for &(id, p) in positions {
+            if let Some(particle) = self.particle_mut(id)
+                && !particle.frozen
+                && particle.mass > 0.0
+            {
+                particle.position = p;
+                particle.velocity = Vector3::zeros();
+            }
+        }
+        for (&(id, tension, length), &(_, pull)) in tethers.iter().zip(pulls) {
+            if let Some(t) = self.tether_mut(id) {
+                t.tension = tension;
+                t.length = length;
+                t.pull = pull;
+            }
+        }
+        for &(id, tension, length) in cables {
+            if let Some(c) = self.cable_mut(id) {
+                c.tension = tension;
+                c.length = length;
+                if let Some(m) = c.motor {
+                    c.spring.rest_length = m.target_length;
+                }
+            }
+        }
     }
 }
