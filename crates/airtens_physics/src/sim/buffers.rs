@@ -152,6 +152,30 @@ impl ObstacleRuntime {
     }
 }
 
+/// Calls the macro `$m` with the names of the arrays of [`Buffers`] that
+/// hold one row per particle (then `$extra`), so that the code that splits,
+/// copies and appends rows names them in one place.
+macro_rules! particle_columns {
+    ($m:ident $(, $extra:ident)*) => {
+        $m!(
+            ids,
+            user_data,
+            position,
+            velocity,
+            force,
+            external,
+            mass,
+            inv_mass,
+            radius,
+            pinned,
+            tick_start_position,
+            coupling
+            $(, $extra)*
+        )
+    };
+}
+pub(crate) use particle_columns;
+
 /// The arrays.
 #[derive(Default, Debug)]
 pub(crate) struct Buffers {

@@ -8,7 +8,7 @@
 //! elements in order), so a trajectory is the same bit for bit with or
 //! without islands, and whatever the thread count.
 
-use super::buffers::Buffers;
+use super::buffers::{Buffers, particle_columns};
 use super::clock::StepClock;
 use super::contacts::{bounds, boxes_overlap};
 use super::events::{Events, Warning};
@@ -224,20 +224,7 @@ fn split(b: &mut Buffers, cuts: &[usize], islands: &mut [Island]) {
                 d.$field.extend_from_slice(&b.$field[p0..p1]);
             )*};
         }
-        copy!(
-            ids,
-            user_data,
-            position,
-            velocity,
-            force,
-            external,
-            mass,
-            inv_mass,
-            radius,
-            pinned,
-            tick_start_position,
-            coupling
-        );
+        particle_columns!(copy);
         d.group.clear();
         d.group.extend(b.group[p0..p1].iter().map(|g| g - g0));
         d.group_start.clear();

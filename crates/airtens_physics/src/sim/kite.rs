@@ -221,21 +221,38 @@ impl Clone for KiteSample {
         copy
     }
 
-    /// Field by field: the lists keep their allocations.
+    /// Field by field: the lists keep their allocations. (Every field is
+    /// named, so a field added to the sample is a compile error here until
+    /// it is copied.)
     fn clone_from(&mut self, s: &Self) {
-        self.time = s.time;
-        self.centre_of_mass = s.centre_of_mass;
-        self.velocity = s.velocity;
-        self.tether = s.tether;
-        self.tether_tension = s.tether_tension;
-        self.elevation = s.elevation;
-        self.steering_angle = s.steering_angle;
-        self.oscillation = s.oscillation;
-        self.steering_input = s.steering_input;
-        self.cable_tensions.clone_from(&s.cable_tensions);
-        self.normal = s.normal;
-        self.margins.clone_from(&s.margins);
-        self.state = s.state;
+        let KiteSample {
+            time,
+            centre_of_mass,
+            velocity,
+            tether,
+            tether_tension,
+            elevation,
+            steering_angle,
+            oscillation,
+            steering_input,
+            cable_tensions,
+            normal,
+            margins,
+            state,
+        } = s;
+        self.time = *time;
+        self.centre_of_mass = *centre_of_mass;
+        self.velocity = *velocity;
+        self.tether = *tether;
+        self.tether_tension = *tether_tension;
+        self.elevation = *elevation;
+        self.steering_angle = *steering_angle;
+        self.oscillation = *oscillation;
+        self.steering_input = *steering_input;
+        self.cable_tensions.clone_from(cable_tensions);
+        self.normal = *normal;
+        self.margins.clone_from(margins);
+        self.state = *state;
     }
 }
 
@@ -503,6 +520,39 @@ fn margins(e: &Elements, parts: &KiteParts) -> Vec<Margin> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// A sample copied into one that held other values (longer lists
+    /// included) equals it, field for field.
+    #[test]
+    fn a_sample_copied_in_place_equals_its_source() {
+        let source = KiteSample {
+            time: 1.5,
+            centre_of_mass: Vector3::new(1.0, 2.0, 3.0),
+            velocity: Vector3::new(-1.0, 0.5, 0.0),
+            tether: Vector3::new(20.0, 25.0, 1.0),
+            tether_tension: 230.0,
+            elevation: 51.0,
+            steering_angle: -3.0,
+            oscillation: 0.4,
+            steering_input: 0.25,
+            cable_tensions: vec![1.0, 2.0],
+            normal: Vector3::new(0.0, 0.6, 0.8),
+            margins: vec![super::super::margins::Margin {
+                member: "spine".into(),
+                kind: super::super::margins::MarginKind::Bending,
+                load: 3.0,
+                limit: 10.0,
+            }],
+            state: FlightState::Touching { since: 1.0 },
+        };
+        let mut held = KiteSample {
+            cable_tensions: vec![9.0; 5],
+            ..KiteSample::default()
+        };
+        held.clone_from(&source);
+        assert_eq!(held, source);
+        assert_eq!(source.clone(), source);
+    }
 
     #[test]
     fn a_kite_held_still_is_frozen_until_it_moves_again() {

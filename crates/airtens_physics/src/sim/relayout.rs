@@ -14,7 +14,7 @@
 //! them (structures in the order they were laid out, each contiguous, every
 //! element list in structure order).
 
-use super::buffers::Buffers;
+use super::buffers::{Buffers, particle_columns};
 use super::elements::{CableId, FoilId, ParticleId, Point, RodId, TetherId};
 use super::events::ElementId;
 use super::layout::Elements;
@@ -230,21 +230,7 @@ impl Buffers {
         }
         let [rods, cables, foils, tethers] = self.elements_from(g0);
         let free = self.free.partition_point(|&i| i < p0);
-        take!(
-            ids,
-            user_data,
-            position,
-            velocity,
-            force,
-            external,
-            mass,
-            inv_mass,
-            radius,
-            pinned,
-            tick_start_position,
-            coupling,
-            dv
-        );
+        particle_columns!(take, dv);
         d.group = self
             .group
             .split_off(p0)
@@ -304,24 +290,7 @@ impl Buffers {
                 self.$field.append(&mut other.$field);
             )*};
         }
-        extend!(
-            ids,
-            user_data,
-            position,
-            velocity,
-            force,
-            external,
-            mass,
-            inv_mass,
-            radius,
-            pinned,
-            tick_start_position,
-            coupling,
-            dv,
-            group_frozen,
-            group_names,
-            wind_failures
-        );
+        particle_columns!(extend, dv, group_frozen, group_names, wind_failures);
         self.group.extend(other.group.iter().map(|g| g + g0));
         if self.group_start.is_empty() {
             self.group_start.push(0);
