@@ -5,7 +5,7 @@
 
 mod common;
 
-use airtens::physics::presets::{BenchVariant, bench_kite};
+use airtens::physics::structure::presets::{BenchVariant, bench_kite};
 use airtens::prelude::*;
 use bevy::prelude::*;
 use bevy_airtens_render::{

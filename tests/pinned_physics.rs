@@ -6,7 +6,7 @@
 
 mod common;
 
-use airtens::physics::presets::BenchVariant;
+use airtens::physics::structure::presets::BenchVariant;
 use airtens::prelude::*;
 use bevy::prelude::*;
 use common::{Flight, Workload, bench_app, many_kites_app, state_hash, turn};

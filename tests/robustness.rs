@@ -2,7 +2,7 @@
 
 mod common;
 
-use airtens::physics::presets::{BenchVariant, bench_kite};
+use airtens::physics::structure::presets::{BenchVariant, bench_kite};
 use airtens::prelude::*;
 use bevy::math::DVec3;
 use bevy::prelude::*;

@@ -4,7 +4,7 @@
 mod common;
 
 use airtens::physics::Vector3;
-use airtens::physics::bending::{BendingLaw, TorsionScaling};
+use airtens::physics::forces::bending::{BendingLaw, TorsionScaling};
 use airtens::prelude::*;
 use common::*;
 

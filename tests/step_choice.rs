@@ -6,7 +6,7 @@
 
 mod common;
 
-use airtens::physics::presets::{BenchVariant, bench_kite};
+use airtens::physics::structure::presets::{BenchVariant, bench_kite};
 use airtens::physics::wind::WindModel;
 use airtens::prelude::*;
 use bevy::prelude::*;

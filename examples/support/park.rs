@@ -123,7 +123,7 @@ impl Terrain {
     /// The ground's height under (x, z): bilinear between the samples, as
     /// the obstacle's surface (0 off the grid, where the flat ground is).
     pub fn height_at(&self, x: f64, z: f64) -> f64 {
-        airtens::physics::obstacle::height_field_at(
+        airtens::physics::contact::obstacle::height_field_at(
             &self.heights,
             self.rows,
             self.columns,

@@ -7,8 +7,8 @@ use airtens_harness::{
     SUBSTEPS, Steady, Workload, bench_app, bench_engine, healthy, many_kites_app, steady_turn,
 };
 use airtens_physics::design::KiteDesign;
-use airtens_physics::presets::BenchVariant;
 use airtens_physics::sim::Integrator;
+use airtens_physics::structure::presets::BenchVariant;
 use airtens_physics::wind::Shear;
 use bevy::prelude::*;
 use bevy_airtens::prelude::*;

@@ -14,7 +14,7 @@
 use crate::experiments::{Lab, WindCase};
 use crate::plot::{Panel, Series, line_charts};
 use crate::track::Tuning;
-use airtens_physics::control::AngleHold;
+use airtens_physics::control::pid::AngleHold;
 use bevy::prelude::*;
 use bevy_airtens::prelude::*;
 use std::fmt::Write as _;

@@ -7,7 +7,7 @@ use crate::plot::{Panel, Series, line_charts};
 use crate::stats::median;
 use airtens_harness::{Flight, FlightRecord, turn};
 use airtens_physics::design::KiteDesign;
-use airtens_physics::foil::FoilModel;
+use airtens_physics::forces::foil::FoilModel;
 use airtens_physics::telemetry::CsvWriter;
 use airtens_physics::wind::iec::{GustEvent, TurbulenceClass, WindClass};
 use airtens_physics::wind::{Shear, TurbulenceSpec, WindModel, WindSpec};

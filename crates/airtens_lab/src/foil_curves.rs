@@ -3,7 +3,7 @@
 
 use crate::experiments::{Lab, csv_file};
 use crate::plot::{Panel, Series, line_charts};
-use airtens_physics::foil::{FoilModel, flat_plate_stall_angle};
+use airtens_physics::forces::foil::{FoilModel, flat_plate_stall_angle};
 
 /// The aspect ratios drawn.
 pub const ASPECTS: [f64; 3] = [0.5, 1.0, 2.0];

@@ -38,8 +38,8 @@ use crate::experiments::Lab;
 use crate::plot::{Panel, Series, line_charts};
 use crate::stats::median;
 use airtens_physics::Vector3;
+use airtens_physics::contact::obstacle::{Placement, Shape};
 use airtens_physics::design::{KiteDesign, KitePose};
-use airtens_physics::obstacle::{Placement, Shape};
 use airtens_physics::sim::{
     CableId, Integrator, Obstacle, ParticleId, RodId, Settings, Simulation,
 };

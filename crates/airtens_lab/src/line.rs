@@ -13,7 +13,7 @@ use crate::plot::{Panel, Series, line_charts};
 use airtens_harness::{DEFAULT_TICK, StepsTaken};
 use airtens_physics::Vector3;
 use airtens_physics::design::KitePose;
-use airtens_physics::line::LineDrag;
+use airtens_physics::forces::line::LineDrag;
 use airtens_physics::sim::{Point, Serial, Settings, Simulation, StepLimit, StepRule};
 use airtens_physics::wind::{WindSpec, WindState};
 use std::fmt::Write as _;

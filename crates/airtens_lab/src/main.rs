@@ -24,7 +24,7 @@ use airtens_lab::experiments::{
 };
 use airtens_lab::summary::summary;
 use airtens_physics::design::KiteDesign;
-use airtens_physics::foil::FoilModel;
+use airtens_physics::forces::foil::FoilModel;
 use airtens_physics::wind::iec::TurbulenceClass;
 use airtens_physics::wind::{
     Intensity, REPORT_NOISE_MAX_STEP, Shear, TurbulenceGrid, TurbulenceSpec,
@@ -866,8 +866,8 @@ fn run_track(lab: &Lab, a: &TrackArgs) -> Result<(), String> {
         lag: *lag,
     };
     if *figure_eight {
-        let path = airtens_physics::guidance::FigureEight {
-            centre: airtens_physics::guidance::WindowPoint {
+        let path = airtens_physics::control::guidance::FigureEight {
+            centre: airtens_physics::control::guidance::WindowPoint {
                 azimuth: *centre_azimuth,
                 elevation: *centre_elevation,
             },

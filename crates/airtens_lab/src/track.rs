@@ -180,9 +180,14 @@ pub fn track_study(lab: &Lab, target: f64, tuning: Tuning) -> Result<String, Str
         tuning.authority,
         tuning.delay,
         tuning.lag,
-        airtens_physics::control::AngleHold::tuned(0.0, tuning.authority, tuning.delay, tuning.lag)
-            .pid
-            .kp,
+        airtens_physics::control::pid::AngleHold::tuned(
+            0.0,
+            tuning.authority,
+            tuning.delay,
+            tuning.lag
+        )
+        .pid
+        .kp,
         tuning.lag.min(8.0 * tuning.delay),
     );
     let _ = writeln!(

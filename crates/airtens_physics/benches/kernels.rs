@@ -3,11 +3,11 @@
 //! aerodynamics, and the explicit rod forces. `cargo bench -p airtens_physics`.
 
 use airtens_physics::Vector3;
-use airtens_physics::bending::{BendingLaw, TorsionScaling};
-use airtens_physics::foil::foil_aero;
-use airtens_physics::implicit::RodSolver;
-use airtens_physics::rod::{RodConstants, RodSpec};
-use airtens_physics::rod_forces::{add_bending_forces, add_segment_forces};
+use airtens_physics::forces::bending::{BendingLaw, TorsionScaling};
+use airtens_physics::forces::foil::foil_aero;
+use airtens_physics::forces::rod_forces::{add_bending_forces, add_segment_forces};
+use airtens_physics::sim::solvers::implicit::RodSolver;
+use airtens_physics::structure::rod::{RodConstants, RodSpec};
 use criterion::{Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
 

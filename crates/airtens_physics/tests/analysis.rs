@@ -6,9 +6,9 @@
 use airtens_physics::Vector3;
 use airtens_physics::analysis::{TrimError, TrimOptions};
 use airtens_physics::design::{KiteDesign, KitePose};
-use airtens_physics::motor::MotorLimits;
+use airtens_physics::forces::spring::SpringParams;
 use airtens_physics::sim::{Integrator, KiteId, Particle, Point, Settings, Simulation, Tether};
-use airtens_physics::spring::SpringParams;
+use airtens_physics::structure::motor::MotorLimits;
 use airtens_physics::wind::{WindSpec, WindState};
 use nalgebra::Complex;
 

@@ -5,11 +5,11 @@
 
 use airtens_physics::Vector3;
 use airtens_physics::analysis::trim::TrimOptions;
-use airtens_physics::blueprint::{CableEntry, PointRef, RestLength, StructureBuilder};
-use airtens_physics::material::{Material, Tube};
-use airtens_physics::motor::MotorLimits;
-use airtens_physics::rod::{RodPlacement, RodSpec};
 use airtens_physics::sim::{Settings, Simulation};
+use airtens_physics::structure::blueprint::{CableEntry, PointRef, RestLength, StructureBuilder};
+use airtens_physics::structure::material::{Material, Tube};
+use airtens_physics::structure::motor::MotorLimits;
+use airtens_physics::structure::rod::{RodPlacement, RodSpec};
 
 /// 1 m of 10 mm carbon tube with a 1 mm wall: E I = 34.8 N m^2.
 const LENGTH: f64 = 1.0;

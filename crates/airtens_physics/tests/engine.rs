@@ -5,12 +5,12 @@
 
 use airtens_physics::Vector3;
 use airtens_physics::design::{KiteDesign, KitePose};
-use airtens_physics::presets::{BenchVariant, bench_kite};
+use airtens_physics::forces::spring::SpringParams;
 use airtens_physics::sim::{
     ElementId, ErrorKind, FlightState, ForceContext, Integrator, Particle, Point, Rod,
     ScopedThreads, Settings, Simulation,
 };
-use airtens_physics::spring::SpringParams;
+use airtens_physics::structure::presets::{BenchVariant, bench_kite};
 use airtens_physics::wind::{WindModel, WindSpec, WindState};
 use std::sync::Arc;
 use std::sync::atomic::{AtomicUsize, Ordering};
@@ -243,7 +243,7 @@ fn bad_references_are_errors_naming_the_element() {
     };
     let short = sim.add_rod(Rod::new(
         vec![a, b],
-        airtens_physics::rod::RodSpec::new(2, 1.0, 1.0, 1.0, 0.0, 0.0),
+        airtens_physics::structure::rod::RodSpec::new(2, 1.0, 1.0, 1.0, 0.0, 0.0),
     ));
     let dangling = sim.add_cable(airtens_physics::sim::Cable::new(
         Point::Particle(a),
@@ -321,8 +321,8 @@ fn removing_a_kite_removes_its_parts_and_the_rest_flies_on() {
 
 #[test]
 fn a_moving_anchor_damps_relative_speed_and_feels_the_pull() {
-    use airtens_physics::motor::MotorLimits;
     use airtens_physics::sim::Tether;
+    use airtens_physics::structure::motor::MotorLimits;
     let (k, c, rest) = (200.0, 30.0, 5.0);
     let walk = Vector3::new(1.5, 0.0, 0.0);
     let run = |anchor_velocity: Vector3| {
@@ -414,7 +414,7 @@ fn a_kite_thrown_at_20_metres_per_second_does_not_pass_through_a_thin_pole() {
 
 /// The reference kite thrown at 20 m/s at a 5 cm pole in steps of `dt`.
 fn thrown_at_a_pole(dt: f64) {
-    use airtens_physics::obstacle::{Placement, Shape};
+    use airtens_physics::contact::obstacle::{Placement, Shape};
     use airtens_physics::sim::Obstacle;
     let (mut sim, id) = thrown_kite(Vector3::new(20.0, 0.0, 0.0), 25.0);
     sim.settings_mut().gravity = Vector3::zeros();
@@ -462,7 +462,7 @@ fn thrown_at_a_pole(dt: f64) {
 
 #[test]
 fn a_kite_dropped_onto_a_box_rests_on_it() {
-    use airtens_physics::obstacle::{Placement, Shape};
+    use airtens_physics::contact::obstacle::{Placement, Shape};
     use airtens_physics::sim::Obstacle;
     let (mut sim, id) = thrown_kite(Vector3::zeros(), 4.0);
     // A 10 x 2 x 10 m box whose top is at y = 2 under the kite.
@@ -501,7 +501,7 @@ fn a_kite_dropped_onto_a_box_rests_on_it() {
 
 #[test]
 fn a_bad_obstacle_is_named_and_left_out_and_the_rest_simulates() {
-    use airtens_physics::obstacle::{Placement, Shape};
+    use airtens_physics::contact::obstacle::{Placement, Shape};
     use airtens_physics::sim::Obstacle;
     let (mut sim, _) = thrown_kite(Vector3::zeros(), 10.0);
     let mut bad = Obstacle::new(
@@ -535,7 +535,7 @@ fn a_bad_obstacle_is_named_and_left_out_and_the_rest_simulates() {
 
 #[test]
 fn a_kite_launched_inside_an_obstacle_is_pushed_out_and_stays_finite() {
-    use airtens_physics::obstacle::{Placement, Shape};
+    use airtens_physics::contact::obstacle::{Placement, Shape};
     use airtens_physics::sim::Obstacle;
     let (mut sim, id) = thrown_kite(Vector3::zeros(), 10.0);
     let parts: Vec<_> = sim.particles().map(|(p, _)| p).collect();
@@ -577,7 +577,7 @@ fn a_kite_launched_inside_an_obstacle_is_pushed_out_and_stays_finite() {
 
 #[test]
 fn a_particle_sliding_on_a_box_keeps_its_speed() {
-    use airtens_physics::obstacle::{Placement, Shape};
+    use airtens_physics::contact::obstacle::{Placement, Shape};
     use airtens_physics::sim::Obstacle;
     // A 5 mm ball sliding at 5 m/s on a frictionless 20 m box, 4 ms steps:
     // it moves 4 radii a step, and gravity presses it in a little every
@@ -622,7 +622,7 @@ fn a_particle_sliding_on_a_box_keeps_its_speed() {
 
 #[test]
 fn a_ball_that_would_land_just_past_a_thin_pole_is_stopped_on_its_near_side() {
-    use airtens_physics::obstacle::{Placement, Shape};
+    use airtens_physics::contact::obstacle::{Placement, Shape};
     use airtens_physics::sim::Obstacle;
     // A 2 cm ball at 20 m/s at a 5 cm pole: at 4 ms steps (8 cm a step),
     // from 5 cm before its axis the step ends 3 cm past it, overlapping the
@@ -689,7 +689,7 @@ fn a_new_step_carries_the_time_on_in_one_piece_and_in_islands() {
 
 #[test]
 fn a_rod_whose_pole_stands_between_two_far_apart_nodes_is_still_stopped() {
-    use airtens_physics::obstacle::{Placement, Shape};
+    use airtens_physics::contact::obstacle::{Placement, Shape};
     use airtens_physics::sim::Obstacle;
     // Ten nodes 1 m apart along x, thrown at 20 m/s across a 5 cm pole that
     // stands between nodes 7 and 8 (the contacts' broad phase groups the
@@ -712,7 +712,7 @@ fn a_rod_whose_pole_stands_between_two_far_apart_nodes_is_still_stopped() {
         .collect();
     sim.add_rod(Rod::new(
         nodes.clone(),
-        airtens_physics::rod::RodSpec::new(10, 0.5, 9.0, 2e4, 2.0, 50.0),
+        airtens_physics::structure::rod::RodSpec::new(10, 0.5, 9.0, 2e4, 2.0, 50.0),
     ));
     let pole = sim.add_obstacle(Obstacle::new(
         Shape::Cylinder {
@@ -767,7 +767,7 @@ fn an_advance_takes_in_exactly_the_particles_handed_out() {
 /// from it fly on bit for bit as if it had never been there.
 #[test]
 fn an_obstacle_far_away_changes_no_bit_of_the_flight() {
-    use airtens_physics::obstacle::{Placement, Shape};
+    use airtens_physics::contact::obstacle::{Placement, Shape};
     use airtens_physics::sim::Obstacle;
     let run = |with_pole: bool| {
         let mut sim = kites(2, 10, 4e-3);

@@ -3,12 +3,11 @@
 //! it is taken again.
 
 use airtens_physics::Vector3;
-use airtens_physics::foil::foil_aero_with;
-use airtens_physics::integrator::StabilityBound;
+use airtens_physics::forces::foil::foil_aero_with;
+use airtens_physics::forces::spring::SpringParams;
 use airtens_physics::sim::{
     ESTIMATE_EVERY, Foil, FoilId, Integrator, Particle, Point, Settings, Simulation, StableLimit,
 };
-use airtens_physics::spring::SpringParams;
 use airtens_physics::wind::{WindSpec, WindState};
 
 /// One foil of three corners of 1, 2 and 3 tonnes (so heavy that the air
@@ -143,10 +142,11 @@ fn the_explicit_step_is_bound_by_its_springs_and_the_implicit_one_is_not() {
         sim
     };
     let explicit = build(Integrator::SymplecticEuler);
-    let mut bound = StabilityBound::new(2);
-    bound.add(0, 2.0, 1000.0, 2.0);
-    bound.add(1, 2.0, 1000.0, 2.0);
-    let expected = bound.max_dt(&[10.0, 1.0 / 0.3]);
+    // By hand: on the 0.1 kg particle the spring's row sum is twice its
+    // stiffness and damping, so omega^2 = 2 * 1000 / 0.1 and gamma =
+    // 2 * 2 / 0.1; the largest dt with omega^2 dt^2 + 2 gamma dt < 4.
+    let (omega2, gamma): (f64, f64) = (2.0 * 1000.0 / 0.1, 2.0 * 2.0 / 0.1);
+    let expected = (-gamma + (gamma * gamma + 4.0 * omega2).sqrt()) / omega2;
     assert_eq!(explicit.stable_step().limit, StableLimit::Springs);
     assert!(
         (explicit.stable_dt() - expected).abs() < 1e-15,
@@ -199,7 +199,7 @@ fn the_estimate_is_taken_again_every_quarter_second_and_after_a_change() {
     sim.add_cable(airtens_physics::sim::Cable::new(
         Point::Particle(corner),
         Point::Particle(end),
-        airtens_physics::spring::SpringParams {
+        airtens_physics::forces::spring::SpringParams {
             rest_length: 2.0,
             stiffness: 10.0,
             damping: 0.0,

@@ -5,12 +5,12 @@
 
 use airtens_physics::Vector3;
 use airtens_physics::analysis::TrimOptions;
+use airtens_physics::contact::obstacle::{Placement, Shape};
 use airtens_physics::design::{KiteDesign, KitePose};
-use airtens_physics::line::LineDrag;
-use airtens_physics::motor::MotorLimits;
-use airtens_physics::obstacle::{Placement, Shape};
+use airtens_physics::forces::line::LineDrag;
+use airtens_physics::forces::spring::SpringParams;
 use airtens_physics::sim::{Obstacle, Particle, Point, Settings, Simulation, Tether, TetherId};
-use airtens_physics::spring::SpringParams;
+use airtens_physics::structure::motor::MotorLimits;
 use airtens_physics::wind::{WindSpec, WindState};
 
 fn reference() -> KiteDesign {
@@ -358,8 +358,8 @@ fn bad_lines_are_named() {
 
 #[test]
 fn a_line_through_a_rod_node_or_twice_through_a_point_is_refused_by_name() {
-    use airtens_physics::rod::RodSpec;
     use airtens_physics::sim::{ErrorKind, Rod};
+    use airtens_physics::structure::rod::RodSpec;
     let mut sim = Simulation::new(Settings::default());
     let nodes: Vec<_> = (0..3)
         .map(|i| sim.add_particle(Particle::new(0.1, Vector3::new(i as f64, 5.0, 0.0))))

@@ -3,7 +3,7 @@
 //! are errors naming the rod and field.
 
 use airtens_physics::design::KiteDesign;
-use airtens_physics::material::{Material, Tube};
+use airtens_physics::structure::material::{Material, Tube};
 
 const REFERENCE: &str = include_str!("../../../assets/kites/reference.kite.ron");
 

@@ -26,8 +26,8 @@ use crate::convert::to_core;
 use crate::kite::KiteSteering;
 use crate::telemetry::KiteSample;
 use crate::wind::Wind;
-use airtens_physics::control::AngleHold;
-use airtens_physics::guidance::{FigureEight, FigureEightGuidance};
+use airtens_physics::control::guidance::{FigureEight, FigureEightGuidance};
+use airtens_physics::control::pid::AngleHold;
 use bevy::prelude::*;
 
 /// Where controllers run: in the physics' schedule, before
@@ -37,7 +37,7 @@ pub struct ControlSystems;
 
 /// Holds the kite's steering angle (the telemetry's, degrees) at a target:
 /// a PID with limits and anti-windup whose output is the steering input
-/// ([`airtens_physics::control::AngleHold`]). Set `0.target` to move it.
+/// ([`airtens_physics::control::pid::AngleHold`]). Set `0.target` to move it.
 #[derive(Component, Reflect, Clone, Copy, Debug, PartialEq)]
 #[reflect(opaque)]
 #[reflect(Component, Debug, PartialEq, Clone)]

@@ -19,12 +19,12 @@ use crate::telemetry::KiteFlight;
 use crate::tether::{GroundAnchor, Tether};
 use crate::wind::Wind;
 use airtens_physics::analysis::{KiteStability, StabilityError, TrimOptions};
-use airtens_physics::motor::MotorLimits;
+use airtens_physics::forces::spring::SpringParams;
 use airtens_physics::sim::{
     self, CableId, CableMotor, ElementId, ErrorKind, FoilId, ForceLaw, ForceLawId, KiteId,
     KiteParts, ObstacleId, ParticleId, Point, RodId, Simulation, SteeredCable, TetherId,
 };
-use airtens_physics::spring::SpringParams;
+use airtens_physics::structure::motor::MotorLimits;
 use airtens_physics::wind::{Shear, TurbulenceField, TurbulenceSpec, WindState};
 use bevy::platform::collections::HashMap;
 use bevy::prelude::*;
@@ -769,8 +769,8 @@ fn name_particle(world: &World, e: Entity, particle: &mut sim::Particle) {
         .map(|p| label(world, p));
 }
 
-fn line_drag(t: &Tether) -> airtens_physics::line::LineDrag {
-    airtens_physics::line::LineDrag {
+fn line_drag(t: &Tether) -> airtens_physics::forces::line::LineDrag {
+    airtens_physics::forces::line::LineDrag {
         diameter: t.diameter,
         drag_coefficient: t.drag_coefficient,
     }

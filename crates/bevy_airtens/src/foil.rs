@@ -2,7 +2,7 @@
 
 use crate::attachment::Attachment;
 use crate::registry::{Change, Kind, track};
-use airtens_physics::foil::FoilModel;
+use airtens_physics::forces::foil::FoilModel;
 use bevy::math::DVec3;
 use bevy::prelude::*;
 

@@ -146,14 +146,14 @@ pub mod prelude {
     };
     #[cfg(feature = "keyboard")]
     pub use crate::{KeyBindings, KeyboardSteered, KiteKeyboardPlugin};
-    pub use airtens_physics::blueprint::{
+    pub use airtens_physics::control::guidance::{FigureEight, WindowPoint};
+    pub use airtens_physics::design::{DesignError, KiteBlueprint, KiteDesign, KitePose};
+    pub use airtens_physics::forces::foil::FoilModel;
+    pub use airtens_physics::structure::blueprint::{
         Blueprint, BuildError, CableEntry, FoilEntry, PointRef, RestLength, StructureBuilder,
         TetherEntry,
     };
-    pub use airtens_physics::design::{DesignError, KiteBlueprint, KiteDesign, KitePose};
-    pub use airtens_physics::foil::FoilModel;
-    pub use airtens_physics::guidance::{FigureEight, WindowPoint};
-    pub use airtens_physics::rod::{RodPlacement, RodSpec};
+    pub use airtens_physics::structure::rod::{RodPlacement, RodSpec};
     pub use airtens_physics::wind::{Intensity, Shear, TurbulenceSpec, WindModel};
     pub use bevy::math::DVec3;
 }

@@ -6,14 +6,14 @@
 
 use crate::convert::to_core;
 use crate::registry::{Change, Kind, track};
-use airtens_physics::obstacle::{Placement, Shape};
+use airtens_physics::contact::obstacle::{Placement, Shape};
 use bevy::math::{DQuat, DVec3};
 use bevy::prelude::*;
 
 /// An obstacle's shape, in the entity's frame (scale is not applied: give
 /// the sizes here): the engine's [`Shape`], itself. Build one from Bevy's
 /// types with [`ObstacleShapes`] (`ObstacleShape::cuboid(Vec3::splat(0.5))`).
-pub use airtens_physics::obstacle::Shape as ObstacleShape;
+pub use airtens_physics::contact::obstacle::Shape as ObstacleShape;
 
 /// Obstacle shapes from Bevy's types: sizes as `Vec3` or `DVec3`, `f32` or
 /// `f64` (in the prelude, so `ObstacleShape::cylinder(0.1, 2.0)` works).

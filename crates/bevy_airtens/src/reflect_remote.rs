@@ -1,12 +1,12 @@
 //! Reflection of the core's parameter types that components and resources
 //! hold (the core never depends on Bevy, so they are reflected from here).
 
-use airtens_physics::bending::{BendingLaw, TorsionScaling};
-use airtens_physics::foil::FoilModel;
-use airtens_physics::ground::GroundMaterial;
-use airtens_physics::obstacle::Shape;
-use airtens_physics::rod::RodSpec;
+use airtens_physics::contact::ground::GroundMaterial;
+use airtens_physics::contact::obstacle::Shape;
+use airtens_physics::forces::bending::{BendingLaw, TorsionScaling};
+use airtens_physics::forces::foil::FoilModel;
 use airtens_physics::sim::{FlightState, Integrator, KiteSample, Settings, StepLimit, StepRule};
+use airtens_physics::structure::rod::RodSpec;
 use airtens_physics::wind::{Shear, WindModel};
 use bevy::reflect::reflect_remote;
 

@@ -3,7 +3,7 @@
 
 use crate::reflect_remote::RodSpecReflect;
 use crate::registry::{Change, Kind, track};
-use airtens_physics::rod::RodSpec;
+use airtens_physics::structure::rod::RodSpec;
 use bevy::prelude::*;
 
 /// A rod over `nodes` (particles, in order from node 0). Its per-node

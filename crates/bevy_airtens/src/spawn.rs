@@ -12,11 +12,11 @@ use crate::kite::{Kite, SteeredCable};
 use crate::particle::Particle;
 use crate::rod::Rod;
 use crate::tether::{GroundAnchor, Tether};
-use airtens_physics::blueprint::Blueprint;
 use airtens_physics::design::{DesignError, KiteBlueprint, KiteDesign};
 use airtens_physics::sim::{
     BlueprintIds, CableId, ElementId, KiteParts, ParticleId, Point, RodId, Simulation,
 };
+use airtens_physics::structure::blueprint::Blueprint;
 use bevy::math::DVec3;
 use bevy::platform::collections::HashMap;
 use bevy::prelude::*;

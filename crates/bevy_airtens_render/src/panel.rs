@@ -7,8 +7,8 @@ use crate::camera::KiteCamera;
 use crate::plugin::RenderSettings;
 use crate::tension::tension_colour;
 use bevy::prelude::*;
-use bevy_airtens::airtens_physics::foil::FoilModel;
-use bevy_airtens::airtens_physics::guidance::FigureEight;
+use bevy_airtens::airtens_physics::control::guidance::FigureEight;
+use bevy_airtens::airtens_physics::forces::foil::FoilModel;
 use bevy_airtens::airtens_physics::wind::{
     Intensity, Shear, TurbulenceGrid, TurbulenceSpec, WindModel,
 };

@@ -3,16 +3,16 @@
 
 use super::{At, DesignError, KiteDesign, KitePose, Rest};
 use crate::Vector3;
-use crate::blueprint::{
+use crate::forces::foil::triangle_area;
+use crate::forces::line::LineDrag;
+use crate::forces::spring::SpringParams;
+use crate::sim::margins::{MemberLimits, RodLimits};
+use crate::structure::blueprint::{
     Blueprint, BuildError, CableEntry, FoilEntry, LineSpec, PointRef, RestLength, StructureBuilder,
     TetherEntry,
 };
-use crate::foil::triangle_area;
-use crate::line::LineDrag;
-use crate::motor::MotorLimits;
-use crate::rod::{RodPlacement, RodSpec};
-use crate::sim::margins::{MemberLimits, RodLimits};
-use crate::spring::SpringParams;
+use crate::structure::motor::MotorLimits;
+use crate::structure::rod::{RodPlacement, RodSpec};
 
 /// How the steering input drives the cables.
 #[derive(Clone, Debug, PartialEq)]
@@ -346,7 +346,7 @@ impl KiteDesign {
 
 /// The chord that gives a rod of `length` the bow depth `sagitta`.
 pub(crate) fn chord_for_sagitta(length: f64, sagitta: f64) -> f64 {
-    use crate::parabola::Parabola;
+    use crate::structure::parabola::Parabola;
     // The depth falls monotonically as the chord grows to L: bisect.
     let (mut lo, mut hi) = (1e-6 * length, length);
     for _ in 0..200 {

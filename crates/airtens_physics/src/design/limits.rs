@@ -3,7 +3,7 @@
 //! first step). Each error names the element, the field and the range.
 
 use super::{DesignError, KiteDesign, Rest};
-use crate::bending::BendingLaw;
+use crate::forces::bending::BendingLaw;
 
 /// Longest length or farthest coordinate, m.
 pub const MAX_LENGTH: f64 = 1e4;
@@ -176,7 +176,7 @@ impl KiteDesign {
             "tether",
             "segments",
             t.segments as f64,
-            (1.0, crate::blueprint::MAX_LINE_SEGMENTS as f64),
+            (1.0, crate::structure::blueprint::MAX_LINE_SEGMENTS as f64),
             "",
         )?;
         within(

@@ -10,7 +10,7 @@
 //! - [`parse`](KiteDesign::from_ron): RON text to a checked design, or a
 //!   [`DesignError`] naming the file, line, element and field;
 //! - [`build`](KiteDesign::build): a design placed in the world at a
-//!   [`KitePose`] becomes a [`KiteBlueprint`] (a [`crate::blueprint::Blueprint`]
+//!   [`KitePose`] becomes a [`KiteBlueprint`] (a [`crate::structure::blueprint::Blueprint`]
 //!   plus the kite's steering and the roles of its parts);
 //! - [`scaled_to`](KiteDesign::scaled_to): the report's size scaling (section 3.2.1).
 
@@ -26,7 +26,7 @@ pub use build::{KiteBlueprint, SteeringPlan};
 pub use error::DesignError;
 pub use pose::KitePose;
 
-use crate::bending::{BendingLaw, TorsionScaling};
+use crate::forces::bending::{BendingLaw, TorsionScaling};
 use serde::{Deserialize, Serialize};
 
 /// A point of the kite: a free point by name, or a fraction of a rod's
@@ -75,7 +75,7 @@ pub struct KiteDesign {
     /// The sails' lift and drag coefficients: `Report` (the report's, the
     /// default) or `FlatPlate` (a low-aspect-ratio plate that stalls).
     #[serde(default)]
-    pub foil_model: crate::foil::FoilModel,
+    pub foil_model: crate::forces::foil::FoilModel,
     /// Sail mass, kg, spread over the foils by area (a third of each foil's at each corner).
     #[serde(default)]
     pub sail_mass: f64,
@@ -120,9 +120,9 @@ pub struct RodDesign {
     pub bending: f64,
     /// The rod as a tube of a material, instead of `mass`, `stiffness` and
     /// `bending`: loading the design derives them (`M = rho A L`,
-    /// `C = E A / L`, `K = E I / L`; see [`crate::material`]).
+    /// `C = E A / L`, `K = E I / L`; see [`crate::structure::material`]).
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub tube: Option<crate::material::Tube>,
+    pub tube: Option<crate::structure::material::Tube>,
     /// The report's end-to-end damper, N s/m.
     #[serde(default)]
     pub end_damping: f64,
@@ -231,7 +231,7 @@ fn one_segment() -> usize {
 }
 
 fn line_drag_coefficient() -> f64 {
-    crate::line::LineDrag::NONE.drag_coefficient
+    crate::forces::line::LineDrag::NONE.drag_coefficient
 }
 
 /// The steering actuator: a steering input `u` in `[-1, 1]` sets each driven

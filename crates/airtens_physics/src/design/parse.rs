@@ -94,7 +94,7 @@ impl KiteDesign {
             tube.check().map_err(|(field, message)| {
                 DesignError::in_field(el.clone(), &format!("tube.{field}"), message)
             })?;
-            if r.torsion_scaling != crate::material::TUBE_TORSION_SCALING {
+            if r.torsion_scaling != crate::structure::material::TUBE_TORSION_SCALING {
                 return Err(DesignError::in_field(
                     el,
                     "torsion_scaling",

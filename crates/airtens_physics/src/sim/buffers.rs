@@ -6,13 +6,13 @@ use super::cable_coupling::CableLinks;
 use super::elements::{CableId, FoilId, ParticleId, RodId, TetherId};
 use super::settings::Integrator;
 use crate::Vector3;
-use crate::attachment::AttachPoint;
-use crate::chain::ChainSolver;
-use crate::foil::{FoilAero, FoilModel};
-use crate::implicit::{NodeCoupling, RodSolver};
-use crate::motor::MotorLimits;
-use crate::rod::RodConstants;
-use crate::spring::SpringParams;
+use crate::forces::foil::{FoilAero, FoilModel};
+use crate::forces::spring::SpringParams;
+use crate::sim::solvers::chain::ChainSolver;
+use crate::sim::solvers::implicit::{NodeCoupling, RodSolver};
+use crate::structure::attachment::AttachPoint;
+use crate::structure::motor::MotorLimits;
+use crate::structure::rod::RodConstants;
 
 /// A rod compiled to a contiguous range of particles.
 #[derive(Clone, Debug)]
@@ -63,7 +63,7 @@ pub(crate) struct TetherRuntime {
     /// drag's damping; zero for a line without drag).
     pub segment_winds: Vec<Vector3>,
     pub params: SpringParams,
-    pub drag: crate::line::LineDrag,
+    pub drag: crate::forces::line::LineDrag,
     pub reel_rate: f64,
     pub limits: MotorLimits,
     pub tension: f64,
@@ -123,9 +123,9 @@ impl TetherRuntime {
 #[derive(Clone, Debug)]
 pub(crate) struct ObstacleRuntime {
     pub id: super::elements::ObstacleId,
-    pub shape: crate::obstacle::Shape,
-    pub placement: crate::obstacle::Placement,
-    pub material: crate::ground::GroundMaterial,
+    pub shape: crate::contact::obstacle::Shape,
+    pub placement: crate::contact::obstacle::Placement,
+    pub material: crate::contact::ground::GroundMaterial,
     /// A world box around it over the whole advance (`None`: unbounded).
     pub bounds: Option<(Vector3, Vector3)>,
     /// Whether it passed its checks (one that did not is left out until it

@@ -10,8 +10,8 @@
 
 use super::buffers::Buffers;
 use crate::Vector3;
-use crate::attachment::AttachPoint;
-use crate::implicit::{Envelope, dense_cholesky, dense_solve, free_particle_matrix};
+use crate::sim::solvers::implicit::{Envelope, dense_cholesky, dense_solve, free_particle_matrix};
+use crate::structure::attachment::AttachPoint;
 
 /// One taut cable's term.
 #[derive(Clone, Debug)]
@@ -72,7 +72,7 @@ impl CableLink {
 /// its rest length), the condition for its implicit term.
 pub(crate) fn taut_axis(
     ends: &[AttachPoint; 2],
-    params: &crate::spring::SpringParams,
+    params: &crate::forces::spring::SpringParams,
     position: &[Vector3],
 ) -> Option<(Vector3, f64)> {
     let d = ends[1].sample(position) - ends[0].sample(position);
@@ -82,10 +82,10 @@ pub(crate) fn taut_axis(
 
 /// A line segment's vector and length between `ends` when it is active
 /// (taut now or by the end of a step of `dt`, see
-/// [`crate::chain::segment_active`]).
+/// [`crate::sim::solvers::chain::segment_active`]).
 fn active_axis(
     ends: &[AttachPoint; 2],
-    params: &crate::spring::SpringParams,
+    params: &crate::forces::spring::SpringParams,
     position: &[Vector3],
     velocity: &[Vector3],
     dt: f64,
@@ -96,7 +96,8 @@ fn active_axis(
         return None;
     }
     let rate = (ends[1].sample(velocity) - ends[0].sample(velocity)).dot(&(d / len));
-    crate::chain::segment_active(len, rate, params.rest_length, dt).then_some((d, len))
+    crate::sim::solvers::chain::segment_active(len, rate, params.rest_length, dt)
+        .then_some((d, len))
 }
 
 /// Above this many links in a structure, `W^T Y` is built from the links

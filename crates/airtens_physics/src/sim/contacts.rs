@@ -2,16 +2,16 @@
 //! rods against rods (every rod node a sphere of its rod's node radius, every
 //! segment a capsule of that radius; a node of one rod that overlaps a
 //! segment of another is pushed out with restitution and friction, see
-//! [`crate::collide`]). Each contact is recorded in the events.
+//! [`crate::contact::collide`]). Each contact is recorded in the events.
 
 use super::buffers::Buffers;
 use super::events::Events;
 use super::events::ObstacleContact;
 use super::settings::Settings;
 use crate::Vector3;
-use crate::collide::{ContactBodies, resolve_segment_contact, sphere_segment};
-use crate::ground::{GroundMaterial, resolve_ground};
-use crate::obstacle::{deepest_on_segment, resolve_particle};
+use crate::contact::collide::{ContactBodies, resolve_segment_contact, sphere_segment};
+use crate::contact::ground::{GroundMaterial, resolve_ground};
+use crate::contact::obstacle::{deepest_on_segment, resolve_particle};
 
 /// Particles per chunk of the obstacles' broad phase.
 const CHUNK: usize = 8;
@@ -58,7 +58,7 @@ impl Buffers {
     /// normal with restitution and friction.
     pub(crate) fn resolve_obstacle_contacts(&mut self, events: &mut Events) {
         let dt = self.dt;
-        let max_push = crate::obstacle::max_push(dt);
+        let max_push = crate::contact::obstacle::max_push(dt);
         // Broad phase: the box the particles swept this step, and the box of
         // each run of CHUNK particles (neighbours in the arrays are
         // neighbours on a rod or a line), grown by their largest radius.
@@ -236,7 +236,7 @@ impl Buffers {
                 let c = xa + (xb - xa) * t;
                 let mut surface = c - n * d;
                 let mut surface_velocity = o.placement.velocity_at(&surface);
-                let contact = crate::collide::SegmentContact {
+                let contact = crate::contact::collide::SegmentContact {
                     t,
                     normal: -n,
                     depth: (radius - d).min(max_push),

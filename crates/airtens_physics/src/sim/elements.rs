@@ -8,10 +8,10 @@
 
 use super::ids::Id;
 use crate::Vector3;
-use crate::foil::{FoilAero, FoilModel};
-use crate::motor::MotorLimits;
-use crate::rod::RodSpec;
-use crate::spring::SpringParams;
+use crate::forces::foil::{FoilAero, FoilModel};
+use crate::forces::spring::SpringParams;
+use crate::structure::motor::MotorLimits;
+use crate::structure::rod::RodSpec;
 
 /// A handle to a [`Particle`].
 pub type ParticleId = Id<Particle>;
@@ -243,7 +243,7 @@ pub struct Tether {
     /// Reel speed limit and length limits.
     pub reel: MotorLimits,
     /// The line's cross-flow drag (each segment in the wind at its middle).
-    pub drag: crate::line::LineDrag,
+    pub drag: crate::forces::line::LineDrag,
     /// Tension at the held end in the last substep, N (written by the
     /// step; the pull on the anchor is [`Tether::pull`]).
     pub tension: f64,
@@ -270,7 +270,7 @@ impl Tether {
             spring,
             reel_rate: 0.0,
             reel,
-            drag: crate::line::LineDrag::NONE,
+            drag: crate::forces::line::LineDrag::NONE,
             tension: 0.0,
             length: 0.0,
             pull: Vector3::zeros(),
@@ -302,16 +302,16 @@ impl Tether {
 }
 
 /// Something in the world every structure collides with (see
-/// [`crate::obstacle`]): a shape, where it is and how it moves, and its
+/// [`crate::contact::obstacle`]): a shape, where it is and how it moves, and its
 /// surface. Move it between advances with `Simulation::obstacle_mut`.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Obstacle {
     /// Its shape in its own frame.
-    pub shape: crate::obstacle::Shape,
+    pub shape: crate::contact::obstacle::Shape,
     /// Where it is and how it moves.
-    pub placement: crate::obstacle::Placement,
+    pub placement: crate::contact::obstacle::Placement,
     /// Restitution and friction of its surface.
-    pub material: crate::ground::GroundMaterial,
+    pub material: crate::contact::ground::GroundMaterial,
     /// How messages name it.
     pub label: String,
     /// Free for the user.
@@ -320,11 +320,14 @@ pub struct Obstacle {
 
 impl Obstacle {
     /// `shape` placed at `placement`, with the ground's default surface.
-    pub fn new(shape: crate::obstacle::Shape, placement: crate::obstacle::Placement) -> Self {
+    pub fn new(
+        shape: crate::contact::obstacle::Shape,
+        placement: crate::contact::obstacle::Placement,
+    ) -> Self {
         Obstacle {
             shape,
             placement,
-            material: crate::ground::GroundMaterial::default(),
+            material: crate::contact::ground::GroundMaterial::default(),
             label: String::new(),
             user_data: 0,
         }

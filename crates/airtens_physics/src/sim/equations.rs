@@ -10,7 +10,7 @@ use super::force_law::ForceLaw;
 use super::layout::compile;
 use super::{ParticleId, Simulation};
 use crate::Vector3;
-use crate::foil::foil_aero_with;
+use crate::forces::foil::foil_aero_with;
 use crate::wind::WindState;
 use nalgebra::{DMatrix, DVector};
 

@@ -211,7 +211,7 @@ impl Events {
     }
 
     /// Records a ground contact, keeping the deepest per particle.
-    pub(crate) fn ground(&mut self, particle: ParticleId, hit: crate::ground::GroundHit) {
+    pub(crate) fn ground(&mut self, particle: ParticleId, hit: crate::contact::ground::GroundHit) {
         match self
             .ground_contacts
             .iter_mut()

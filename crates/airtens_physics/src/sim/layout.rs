@@ -10,10 +10,10 @@ use super::ids::Slots;
 use super::relayout::Added;
 use super::settings::{Integrator, Settings};
 use crate::Vector3;
-use crate::attachment::AttachPoint;
-use crate::chain::ChainSolver;
-use crate::implicit::RodSolver;
-use crate::integrator::StabilityBound;
+use crate::sim::solvers::chain::ChainSolver;
+use crate::sim::solvers::implicit::RodSolver;
+use crate::sim::solvers::integrator::StabilityBound;
+use crate::structure::attachment::AttachPoint;
 use std::collections::HashMap;
 
 /// Every element of a simulation, by kind.
@@ -696,7 +696,7 @@ impl Buffers {
     }
 
     /// The explicit step's stability limit for the current structures (see
-    /// [`crate::integrator`]); infinite with [`Integrator::ImplicitRods`],
+    /// [`crate::sim::solvers::integrator`]); infinite with [`Integrator::ImplicitRods`],
     /// whose matrices take the rods, taut cables and tethers in (its limit,
     /// near 40 ms for the reference kite, is measured by the lab's `bench`).
     pub(crate) fn stability_limit(&self) -> f64 {

@@ -5,7 +5,7 @@
 //! negative beyond it. Members without a stated limit have no margin.
 
 use crate::Vector3;
-use crate::rod::RodSpec;
+use crate::structure::rod::RodSpec;
 
 /// What a rod can take (a rod given as a tube has them from its section).
 #[derive(Clone, Debug, PartialEq)]

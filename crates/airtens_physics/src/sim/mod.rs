@@ -47,6 +47,10 @@ pub mod margins;
 mod parallel;
 mod relayout;
 mod settings;
+#[cfg(feature = "internals")]
+pub mod solvers;
+#[cfg(not(feature = "internals"))]
+pub(crate) mod solvers;
 mod stable_step;
 mod step_rule;
 mod substep;
@@ -73,8 +77,8 @@ pub use step_rule::{
     StepConditions, StepLimit, StepRule,
 };
 
-use crate::blueprint::{Blueprint, BlueprintPoint};
 use crate::design::KiteBlueprint;
+use crate::structure::blueprint::{Blueprint, BlueprintPoint};
 use crate::wind::WindState;
 use buffers::Buffers;
 use islands::{IslandStep, Islands};

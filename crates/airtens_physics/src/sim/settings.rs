@@ -3,14 +3,14 @@
 //! parallel.
 
 use crate::Vector3;
-use crate::ground::GroundMaterial;
+use crate::contact::ground::GroundMaterial;
 
 /// How particles are advanced each step.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub enum Integrator {
     /// Rods by the linearly implicit Euler step (their axial, bending and
     /// end-damper forces, the taut cables and tethers and the foils' damping
-    /// in its matrices, see [`crate::implicit`]); every other force explicit.
+    /// in its matrices, the `sim::solvers::implicit` module); every other force explicit.
     /// The step is set by the flight, not by the rods' highest modes.
     #[default]
     ImplicitRods,

@@ -1,7 +1,7 @@
 //! The engine's stable step: its estimate of the longest step its integrator
 //! takes without going unstable, and what sets it. With the explicit
 //! integrator that is the bound of every spring, cable and tether (see
-//! [`crate::integrator::StabilityBound`]) and of the foils' aerodynamic
+//! [`crate::sim::solvers::integrator::StabilityBound`]) and of the foils' aerodynamic
 //! damping. With the implicit rods the rods, cables, tethers and lines are in
 //! the step's matrices, and what stays explicit is the foils' aerodynamic
 //! damping outside their normal (the normal's is in the matrices too): a
@@ -14,8 +14,8 @@ use super::buffers::Buffers;
 use super::elements::FoilId;
 use super::settings::Integrator;
 use crate::Vector3;
-use crate::foil::foil_aero_with;
-use crate::implicit::Mat3;
+use crate::forces::foil::foil_aero_with;
+use crate::sim::solvers::implicit::Mat3;
 
 /// Simulated seconds between two estimates of the whole world (taken also
 /// at the first advance after the world was laid out whole; structures laid
@@ -88,7 +88,8 @@ impl Buffers {
         for f in &b.foils {
             // A foil held still (frozen, its structure gone non-finite, or
             // pinned) steps nothing.
-            let held = |c: &crate::attachment::AttachPoint| b.pinned[c.i] && b.pinned[c.j];
+            let held =
+                |c: &crate::structure::attachment::AttachPoint| b.pinned[c.i] && b.pinned[c.j];
             if f.corners.iter().all(held) {
                 continue;
             }

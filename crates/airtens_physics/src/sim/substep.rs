@@ -6,13 +6,13 @@ use super::events::Events;
 use super::force_law::{ForceContext, ForceLaw};
 use super::settings::{Integrator, Settings};
 use crate::Vector3;
-use crate::attachment::AttachPoint;
-use crate::chain::segment_step;
-use crate::foil::{foil_aero_with, split_onto_anchors};
-use crate::implicit::NodeCoupling;
-use crate::line::{segment_drag, segment_drag_damping};
-use crate::rod_forces::{add_bending_forces, add_segment_forces};
-use crate::spring::cable_force;
+use crate::forces::foil::{foil_aero_with, split_onto_anchors};
+use crate::forces::line::{segment_drag, segment_drag_damping};
+use crate::forces::rod_forces::{add_bending_forces, add_segment_forces};
+use crate::forces::spring::cable_force;
+use crate::sim::solvers::chain::segment_step;
+use crate::sim::solvers::implicit::NodeCoupling;
+use crate::structure::attachment::AttachPoint;
 use crate::wind::Air;
 
 /// One rod's slices of the particle arrays.
@@ -28,7 +28,7 @@ struct RodParts<'a> {
 /// A segmented line's segments in a step: each segment's spring and drag
 /// onto its ends (the anchor's share into the tether's pull), the line's
 /// tension at its end and its length; `stale` is set when a segment no
-/// longer matches the chain's matrix (see [`crate::chain::ChainSolver::still_holds`]).
+/// longer matches the chain's matrix (see [`crate::sim::solvers::chain::ChainSolver::still_holds`]).
 #[allow(clippy::too_many_arguments)]
 fn chain_forces(
     t: &mut super::buffers::TetherRuntime,
@@ -147,7 +147,7 @@ impl Buffers {
     /// normal velocity, a third on each corner), lumped onto the particles
     /// the attachments weigh.
     fn refresh_couplings(&mut self) {
-        use crate::implicit::{Mat3, axial_stiffness};
+        use crate::sim::solvers::implicit::{Mat3, axial_stiffness};
         let b = self;
         b.coupling.fill(NodeCoupling::default());
         let add = |coupling: &mut [NodeCoupling], p: &AttachPoint, k: &Mat3, d: &Mat3| {
@@ -220,7 +220,7 @@ impl Buffers {
     /// cannot be factorised (a non-finite state) gets NaN, for the
     /// validation to freeze its structure.
     fn step_chains(&mut self, dt: f64) {
-        use crate::chain::{ChainArrays, ChainLine};
+        use crate::sim::solvers::chain::{ChainArrays, ChainLine};
         let Buffers {
             tethers,
             position,
@@ -444,7 +444,7 @@ impl Buffers {
         let b = self;
         let dt = b.dt;
         match b.integrator {
-            Integrator::SymplecticEuler => crate::integrator::symplectic_euler(
+            Integrator::SymplecticEuler => crate::sim::solvers::integrator::symplectic_euler(
                 &mut b.position,
                 &mut b.velocity,
                 &b.force,
@@ -452,7 +452,9 @@ impl Buffers {
                 dt,
             ),
             Integrator::ImplicitRods => {
-                use crate::implicit::{apply_velocity_change, free_particle_dv, refactor_steps};
+                use crate::sim::solvers::implicit::{
+                    apply_velocity_change, free_particle_dv, refactor_steps,
+                };
                 let refresh =
                     b.coupling_age >= refactor_steps(dt) || b.coupling_dt != dt || b.links_stale;
                 if refresh {

@@ -7,10 +7,10 @@
 //! and what is wrong with it.
 
 use crate::Vector3;
-use crate::foil::triangle_area;
-use crate::motor::MotorLimits;
-use crate::rod::{RodError, RodPlacement, RodSpec};
-use crate::spring::SpringParams;
+use crate::forces::foil::triangle_area;
+use crate::forces::spring::SpringParams;
+use crate::structure::motor::MotorLimits;
+use crate::structure::rod::{RodError, RodPlacement, RodSpec};
 use std::collections::HashMap;
 use std::fmt;
 
@@ -118,7 +118,7 @@ pub struct FoilEntry {
     /// between the two nodes of a corner that sits between rod nodes).
     pub mass: f64,
     /// Its lift and drag coefficients.
-    pub model: crate::foil::FoilModel,
+    pub model: crate::forces::foil::FoilModel,
 }
 
 /// A tension-only tether from a fixed ground anchor to a point of the structure.
@@ -149,7 +149,7 @@ pub struct LineSpec {
     pub density: f64,
     /// Diameter and drag coefficient (the inner points' contact radius is
     /// half the diameter).
-    pub drag: crate::line::LineDrag,
+    pub drag: crate::forces::line::LineDrag,
 }
 
 impl LineSpec {
@@ -157,7 +157,7 @@ impl LineSpec {
     pub const STRAIGHT: LineSpec = LineSpec {
         segments: 1,
         density: 0.0,
-        drag: crate::line::LineDrag::NONE,
+        drag: crate::forces::line::LineDrag::NONE,
     };
 }
 

@@ -8,8 +8,8 @@
 //! two end nodes) is an optional seventh parameter.
 
 use crate::Vector3;
-use crate::bending::{BendingLaw, TorsionScaling};
-use crate::parabola::Parabola;
+use crate::forces::bending::{BendingLaw, TorsionScaling};
+use crate::structure::parabola::Parabola;
 use std::fmt;
 
 /// The parameters of a rod, as a design states them.

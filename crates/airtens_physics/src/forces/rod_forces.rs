@@ -3,9 +3,9 @@
 //! triples by the rod's law.
 
 use crate::Vector3;
-use crate::bending::{BendingLaw, curvature_bending, report_torsion};
-use crate::rod::RodConstants;
-use crate::spring::{SpringParams, damper_force, spring_force};
+use crate::forces::bending::{BendingLaw, curvature_bending, report_torsion};
+use crate::forces::spring::{SpringParams, damper_force, spring_force};
+use crate::structure::rod::RodConstants;
 
 /// Adds the segment springs (and the end damper) of a rod with nodes `x`,
 /// velocities `v` to `f`, node 0 first.
@@ -52,7 +52,7 @@ pub fn add_bending_forces(k: &RodConstants, x: &[Vector3], v: &[Vector3], f: &mu
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::rod::RodSpec;
+    use crate::structure::rod::RodSpec;
 
     #[test]
     fn internal_forces_cancel_and_vanish_at_rest() {

@@ -6,17 +6,17 @@
 //! Each shape has a signed distance (negative inside) and an outward normal
 //! at any point in its own frame. A particle (a sphere of its radius) that
 //! overlaps is pushed out along the normal and its velocity relative to the
-//! obstacle's surface is treated as on the ground ([`crate::ground`]):
+//! obstacle's surface is treated as on the ground ([`crate::contact::ground`]):
 //! restitution above the rest speed, Coulomb friction. A rod segment whose
 //! middle touches a convex shape (a pole between two nodes) is pushed out
 //! through its two nodes by their interpolation weights
-//! ([`crate::collide::resolve_segment_contact`]). Contacts are looked for
+//! ([`crate::contact::collide::resolve_segment_contact`]). Contacts are looked for
 //! along the path of the last step, not only at its end, so a node or a
 //! segment moving faster than its own radius per step cannot pass through a
 //! thin pole.
 
 use crate::Vector3;
-use crate::ground::GroundMaterial;
+use crate::contact::ground::GroundMaterial;
 use nalgebra::UnitQuaternion;
 
 /// An obstacle's shape, in its own frame.

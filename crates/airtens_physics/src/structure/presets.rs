@@ -10,13 +10,13 @@
 //! the plugin's ground off to match).
 
 use crate::Vector3;
-use crate::bending::{BendingLaw, TorsionScaling};
-use crate::blueprint::{
+use crate::forces::bending::{BendingLaw, TorsionScaling};
+use crate::forces::spring::SpringParams;
+use crate::structure::blueprint::{
     Blueprint, CableEntry, FoilEntry, LineSpec, PointRef, RestLength, StructureBuilder, TetherEntry,
 };
-use crate::motor::MotorLimits;
-use crate::rod::{RodPlacement, RodSpec};
-use crate::spring::SpringParams;
+use crate::structure::motor::MotorLimits;
+use crate::structure::rod::{RodPlacement, RodSpec};
 
 /// The two constant sets of the bench kite.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

@@ -19,7 +19,7 @@
 //! rod bowed by a string between its ends buckles at the Euler load
 //! `pi^2 E I / L^2`.
 
-use crate::bending::TorsionScaling;
+use crate::forces::bending::TorsionScaling;
 use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
 

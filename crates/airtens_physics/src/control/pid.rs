@@ -1,5 +1,5 @@
-//! Controllers' maths, without Bevy: a PID with output limits and
-//! anti-windup, and the steering-angle hold built on it. The plugin runs them
+//! A PID controller with output limits and anti-windup, and the
+//! steering-angle hold built on it. The plugin runs them
 //! as components (`bevy_airtens::KiteController`) before the physics; a
 //! controller of your own is a system in the same set that writes the
 //! kite's steering input.

@@ -25,7 +25,7 @@
 //! lab's `track --figure-eight` compares both).
 
 use crate::Vector3;
-use crate::control::{AngleHold, Pid};
+use crate::control::pid::{AngleHold, Pid};
 use crate::telemetry::{elevation, steering_angle};
 use std::f64::consts::{PI, TAU};
 

@@ -23,8 +23,8 @@
 //! curvature law's Hessian, which has the same small-bend stiffness.
 
 use crate::Vector3;
-use crate::bending::BendingLaw;
-use crate::rod::RodConstants;
+use crate::forces::bending::BendingLaw;
+use crate::structure::rod::RodConstants;
 
 /// A 3x3 block.
 pub type Mat3 = nalgebra::Matrix3<f64>;
@@ -98,6 +98,7 @@ pub fn apply_velocity_change(
     }
 }
 
+#[cfg(any(test, feature = "internals"))]
 /// One free particle's linearly implicit Euler step with its couplings.
 pub fn free_particle_step(
     x: &mut Vector3,
@@ -189,27 +190,14 @@ impl BlockBand {
         }
     }
 
-    /// Number of block rows.
-    pub fn len(&self) -> usize {
-        self.blocks.len()
-    }
-
-    /// Whether there are no block rows.
-    pub fn is_empty(&self) -> bool {
-        self.blocks.is_empty()
-    }
-
-    /// Sets every block to zero.
-    pub fn clear(&mut self) {
-        self.blocks.fill([Mat3::zeros(); 3]);
-    }
-
+    #[cfg(any(test, feature = "internals"))]
     /// Adds `m` to block `(i, j)` (and its transpose to `(j, i)`), `i - j` in `0..=2`.
     #[inline]
     pub fn add(&mut self, i: usize, j: usize, m: &Mat3) {
         self.blocks[i][i - j] += m;
     }
 
+    #[cfg(any(test, feature = "internals"))]
     /// Block `(i, j)` for `i - j` in `0..=2` (before factorising).
     pub fn block(&self, i: usize, j: usize) -> Mat3 {
         self.blocks[i][i - j]
@@ -301,13 +289,8 @@ impl BlockTridiagonal {
     }
 
     /// Number of block rows.
-    pub fn len(&self) -> usize {
+    pub fn rows(&self) -> usize {
         self.blocks.len()
-    }
-
-    /// Whether there are no block rows.
-    pub fn is_empty(&self) -> bool {
-        self.blocks.is_empty()
     }
 
     /// Sets every block to zero.
@@ -535,6 +518,7 @@ impl RodSolver {
         self.age >= self.refactor_every || self.factored_dt != dt
     }
 
+    #[cfg(any(test, feature = "internals"))]
     /// Advances one rod's nodes by the linearly implicit Euler step: `x`,
     /// `v`, `f` (the total force), `inv_mass` and `coupling` (what other
     /// elements add to the matrix, read only when it is factorised) are the
@@ -643,6 +627,7 @@ impl RodSolver {
         &self.rhs
     }
 
+    #[cfg(any(test, feature = "internals"))]
     /// `v += dv`, `x += dt v` (held nodes stay).
     pub fn apply(&self, x: &mut [Vector3], v: &mut [Vector3], inv_mass: &[f64], dt: f64) {
         apply_velocity_change(x, v, &self.rhs, inv_mass, dt);
@@ -746,7 +731,7 @@ fn bending_constants(k: &RodConstants) -> (f64, f64) {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::bending::TorsionScaling;
+    use crate::forces::bending::TorsionScaling;
 
     #[test]
     fn block_band_solves_against_a_dense_product() {
@@ -941,11 +926,11 @@ mod tests {
     }
 
     fn constants(nodes: usize) -> RodConstants {
-        let spec = crate::rod::RodSpec {
+        let spec = crate::structure::rod::RodSpec {
             bending_law: BendingLaw::Curvature { damping: 0.3 },
             end_damping: 4.0,
             torsion_scaling: TorsionScaling::Uniform,
-            ..crate::rod::RodSpec::new(nodes, 0.35, 2.0, 20_000.0, 2.0, 60.0)
+            ..crate::structure::rod::RodSpec::new(nodes, 0.35, 2.0, 20_000.0, 2.0, 60.0)
         };
         spec.constants()
     }
@@ -953,8 +938,8 @@ mod tests {
     /// The rod's own forces, by the force laws the explicit step uses.
     fn rod_forces(k: &RodConstants, x: &[Vector3], v: &[Vector3]) -> Vec<Vector3> {
         let mut f = vec![Vector3::zeros(); x.len()];
-        crate::rod_forces::add_segment_forces(k, x, v, &mut f);
-        crate::rod_forces::add_bending_forces(k, x, v, &mut f);
+        crate::forces::rod_forces::add_segment_forces(k, x, v, &mut f);
+        crate::forces::rod_forces::add_bending_forces(k, x, v, &mut f);
         f
     }
 

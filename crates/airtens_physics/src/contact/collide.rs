@@ -11,7 +11,7 @@
 //! linear momentum is conserved exactly.
 
 use crate::Vector3;
-use crate::ground::GroundMaterial;
+use crate::contact::ground::GroundMaterial;
 
 /// A sphere touching a capsule segment.
 #[derive(Clone, Copy, Debug, PartialEq)]

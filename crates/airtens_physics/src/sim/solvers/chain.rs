@@ -6,14 +6,14 @@
 //! both their stretch and the transverse stiffness of their tension (`T / l`
 //! across each segment) set a step far below a kite's. Here the chain's
 //! points are advanced together by one backward Euler step, as a rod's nodes
-//! are (see [`crate::implicit`]):
+//! are (see [`crate::sim::solvers::implicit`]):
 //!
 //! `(M + dt D + dt^2 K) dv = dt (f - dt K v)`,
 //!
 //! where `K` holds every taut segment between the anchor and the last point
 //! (its axial stiffness and the geometric term `T / l (I - u u^T)`, see
 //! [`axial_stiffness`]) and `D` their damping along the line and the line's
-//! cross-flow drag ([`crate::line::segment_drag_damping`]). Each segment
+//! cross-flow drag ([`crate::forces::line::segment_drag_damping`]). Each segment
 //! couples only neighbouring points, so the matrix is block-tridiagonal
 //! ([`BlockTridiagonal`]) and its factorisation and solve cost is linear in
 //! the segments. The segment
@@ -24,9 +24,11 @@
 //! velocity relative to the anchor's.
 
 use crate::Vector3;
-use crate::implicit::{BlockTridiagonal, Mat3, NodeCoupling, NotPositiveDefinite, axial_stiffness};
-use crate::line::{LineDrag, segment_drag_damping};
-use crate::spring::{LinkForce, SpringParams, cable_force};
+use crate::forces::line::{LineDrag, segment_drag_damping};
+use crate::forces::spring::SpringParams;
+use crate::sim::solvers::implicit::{
+    BlockTridiagonal, Mat3, NodeCoupling, NotPositiveDefinite, axial_stiffness,
+};
 
 /// The line a chain belongs to, as the chain's step sees it: its two ends
 /// outside the chain, each segment's spring, the drag and the wind at each
@@ -94,6 +96,7 @@ pub fn segment_active(length: f64, rate: f64, rest: f64, dt: f64) -> bool {
     length > rest || length + dt * rate > rest
 }
 
+#[cfg(test)]
 /// A line segment's force in a step of `dt`: an active segment (see
 /// [`segment_active`]) is a linear spring-damper for the step (so its force
 /// is the one the implicit step linearises: a segment about to go taut is
@@ -108,8 +111,8 @@ pub fn segment_force(
     vb: &Vector3,
     p: &SpringParams,
     dt: f64,
-) -> (Vector3, bool, LinkForce) {
-    let cable = cable_force(xa, xb, va, vb, p);
+) -> (Vector3, bool, crate::forces::spring::LinkForce) {
+    let cable = crate::forces::spring::cable_force(xa, xb, va, vb, p);
     let d = xb - xa;
     let length = d.norm();
     if !(length > 0.0 && length.is_finite()) {
@@ -127,7 +130,7 @@ pub fn segment_force(
 /// One segment of a chain in a step, from its end `a` to its end `b`: the
 /// forces on its ends (its spring as [`segment_force`] takes it, and its
 /// cross-flow drag in `wind`, half on each end, see
-/// [`crate::line::segment_drag`]), whether it is active, and the
+/// [`crate::forces::line::segment_drag`]), whether it is active, and the
 /// tension-only law's tension and its length (for reports). The same as
 /// those two functions, with the segment's axis found once.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -185,8 +188,8 @@ pub fn segment_step(
         direction: u,
     };
     if !drag.is_none() {
-        let force = crate::line::crossflow_drag(
-            &crate::line::crossflow(&u, va, vb, wind),
+        let force = crate::forces::line::crossflow_drag(
+            &crate::forces::line::crossflow(&u, va, vb, wind),
             length,
             rho,
             drag,
@@ -278,7 +281,7 @@ impl ChainSolver {
         dt: f64,
     ) -> Result<(), NotPositiveDefinite> {
         let m = nodes.len();
-        debug_assert_eq!(self.matrix.len(), m);
+        debug_assert_eq!(self.matrix.rows(), m);
         debug_assert_eq!(line.winds.len(), m + 1);
         self.factorised = false;
         let a = &mut self.matrix;
@@ -418,8 +421,8 @@ impl ChainSolver {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::line::segment_drag;
-    use crate::spring::cable_force;
+    use crate::forces::line::segment_drag;
+    use crate::forces::spring::cable_force;
 
     const DRAG: LineDrag = LineDrag {
         diameter: 0.004,

@@ -1,0 +1,9 @@
+//! Controllers' maths, without Bevy (the plugin runs them as components):
+//!
+//! - [`pid`]: a PID with output limits and anti-windup, and the
+//!   steering-angle hold built on it;
+//! - [`guidance`]: where a kite is on the wind window, a figure-eight path
+//!   and the course controller that follows it.
+
+pub mod guidance;
+pub mod pid;
