@@ -7,7 +7,7 @@ use std::path::Path;
 use std::sync::Once;
 
 /// The font every chart uses, embedded in the binary.
-static FONT: &[u8] = include_bytes!("../../../assets/fonts/DejaVuSans.ttf");
+static FONT: &[u8] = include_bytes!("../assets/DejaVuSans.ttf");
 
 fn register_font() {
     static ONCE: Once = Once::new();
