@@ -33,3 +33,24 @@ pub mod prelude {
 #[cfg(doctest)]
 #[doc = include_str!("../README.md")]
 pub struct ReadmeDoctests;
+
+/// The book's chapters with Rust snippets, compiled as doc tests (the
+/// book is `docs/book`; `tests/book.rs` checks its links).
+#[cfg(doctest)]
+pub mod book {
+    /// Your game.
+    #[doc = include_str!("../docs/book/src/your-game.md")]
+    pub struct YourGame;
+    /// The game's world.
+    #[doc = include_str!("../docs/book/src/world.md")]
+    pub struct World;
+    /// Controllers.
+    #[doc = include_str!("../docs/book/src/control.md")]
+    pub struct Control;
+    /// Forces of your own.
+    #[doc = include_str!("../docs/book/src/forces.md")]
+    pub struct Forces;
+    /// The engine without Bevy.
+    #[doc = include_str!("../docs/book/src/engine.md")]
+    pub struct Engine;
+}
