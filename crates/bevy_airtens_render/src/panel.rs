@@ -370,7 +370,41 @@ fn egui_colour(c: Color) -> egui::Color32 {
     )
 }
 
-#[allow(clippy::too_many_arguments, clippy::type_complexity)]
+/// The kites the panel lists and steers.
+type PanelKites<'w, 's> = Query<
+    'w,
+    's,
+    (
+        Entity,
+        &'static Kite,
+        &'static mut KiteSteering,
+        &'static KiteFlight,
+        Has<KeyboardSteered>,
+        Option<&'static KiteSample>,
+        Option<&'static mut SteeringAngleHold>,
+        Option<&'static mut FigureEightPilot>,
+    ),
+>;
+
+/// The keys the plugin's bindings give steering and pausing, for labels.
+struct PanelKeys {
+    steer: Option<String>,
+    pause: Option<String>,
+}
+
+impl PanelKeys {
+    fn of(bindings: Option<&KeyBindings>) -> Self {
+        PanelKeys {
+            steer: bindings.map(|b| {
+                let first = |k: &[KeyCode]| k.first().map_or(String::new(), key_name);
+                format!("{}/{}", first(&b.steer_left), first(&b.steer_right))
+            }),
+            pause: bindings.map(|b| b.pause.iter().map(key_name).collect::<Vec<_>>().join("/")),
+        }
+    }
+}
+
+#[allow(clippy::too_many_arguments)]
 fn draw_panel(
     mut commands: Commands,
     mut contexts: EguiContexts,
@@ -381,16 +415,7 @@ fn draw_panel(
     mut foils: Query<&mut Foil>,
     clock: Res<SimulationClock>,
     bindings: Option<Res<KeyBindings>>,
-    mut kites: Query<(
-        Entity,
-        &Kite,
-        &mut KiteSteering,
-        &KiteFlight,
-        Has<KeyboardSteered>,
-        Option<&KiteSample>,
-        Option<&mut SteeringAngleHold>,
-        Option<&mut FigureEightPilot>,
-    )>,
+    mut kites: PanelKites,
     mut requests: MessageWriter<PanelRequest>,
     mut viewer: Option<ResMut<crate::ModeViewer>>,
     lines: (Query<&Tether>, Query<&AnchorPull>),
@@ -407,16 +432,7 @@ fn draw_panel(
         .iter()
         .map(|(e, k, ..)| (e, format!("{} {:.1} m ({e})", k.design, k.size)))
         .collect();
-    let keys = |list: &dyn Fn(&KeyBindings) -> Vec<KeyCode>| {
-        bindings
-            .as_ref()
-            .map(|b| list(b).iter().map(key_name).collect::<Vec<_>>().join("/"))
-    };
-    let steer_keys = bindings.as_ref().map(|b| {
-        let first = |k: &[KeyCode]| k.first().map_or(String::new(), key_name);
-        format!("{}/{}", first(&b.steer_left), first(&b.steer_right))
-    });
-    let pause_keys = keys(&|b| b.pause.clone());
+    let keys = PanelKeys::of(bindings.as_deref());
     egui::Window::new("airtens")
         .anchor(egui::Align2::LEFT_TOP, [8.0, 8.0])
         .default_width(320.0)
@@ -428,310 +444,25 @@ fn draw_panel(
             ));
             ui.label(format!("step {}", clock.step_words()));
             ui.separator();
-
-            let mut speed = wind.speed;
-            if ui
-                .add(egui::Slider::new(&mut speed, 0.0..=15.0).text("wind, m/s"))
-                .changed()
-            {
-                wind.set_mean_speed(speed);
-            }
-            let current = PanelWind::of(&wind);
-            let mut choice = current;
-            ui.horizontal(|ui| {
-                egui::ComboBox::from_label(with_keys("wind", panel.noise_key.clone()))
-                    .selected_text(current.name())
-                    .show_ui(ui, |ui| {
-                        for w in PanelWind::ALL {
-                            ui.selectable_value(&mut choice, w, w.name());
-                        }
-                    });
-            });
-            if choice != current {
-                choice.apply(&mut wind, &panel);
-            }
-            match choice {
-                PanelWind::ReportNoise => {
-                    let mut half = wind.uniform_noise().unwrap_or(panel.noise_half_range);
-                    if ui
-                        .add(egui::Slider::new(&mut half, 0.0..=3.0).text("noise ±, m/s"))
-                        .changed()
-                    {
-                        panel.noise_half_range = half;
-                        wind.set_uniform_noise(Some(half));
-                    }
-                }
-                PanelWind::Turbulence => {
-                    let mut intensity = panel.turbulence_intensity;
-                    if ui
-                        .add(
-                            egui::Slider::new(&mut intensity, 0.0..=0.3)
-                                .text("turbulence intensity"),
-                        )
-                        .changed()
-                    {
-                        panel.turbulence_intensity = intensity;
-                        if let Some(t) = &mut wind.turbulence {
-                            t.intensity = Intensity::Given(intensity);
-                        }
-                    }
-                }
-                PanelWind::Steady | PanelWind::Gusts => {}
-            }
-            let mut exponent = shear_exponent(&wind.shear);
-            if ui
-                .add(egui::Slider::new(&mut exponent, 0.0..=0.4).text("shear exponent"))
-                .on_hover_text(format!(
-                    "power law, factor 1 at {} m; 0: the same wind at every height",
-                    panel.shear_reference_height
-                ))
-                .changed()
-            {
-                wind.shear = if exponent > 0.0 {
-                    Shear::PowerLaw {
-                        exponent,
-                        reference_height: panel.shear_reference_height,
-                    }
-                } else {
-                    Shear::Uniform
-                };
-            }
-            ui.horizontal(|ui| {
-                let mut flat = foils.iter().any(|f| f.model == FoilModel::FlatPlate);
-                if ui.checkbox(&mut flat, "flat-plate foils").changed() {
-                    let model = if flat {
-                        FoilModel::FlatPlate
-                    } else {
-                        FoilModel::Report
-                    };
-                    for mut f in &mut foils {
-                        f.model = model;
-                    }
-                }
-                let mut field = render.wind_field;
-                if ui
-                    .checkbox(
-                        &mut field,
-                        with_keys("wind field", panel.wind_field_key.clone()),
-                    )
-                    .changed()
-                {
-                    render.wind_field = field;
-                }
-            });
+            wind_section(ui, &mut panel, &mut wind, &mut foils, &mut render);
             ui.separator();
-
-            ui.horizontal(|ui| {
-                ui.label(format!("speed {:.2}x", settings.time_scale));
-                let mut scale = settings.time_scale;
-                if ui
-                    .add(
-                        egui::Slider::new(&mut scale, SPEED_RANGE.0..=SPEED_RANGE.1)
-                            .logarithmic(true)
-                            .show_value(false),
-                    )
-                    .changed()
-                {
-                    settings.time_scale = scale;
-                }
-                let label = if settings.paused { "run" } else { "pause" };
-                if ui.button(with_keys(label, pause_keys.clone())).clicked() {
-                    settings.paused = !settings.paused;
-                }
-            });
-            if !panel.sizes.is_empty() {
-                ui.horizontal(|ui| {
-                    ui.label("size");
-                    for (i, size) in panel.sizes.iter().enumerate() {
-                        if ui.button(format!("{} {:.1} m", i + 1, size)).clicked() {
-                            requests.write(PanelRequest::Size(i));
-                        }
-                    }
-                });
-            }
-            if all.len() > 1 {
-                let current = all
-                    .iter()
-                    .find(|(e, _)| Some(*e) == shown)
-                    .map_or(String::new(), |(_, n)| n.clone());
-                egui::ComboBox::from_label("kite shown")
-                    .selected_text(current)
-                    .show_ui(ui, |ui| {
-                        for (e, name) in &all {
-                            if ui.selectable_label(Some(*e) == shown, name).clicked() {
-                                panel.kite = Some(*e);
-                                panel.samples.clear();
-                            }
-                        }
-                    });
-            }
-            if let Some(entity) = shown
-                && let Ok((_, kite, mut steering, state, _, sample, hold, pilot)) =
-                    kites.get_mut(entity)
-            {
-                ui.label(format!("kite {} ({:.1} m)", kite.design, kite.size));
-                // Manual steering, the angle hold or the figure-eight, and
-                // their targets.
-                let mode = match (hold.is_some(), pilot.is_some()) {
-                    (true, _) => Steering::Hold,
-                    (_, true) => Steering::FigureEight,
-                    _ => Steering::Manual,
-                };
-                let mut wanted = mode;
-                ui.horizontal(|ui| {
-                    ui.radio_value(&mut wanted, Steering::Manual, "manual");
-                    ui.radio_value(&mut wanted, Steering::Hold, "hold angle");
-                    ui.radio_value(&mut wanted, Steering::FigureEight, "figure-eight");
-                });
-                let angle = sample.map_or(0.0, |s| s.steering_angle);
-                if wanted != mode {
-                    let mut kite_commands = commands.entity(entity);
-                    kite_commands.remove::<(SteeringAngleHold, FigureEightPilot)>();
-                    match wanted {
-                        Steering::Hold => {
-                            let (authority, delay, lag) = panel.hold_tuning;
-                            kite_commands.insert(SteeringAngleHold::tuned(
-                                angle.round(),
-                                authority,
-                                delay,
-                                lag,
-                            ));
-                        }
-                        Steering::FigureEight => {
-                            kite_commands.insert(FigureEightPilot::turning(panel.figure_eight));
-                        }
-                        Steering::Manual => steering.input = 0.0,
-                    }
-                }
-                if let Some(mut pilot) = pilot {
-                    let mut path = pilot.0.path;
-                    let centre = &mut path.centre.elevation;
-                    let mut changed = ui
-                        .add(egui::Slider::new(centre, 30.0..=75.0).text("eight's centre, deg"))
-                        .changed();
-                    changed |= ui
-                        .add(egui::Slider::new(&mut path.width, 10.0..=80.0).text("width, deg"))
-                        .changed();
-                    changed |= ui
-                        .add(egui::Slider::new(&mut path.height, 2.0..=30.0).text("height, deg"))
-                        .changed();
-                    if changed && path.check().is_ok() {
-                        pilot.0.path = path;
-                        panel.figure_eight = path;
-                    }
-                    let target = pilot.0.target();
-                    ui.label(format!(
-                        "steering for {:.1} deg azimuth, {:.1} deg elevation: now {angle:.1}, \
-                         {:.1}; {:.1} loops, input {:+.2}",
-                        target.azimuth,
-                        target.elevation,
-                        sample.map_or(0.0, |s| s.elevation),
-                        pilot.0.loops(),
-                        steering.input
-                    ));
-                }
-                if let Some(mut hold) = hold {
-                    let mut target = hold.0.target;
-                    if ui
-                        .add(egui::Slider::new(&mut target, -30.0..=30.0).text("target angle, deg"))
-                        .changed()
-                    {
-                        hold.0.target = target;
-                    }
-                    ui.label(format!(
-                        "holding {:.1} deg: now {angle:.1} deg, input {:+.2}",
-                        hold.0.target, steering.input
-                    ));
-                }
-                let mut input = steering.input;
-                let label = with_keys("steering", steer_keys.clone());
-                if ui
-                    .add(egui::Slider::new(&mut input, -1.0..=1.0).text(label))
-                    .changed()
-                {
-                    steering.input = input;
-                }
-                ui.horizontal(|ui| {
-                    match **state {
-                        FlightState::Flying => {
-                            ui.colored_label(egui::Color32::LIGHT_GREEN, "flying");
-                        }
-                        FlightState::Touching { .. } => {
-                            ui.colored_label(egui::Color32::YELLOW, "touching the ground");
-                        }
-                        FlightState::Snagged { .. } => {
-                            ui.colored_label(egui::Color32::YELLOW, "touching an obstacle");
-                        }
-                        FlightState::Caught { since } => {
-                            ui.colored_label(
-                                egui::Color32::ORANGE,
-                                format!("CAUGHT since {since:.1} s"),
-                            );
-                        }
-                        FlightState::Crashed { at } => {
-                            ui.colored_label(egui::Color32::RED, format!("CRASHED at {at:.1} s"));
-                        }
-                        FlightState::Frozen { at } => {
-                            ui.colored_label(
-                                egui::Color32::RED,
-                                format!("FROZEN at {at:.1} s (see the log)"),
-                            );
-                        }
-                    }
-                    if ui
-                        .button(with_keys("restart", panel.restart_key.clone()))
-                        .clicked()
-                    {
-                        requests.write(PanelRequest::Restart);
-                    }
-                });
-                if let Some(m) = sample.and_then(|s| s.smallest_margin()) {
-                    let what = match m.kind {
-                        MarginKind::Buckling => "compression against its buckling load",
-                        MarginKind::Bending => "bending against its strength",
-                        MarginKind::Breaking => "tension against its breaking strength",
-                    };
-                    // The 3-D view's warning colours, green when far from it.
-                    let colour = match crate::MemberWarning::of(m.margin()) {
-                        Some(crate::MemberWarning::Past) => egui::Color32::RED,
-                        Some(crate::MemberWarning::Near) => egui::Color32::ORANGE,
-                        None => egui::Color32::LIGHT_GREEN,
-                    };
-                    ui.colored_label(
-                        colour,
-                        format!(
-                            "smallest margin {:.0}%: {} ({what}, {:.0} of {:.0})",
-                            100.0 * m.margin(),
-                            m.member,
-                            m.load,
-                            m.limit
-                        ),
-                    );
-                }
-                let (tethers, pulls) = &lines;
-                if let (Ok(tether), Ok(pull)) = (tethers.get(kite.tether), pulls.get(kite.anchor)) {
-                    ui.label(format!(
-                        "line {:.1} m, pull on the anchor {:.0} N",
-                        tether.length, pull.tension
-                    ));
-                }
+            time_section(ui, &panel, &mut settings, &keys, &mut requests);
+            kite_choice(ui, &mut panel, &all, shown);
+            if let Some(entity) = shown {
+                kite_section(
+                    ui,
+                    &mut commands,
+                    &mut panel,
+                    &mut kites,
+                    entity,
+                    &keys,
+                    &mut requests,
+                    &lines,
+                );
             }
             if let Some(viewer) = viewer.as_mut() {
                 ui.separator();
-                let label = if viewer.is_open() {
-                    "back to the flight"
-                } else {
-                    "show the least-damped mode"
-                };
-                let key = panel.mode_key.clone();
-                if ui.button(with_keys(label, key)).clicked() {
-                    viewer.toggle(shown);
-                }
-                if let Some(mode) = &viewer.shown {
-                    ui.label(mode.describe());
-                } else if let Some(message) = &viewer.message {
-                    ui.colored_label(egui::Color32::YELLOW, message);
-                }
+                mode_viewer_section(ui, &panel, viewer, shown);
             }
             ui.separator();
             plots(ui, &panel);
@@ -739,6 +470,388 @@ fn draw_panel(
             legend(ui, &render);
         });
     Ok(())
+}
+
+/// The wind's speed, model and its parameter, the shear, the foil model
+/// and the wind field switch.
+fn wind_section(
+    ui: &mut egui::Ui,
+    panel: &mut KitePanel,
+    wind: &mut Wind,
+    foils: &mut Query<&mut Foil>,
+    render: &mut RenderSettings,
+) {
+    let mut speed = wind.speed;
+    if ui
+        .add(egui::Slider::new(&mut speed, 0.0..=15.0).text("wind, m/s"))
+        .changed()
+    {
+        wind.set_mean_speed(speed);
+    }
+    let current = PanelWind::of(wind);
+    let mut choice = current;
+    ui.horizontal(|ui| {
+        egui::ComboBox::from_label(with_keys("wind", panel.noise_key.clone()))
+            .selected_text(current.name())
+            .show_ui(ui, |ui| {
+                for w in PanelWind::ALL {
+                    ui.selectable_value(&mut choice, w, w.name());
+                }
+            });
+    });
+    if choice != current {
+        choice.apply(wind, panel);
+    }
+    match choice {
+        PanelWind::ReportNoise => {
+            let mut half = wind.uniform_noise().unwrap_or(panel.noise_half_range);
+            if ui
+                .add(egui::Slider::new(&mut half, 0.0..=3.0).text("noise ±, m/s"))
+                .changed()
+            {
+                panel.noise_half_range = half;
+                wind.set_uniform_noise(Some(half));
+            }
+        }
+        PanelWind::Turbulence => {
+            let mut intensity = panel.turbulence_intensity;
+            if ui
+                .add(egui::Slider::new(&mut intensity, 0.0..=0.3).text("turbulence intensity"))
+                .changed()
+            {
+                panel.turbulence_intensity = intensity;
+                if let Some(t) = &mut wind.turbulence {
+                    t.intensity = Intensity::Given(intensity);
+                }
+            }
+        }
+        PanelWind::Steady | PanelWind::Gusts => {}
+    }
+    let mut exponent = shear_exponent(&wind.shear);
+    if ui
+        .add(egui::Slider::new(&mut exponent, 0.0..=0.4).text("shear exponent"))
+        .on_hover_text(format!(
+            "power law, factor 1 at {} m; 0: the same wind at every height",
+            panel.shear_reference_height
+        ))
+        .changed()
+    {
+        wind.shear = if exponent > 0.0 {
+            Shear::PowerLaw {
+                exponent,
+                reference_height: panel.shear_reference_height,
+            }
+        } else {
+            Shear::Uniform
+        };
+    }
+    ui.horizontal(|ui| {
+        let mut flat = foils.iter().any(|f| f.model == FoilModel::FlatPlate);
+        if ui.checkbox(&mut flat, "flat-plate foils").changed() {
+            let model = if flat {
+                FoilModel::FlatPlate
+            } else {
+                FoilModel::Report
+            };
+            for mut f in foils.iter_mut() {
+                f.model = model;
+            }
+        }
+        let mut field = render.wind_field;
+        if ui
+            .checkbox(
+                &mut field,
+                with_keys("wind field", panel.wind_field_key.clone()),
+            )
+            .changed()
+        {
+            render.wind_field = field;
+        }
+    });
+}
+
+/// The simulation's speed and pause, and the sizes to restart at.
+fn time_section(
+    ui: &mut egui::Ui,
+    panel: &KitePanel,
+    settings: &mut PhysicsSettings,
+    keys: &PanelKeys,
+    requests: &mut MessageWriter<PanelRequest>,
+) {
+    ui.horizontal(|ui| {
+        ui.label(format!("speed {:.2}x", settings.time_scale));
+        let mut scale = settings.time_scale;
+        if ui
+            .add(
+                egui::Slider::new(&mut scale, SPEED_RANGE.0..=SPEED_RANGE.1)
+                    .logarithmic(true)
+                    .show_value(false),
+            )
+            .changed()
+        {
+            settings.time_scale = scale;
+        }
+        let label = if settings.paused { "run" } else { "pause" };
+        if ui.button(with_keys(label, keys.pause.clone())).clicked() {
+            settings.paused = !settings.paused;
+        }
+    });
+    if !panel.sizes.is_empty() {
+        ui.horizontal(|ui| {
+            ui.label("size");
+            for (i, size) in panel.sizes.iter().enumerate() {
+                if ui.button(format!("{} {:.1} m", i + 1, size)).clicked() {
+                    requests.write(PanelRequest::Size(i));
+                }
+            }
+        });
+    }
+}
+
+/// Which kite the panel shows, when there are several.
+fn kite_choice(
+    ui: &mut egui::Ui,
+    panel: &mut KitePanel,
+    all: &[(Entity, String)],
+    shown: Option<Entity>,
+) {
+    if all.len() <= 1 {
+        return;
+    }
+    let current = all
+        .iter()
+        .find(|(e, _)| Some(*e) == shown)
+        .map_or(String::new(), |(_, n)| n.clone());
+    egui::ComboBox::from_label("kite shown")
+        .selected_text(current)
+        .show_ui(ui, |ui| {
+            for (e, name) in all {
+                if ui.selectable_label(Some(*e) == shown, name).clicked() {
+                    panel.kite = Some(*e);
+                    panel.samples.clear();
+                }
+            }
+        });
+}
+
+/// The shown kite: how it is steered and the steering's targets, the
+/// steering slider, its flight state, its smallest margin and its line.
+#[allow(clippy::too_many_arguments)]
+fn kite_section(
+    ui: &mut egui::Ui,
+    commands: &mut Commands,
+    panel: &mut KitePanel,
+    kites: &mut PanelKites,
+    entity: Entity,
+    keys: &PanelKeys,
+    requests: &mut MessageWriter<PanelRequest>,
+    (tethers, pulls): &(Query<&Tether>, Query<&AnchorPull>),
+) {
+    let Ok((_, kite, mut steering, state, _, sample, hold, pilot)) = kites.get_mut(entity) else {
+        return;
+    };
+    ui.label(format!("kite {} ({:.1} m)", kite.design, kite.size));
+    let angle = sample.map_or(0.0, |s| s.steering_angle);
+    steering_mode(
+        ui,
+        commands,
+        panel,
+        entity,
+        (hold.is_some(), pilot.is_some()),
+        angle,
+        &mut steering,
+    );
+    if let Some(mut pilot) = pilot {
+        let mut path = pilot.0.path;
+        let centre = &mut path.centre.elevation;
+        let mut changed = ui
+            .add(egui::Slider::new(centre, 30.0..=75.0).text("eight's centre, deg"))
+            .changed();
+        changed |= ui
+            .add(egui::Slider::new(&mut path.width, 10.0..=80.0).text("width, deg"))
+            .changed();
+        changed |= ui
+            .add(egui::Slider::new(&mut path.height, 2.0..=30.0).text("height, deg"))
+            .changed();
+        if changed && path.check().is_ok() {
+            pilot.0.path = path;
+            panel.figure_eight = path;
+        }
+        let target = pilot.0.target();
+        ui.label(format!(
+            "steering for {:.1} deg azimuth, {:.1} deg elevation: now {angle:.1}, \
+             {:.1}; {:.1} loops, input {:+.2}",
+            target.azimuth,
+            target.elevation,
+            sample.map_or(0.0, |s| s.elevation),
+            pilot.0.loops(),
+            steering.input
+        ));
+    }
+    if let Some(mut hold) = hold {
+        let mut target = hold.0.target;
+        if ui
+            .add(egui::Slider::new(&mut target, -30.0..=30.0).text("target angle, deg"))
+            .changed()
+        {
+            hold.0.target = target;
+        }
+        ui.label(format!(
+            "holding {:.1} deg: now {angle:.1} deg, input {:+.2}",
+            hold.0.target, steering.input
+        ));
+    }
+    let mut input = steering.input;
+    let label = with_keys("steering", keys.steer.clone());
+    if ui
+        .add(egui::Slider::new(&mut input, -1.0..=1.0).text(label))
+        .changed()
+    {
+        steering.input = input;
+    }
+    ui.horizontal(|ui| {
+        flight_state_label(ui, state);
+        if ui
+            .button(with_keys("restart", panel.restart_key.clone()))
+            .clicked()
+        {
+            requests.write(PanelRequest::Restart);
+        }
+    });
+    if let Some(sample) = sample {
+        margin_label(ui, sample);
+    }
+    if let (Ok(tether), Ok(pull)) = (tethers.get(kite.tether), pulls.get(kite.anchor)) {
+        ui.label(format!(
+            "line {:.1} m, pull on the anchor {:.0} N",
+            tether.length, pull.tension
+        ));
+    }
+}
+
+/// Manual steering, the angle hold or the figure-eight: the choice, and
+/// the components it adds or removes. `(held, piloted)` is what the kite
+/// has now; `angle` its steering angle, the hold's first target.
+fn steering_mode(
+    ui: &mut egui::Ui,
+    commands: &mut Commands,
+    panel: &KitePanel,
+    entity: Entity,
+    (held, piloted): (bool, bool),
+    angle: f64,
+    steering: &mut KiteSteering,
+) {
+    let mode = match (held, piloted) {
+        (true, _) => Steering::Hold,
+        (_, true) => Steering::FigureEight,
+        _ => Steering::Manual,
+    };
+    let mut wanted = mode;
+    ui.horizontal(|ui| {
+        ui.radio_value(&mut wanted, Steering::Manual, "manual");
+        ui.radio_value(&mut wanted, Steering::Hold, "hold angle");
+        ui.radio_value(&mut wanted, Steering::FigureEight, "figure-eight");
+    });
+    if wanted == mode {
+        return;
+    }
+    let mut kite_commands = commands.entity(entity);
+    kite_commands.remove::<(SteeringAngleHold, FigureEightPilot)>();
+    match wanted {
+        Steering::Hold => {
+            let (authority, delay, lag) = panel.hold_tuning;
+            kite_commands.insert(SteeringAngleHold::tuned(
+                angle.round(),
+                authority,
+                delay,
+                lag,
+            ));
+        }
+        Steering::FigureEight => {
+            kite_commands.insert(FigureEightPilot::turning(panel.figure_eight));
+        }
+        Steering::Manual => steering.input = 0.0,
+    }
+}
+
+/// The kite's flight state in its colour.
+fn flight_state_label(ui: &mut egui::Ui, state: &KiteFlight) {
+    match **state {
+        FlightState::Flying => {
+            ui.colored_label(egui::Color32::LIGHT_GREEN, "flying");
+        }
+        FlightState::Touching { .. } => {
+            ui.colored_label(egui::Color32::YELLOW, "touching the ground");
+        }
+        FlightState::Snagged { .. } => {
+            ui.colored_label(egui::Color32::YELLOW, "touching an obstacle");
+        }
+        FlightState::Caught { since } => {
+            ui.colored_label(egui::Color32::ORANGE, format!("CAUGHT since {since:.1} s"));
+        }
+        FlightState::Crashed { at } => {
+            ui.colored_label(egui::Color32::RED, format!("CRASHED at {at:.1} s"));
+        }
+        FlightState::Frozen { at } => {
+            ui.colored_label(
+                egui::Color32::RED,
+                format!("FROZEN at {at:.1} s (see the log)"),
+            );
+        }
+    }
+}
+
+/// The kite's smallest member margin, in the 3-D view's warning colours
+/// (green when far from it).
+fn margin_label(ui: &mut egui::Ui, sample: &KiteSample) {
+    let Some(m) = sample.smallest_margin() else {
+        return;
+    };
+    let what = match m.kind {
+        MarginKind::Buckling => "compression against its buckling load",
+        MarginKind::Bending => "bending against its strength",
+        MarginKind::Breaking => "tension against its breaking strength",
+    };
+    let colour = match crate::MemberWarning::of(m.margin()) {
+        Some(crate::MemberWarning::Past) => egui::Color32::RED,
+        Some(crate::MemberWarning::Near) => egui::Color32::ORANGE,
+        None => egui::Color32::LIGHT_GREEN,
+    };
+    ui.colored_label(
+        colour,
+        format!(
+            "smallest margin {:.0}%: {} ({what}, {:.0} of {:.0})",
+            100.0 * m.margin(),
+            m.member,
+            m.load,
+            m.limit
+        ),
+    );
+}
+
+/// The mode viewer's button and what it shows.
+fn mode_viewer_section(
+    ui: &mut egui::Ui,
+    panel: &KitePanel,
+    viewer: &mut crate::ModeViewer,
+    shown: Option<Entity>,
+) {
+    let label = if viewer.is_open() {
+        "back to the flight"
+    } else {
+        "show the least-damped mode"
+    };
+    if ui
+        .button(with_keys(label, panel.mode_key.clone()))
+        .clicked()
+    {
+        viewer.toggle(shown);
+    }
+    if let Some(mode) = &viewer.shown {
+        ui.label(mode.describe());
+    } else if let Some(message) = &viewer.message {
+        ui.colored_label(egui::Color32::YELLOW, message);
+    }
 }
 
 /// Colours of the plotted series, in order.

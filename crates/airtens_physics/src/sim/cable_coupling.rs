@@ -120,6 +120,17 @@ impl Buffers {
     /// current factorisations.
     pub(crate) fn build_cable_links(&mut self, dt: f64) {
         let mut links = std::mem::take(&mut self.cable_links);
+        self.collect_links(&mut links, dt);
+        self.links_stale = false;
+        self.solve_link_columns(&mut links, dt);
+        factor_link_groups(&mut links);
+        self.cable_links = links;
+    }
+
+    /// The links of this step: one along each taut cable and each active
+    /// last segment of a line (with two across it), grouped by structure,
+    /// and which chain each particle is a point of.
+    fn collect_links(&self, links: &mut CableLinks, dt: f64) {
         let n = self.position.len();
         links.scatter.resize(n, Vector3::zeros());
         let mut count = 0;
@@ -186,7 +197,6 @@ impl Buffers {
             }
         }
         links.links.truncate(count);
-        self.links_stale = false;
         // Which chain (tether, and place in it) each particle is a point of.
         links.chain_of.clear();
         links.chain_of.resize(n, (usize::MAX, 0));
@@ -196,6 +206,11 @@ impl Buffers {
             }
         }
         links.links.sort_by_key(|l| l.group);
+    }
+
+    /// Each link's column `Y = A0^-1 w`, solved block by block (a rod, a
+    /// chain, or a free particle) with the current factorisations.
+    fn solve_link_columns(&self, links: &mut CableLinks, dt: f64) {
         // Y = A0^-1 w, block by block (a rod, or a free particle).
         for li in 0..links.links.len() {
             let link = &links.links[li];
@@ -266,87 +281,90 @@ impl Buffers {
             }
             links.links[li].y = y;
         }
-        // One capacitance matrix per structure (storage kept between
-        // refreshes: no allocation once the sizes have been seen).
-        let mut groups = std::mem::take(&mut links.groups);
-        let mut used = 0;
-        let mut start = 0;
-        while start < links.links.len() {
-            let group = links.links[start].group;
-            let end = start
-                + links.links[start..]
-                    .iter()
-                    .take_while(|l| l.group == group)
-                    .count();
-            let m = end - start;
-            if groups.len() <= used {
-                groups.push(LinkGroup::default());
+    }
+}
+
+/// One capacitance matrix per structure, factorised (storage kept between
+/// refreshes: no allocation once the sizes have been seen).
+fn factor_link_groups(links: &mut CableLinks) {
+    let mut groups = std::mem::take(&mut links.groups);
+    let mut used = 0;
+    let mut start = 0;
+    while start < links.links.len() {
+        let group = links.links[start].group;
+        let end = start
+            + links.links[start..]
+                .iter()
+                .take_while(|l| l.group == group)
+                .count();
+        let m = end - start;
+        if groups.len() <= used {
+            groups.push(LinkGroup::default());
+        }
+        let g = &mut groups[used];
+        used += 1;
+        g.wty.clear();
+        g.wty.resize(m * m, 0.0);
+        // A column's entries are non-zero only in the rows of links that
+        // touch its `y`: with many links (a tether chain's touch their
+        // neighbours' only) only those are computed, found by particle.
+        let sparse = m > SPARSE_LINKS;
+        let touch = &mut links.touch;
+        touch.clear();
+        if sparse {
+            for arow in 0..m {
+                let [a, b] = links.links[start + arow].ends;
+                touch.extend([a.i, a.j, b.i, b.j].map(|p| (p, arow)));
             }
-            let g = &mut groups[used];
-            used += 1;
-            g.wty.clear();
-            g.wty.resize(m * m, 0.0);
-            // A column's entries are non-zero only in the rows of links that
-            // touch its `y`: with many links (a tether chain's touch their
-            // neighbours' only) only those are computed, found by particle.
-            let sparse = m > SPARSE_LINKS;
-            let touch = &mut links.touch;
-            touch.clear();
+            touch.sort_unstable();
+            touch.dedup();
+        }
+        links.seen.clear();
+        links.seen.resize(m, usize::MAX);
+        for bcol in 0..m {
+            let column = &links.links[start + bcol].y;
+            for &(p, v) in column {
+                links.scatter[p] = v;
+            }
             if sparse {
-                for arow in 0..m {
-                    let [a, b] = links.links[start + arow].ends;
-                    touch.extend([a.i, a.j, b.i, b.j].map(|p| (p, arow)));
-                }
-                touch.sort_unstable();
-                touch.dedup();
-            }
-            links.seen.clear();
-            links.seen.resize(m, usize::MAX);
-            for bcol in 0..m {
-                let column = &links.links[start + bcol].y;
-                for &(p, v) in column {
-                    links.scatter[p] = v;
-                }
-                if sparse {
-                    for &(p, _) in column {
-                        let from = touch.partition_point(|t| t.0 < p);
-                        for &(_, arow) in touch[from..].iter().take_while(|t| t.0 == p) {
-                            if links.seen[arow] != bcol {
-                                links.seen[arow] = bcol;
-                                g.wty[arow * m + bcol] =
-                                    links.links[start + arow].dot(&links.scatter);
-                            }
+                for &(p, _) in column {
+                    let from = touch.partition_point(|t| t.0 < p);
+                    for &(_, arow) in touch[from..].iter().take_while(|t| t.0 == p) {
+                        if links.seen[arow] != bcol {
+                            links.seen[arow] = bcol;
+                            g.wty[arow * m + bcol] = links.links[start + arow].dot(&links.scatter);
                         }
                     }
-                } else {
-                    for arow in 0..m {
-                        g.wty[arow * m + bcol] = links.links[start + arow].dot(&links.scatter);
-                    }
                 }
-                for &(p, _) in column {
-                    links.scatter[p] = Vector3::zeros();
+            } else {
+                for arow in 0..m {
+                    g.wty[arow * m + bcol] = links.links[start + arow].dot(&links.scatter);
                 }
             }
-            // Symmetrise (W^T A0^-1 W is symmetric up to rounding).
-            g.factor.clear();
-            for i in 0..m {
-                let wty = &g.wty;
-                g.factor
-                    .extend((0..m).map(|j| 0.5 * (wty[i * m + j] + wty[j * m + i])));
+            for &(p, _) in column {
+                links.scatter[p] = Vector3::zeros();
             }
-            for i in 0..m {
-                g.factor[i * m + i] += 1.0 / links.links[start + i].s;
-            }
-            let ok = dense_cholesky(&mut g.factor, m, &mut g.envelope);
-            g.first = start;
-            g.count = if ok { m } else { 0 };
-            start = end;
         }
-        groups.truncate(used);
-        links.groups = groups;
-        self.cable_links = links;
+        // Symmetrise (W^T A0^-1 W is symmetric up to rounding).
+        g.factor.clear();
+        for i in 0..m {
+            let wty = &g.wty;
+            g.factor
+                .extend((0..m).map(|j| 0.5 * (wty[i * m + j] + wty[j * m + i])));
+        }
+        for i in 0..m {
+            g.factor[i * m + i] += 1.0 / links.links[start + i].s;
+        }
+        let ok = dense_cholesky(&mut g.factor, m, &mut g.envelope);
+        g.first = start;
+        g.count = if ok { m } else { 0 };
+        start = end;
     }
+    groups.truncate(used);
+    links.groups = groups;
+}
 
+impl Buffers {
     /// Corrects the velocity change `dv` (solved with the rods and particles
     /// alone) for the cables' implicit terms.
     pub(crate) fn apply_cable_links(&mut self) {

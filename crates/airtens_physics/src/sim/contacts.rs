@@ -4,7 +4,7 @@
 //! segment of another is pushed out with restitution and friction, see
 //! [`crate::contact::collide`]). Each contact is recorded in the events.
 
-use super::buffers::Buffers;
+use super::buffers::{Buffers, ObstacleRuntime};
 use super::events::Events;
 use super::events::ObstacleContact;
 use super::settings::Settings;
@@ -59,11 +59,48 @@ impl Buffers {
     pub(crate) fn resolve_obstacle_contacts(&mut self, events: &mut Events) {
         let dt = self.dt;
         let max_push = crate::contact::obstacle::max_push(dt);
-        // Broad phase: the box the particles swept this step, and the box of
-        // each run of CHUNK particles (neighbours in the arrays are
-        // neighbours on a rod or a line), grown by their largest radius.
-        let n = self.position.len();
         let mut chunks = std::mem::take(&mut self.chunk_scratch);
+        let (lo, hi) = self.swept_boxes(&mut chunks, dt);
+        let mut segments = std::mem::take(&mut self.segment_scratch);
+        self.contact_segments(&mut segments);
+        let mut obstacles = std::mem::take(&mut self.obstacles);
+        for o in obstacles.iter_mut().filter(|o| o.moving) {
+            o.placement.position += o.placement.velocity * dt;
+        }
+        let in_reach = |o: &ObstacleRuntime| {
+            o.active
+                && match &o.bounds {
+                    Some(b) => boxes_overlap(*b, (lo, hi), 0.0),
+                    None => true,
+                }
+        };
+        let mut near_chunks = std::mem::take(&mut self.chunk_hits);
+        let mut reached = std::mem::take(&mut self.reached_scratch);
+        reached.clear();
+        reached.extend((0..obstacles.len()).filter(|&k| in_reach(&obstacles[k])));
+        // First pass: back along the path to where it first touched.
+        self.roll_back(&obstacles, &reached, &chunks, &mut near_chunks, &segments);
+        // Second pass: every overlap where it is now.
+        for o in reached.iter().map(|&k| &obstacles[k]) {
+            chunks_met(o, &chunks, &mut near_chunks);
+            self.resolve_particle_overlaps(o, &near_chunks, max_push, events);
+            if o.shape.is_convex_solid() {
+                self.resolve_segment_overlaps(o, &near_chunks, &segments, max_push, events);
+            }
+        }
+        self.obstacles = obstacles;
+        self.segment_scratch = segments;
+        self.chunk_scratch = chunks;
+        self.chunk_hits = near_chunks;
+        self.reached_scratch = reached;
+    }
+
+    /// Broad phase: the box of each run of [`CHUNK`] particles (neighbours
+    /// in the arrays are neighbours on a rod or a line) swept this step,
+    /// grown by their largest radius, into `chunks`; returns the box of
+    /// them all.
+    fn swept_boxes(&self, chunks: &mut Vec<(Vector3, Vector3)>, dt: f64) -> (Vector3, Vector3) {
+        let n = self.position.len();
         chunks.clear();
         let (mut lo, mut hi) = (Vector3::repeat(f64::MAX), Vector3::repeat(f64::MIN));
         for start in (0..n).step_by(CHUNK) {
@@ -84,9 +121,13 @@ impl Buffers {
             hi = hi.sup(&chi);
             chunks.push((clo, chi));
         }
-        // The segments: every rod's, and every line segment between two
-        // particles (a line's end on a rod point is held by the rod's).
-        let mut segments = std::mem::take(&mut self.segment_scratch);
+        (lo, hi)
+    }
+
+    /// The segments that touch obstacles: every rod's, and every line
+    /// segment between two particles (a line's end on a rod point is held
+    /// by the rod's).
+    fn contact_segments(&self, segments: &mut Vec<(usize, usize)>) {
         segments.clear();
         for r in &self.rods {
             segments.extend((r.first..r.first + r.count - 1).map(|a| (a, a + 1)));
@@ -98,41 +139,31 @@ impl Buffers {
                     .map(|[a, b]| (a.i, b.i)),
             );
         }
-        let mut obstacles = std::mem::take(&mut self.obstacles);
-        for o in obstacles.iter_mut().filter(|o| o.moving) {
-            o.placement.position += o.placement.velocity * dt;
-        }
-        let in_reach = |o: &super::buffers::ObstacleRuntime| {
-            o.active
-                && match &o.bounds {
-                    Some(b) => boxes_overlap(*b, (lo, hi), 0.0),
-                    None => true,
-                }
-        };
-        // The chunks an obstacle's box meets (all for an unbounded one).
-        let mut near_chunks = std::mem::take(&mut self.chunk_hits);
-        let meets = |o: &super::buffers::ObstacleRuntime, hits: &mut Vec<bool>| {
-            hits.clear();
-            hits.extend(chunks.iter().map(|c| match &o.bounds {
-                Some(b) => boxes_overlap(*b, *c, 0.0),
-                None => true,
-            }));
-        };
-        // First pass: how far back along its path each rod and each free
-        // particle goes (rods first in the list, then particles).
+    }
+
+    /// The first pass: how far back along its path each rod and each free
+    /// particle goes (the least of what its nodes and segments came into),
+    /// then every particle moved back there.
+    fn roll_back(
+        &mut self,
+        obstacles: &[ObstacleRuntime],
+        reached: &[usize],
+        chunks: &[(Vector3, Vector3)],
+        near_chunks: &mut Vec<bool>,
+        segments: &[(usize, usize)],
+    ) {
+        let (dt, n) = (self.dt, self.position.len());
+        // Rods first in the list, then particles.
         let rods = self.rods.len();
         let mut back = std::mem::take(&mut self.rollback_scratch);
         back.clear();
-        back.resize(rods + self.position.len(), 1.0);
+        back.resize(rods + n, 1.0);
         let unit = |i: usize| match self.rod_of[i] {
             usize::MAX => rods + i,
             r => r,
         };
-        let mut reached = std::mem::take(&mut self.reached_scratch);
-        reached.clear();
-        reached.extend((0..obstacles.len()).filter(|&k| in_reach(&obstacles[k])));
         for o in reached.iter().map(|&k| &obstacles[k]) {
-            meets(o, &mut near_chunks);
+            chunks_met(o, chunks, near_chunks);
             for (c, _) in near_chunks.iter().enumerate().filter(|(_, hit)| **hit) {
                 for i in c * CHUNK..((c + 1) * CHUNK).min(n) {
                     if !self.pinned[i]
@@ -145,9 +176,9 @@ impl Buffers {
             if !o.shape.is_convex_solid() {
                 continue;
             }
-            for &(a, b) in &segments {
+            for &(a, b) in segments {
                 if segment_near(
-                    &near_chunks,
+                    near_chunks,
                     o,
                     (a, b),
                     (&self.position, &self.velocity, &self.radius),
@@ -162,7 +193,7 @@ impl Buffers {
             }
         }
         if back.iter().any(|&f| f < 1.0) {
-            for i in 0..self.position.len() {
+            for i in 0..n {
                 let f = back[unit(i)];
                 if f < 1.0 && !self.pinned[i] {
                     let from = self.position[i] - self.velocity[i] * dt;
@@ -171,103 +202,110 @@ impl Buffers {
             }
         }
         self.rollback_scratch = back;
-        // Second pass: every overlap where it is now.
-        for o in reached.iter().map(|&k| &obstacles[k]) {
-            meets(o, &mut near_chunks);
-            let near = |x: &Vector3, reach: f64| match &o.bounds {
-                None => true,
-                Some((lo, hi)) => (0..3).all(|k| x[k] >= lo[k] - reach && x[k] <= hi[k] + reach),
-            };
-            let candidates = near_chunks
-                .iter()
-                .enumerate()
-                .filter(|(_, hit)| **hit)
-                .flat_map(|(c, _)| c * CHUNK..((c + 1) * CHUNK).min(n));
-            for i in candidates {
-                if self.pinned[i] || !near(&self.position[i], self.radius[i]) {
-                    continue;
-                }
-                if let Some(hit) = resolve_particle(
-                    &mut self.position[i],
-                    &mut self.velocity[i],
-                    self.radius[i],
-                    &o.shape,
-                    &o.placement,
-                    &o.material,
-                    max_push,
-                ) {
-                    let impulse = hit.normal_speed_change * self.mass[i];
-                    events.obstacle(ObstacleContact {
-                        particle: self.ids[i],
-                        obstacle: o.id,
-                        point: hit.point,
-                        normal: hit.normal,
-                        impulse,
-                        peak_force: impulse / dt,
-                    });
-                }
-            }
-            if !o.shape.is_convex_solid() {
+    }
+
+    /// Every particle in the chunks `o` meets that overlaps it, pushed out
+    /// where it is.
+    fn resolve_particle_overlaps(
+        &mut self,
+        o: &ObstacleRuntime,
+        near_chunks: &[bool],
+        max_push: f64,
+        events: &mut Events,
+    ) {
+        let (dt, n) = (self.dt, self.position.len());
+        let candidates = near_chunks
+            .iter()
+            .enumerate()
+            .filter(|(_, hit)| **hit)
+            .flat_map(|(c, _)| c * CHUNK..((c + 1) * CHUNK).min(n));
+        for i in candidates {
+            if self.pinned[i] || !near_bounds(o, &self.position[i], self.radius[i]) {
                 continue;
             }
-            // Rod and line segments whose middle touches (a pole between
-            // two nodes).
-            for &(a, b) in &segments {
-                if !segment_near(
-                    &near_chunks,
-                    o,
-                    (a, b),
-                    (&self.position, &self.velocity, &self.radius),
-                    dt,
-                ) || (self.pinned[a] && self.pinned[b])
-                {
-                    continue;
-                }
-                let (xa, xb) = (self.position[a], self.position[b]);
-                let radius = self.radius[a].max(self.radius[b]);
-                let mid = (xa + xb) * 0.5;
-                if !near(&mid, radius + 0.5 * (xb - xa).norm()) {
-                    continue;
-                }
-                let (t, d, n) = deepest_on_segment(&xa, &xb, &o.shape, &o.placement);
-                if !(d < radius && within(t, radius, &xa, &xb)) {
-                    continue;
-                }
-                let c = xa + (xb - xa) * t;
-                let mut surface = c - n * d;
-                let mut surface_velocity = o.placement.velocity_at(&surface);
-                let contact = crate::contact::collide::SegmentContact {
-                    t,
-                    normal: -n,
-                    depth: (radius - d).min(max_push),
-                };
-                let (xa, xb) = two_mut(&mut self.position, a, b);
-                let (va, vb) = two_mut(&mut self.velocity, a, b);
-                let jn = resolve_segment_contact(
-                    ContactBodies {
-                        x: [&mut surface, xa, xb],
-                        v: [&mut surface_velocity, va, vb],
-                        inv_mass: [0.0, self.inv_mass[a], self.inv_mass[b]],
-                    },
-                    &contact,
-                    &o.material,
-                );
-                let node = if t < 0.5 { a } else { b };
+            if let Some(hit) = resolve_particle(
+                &mut self.position[i],
+                &mut self.velocity[i],
+                self.radius[i],
+                &o.shape,
+                &o.placement,
+                &o.material,
+                max_push,
+            ) {
+                let impulse = hit.normal_speed_change * self.mass[i];
                 events.obstacle(ObstacleContact {
-                    particle: self.ids[node],
+                    particle: self.ids[i],
                     obstacle: o.id,
-                    point: surface,
-                    normal: n,
-                    impulse: jn,
-                    peak_force: jn / dt,
+                    point: hit.point,
+                    normal: hit.normal,
+                    impulse,
+                    peak_force: impulse / dt,
                 });
             }
         }
-        self.obstacles = obstacles;
-        self.segment_scratch = segments;
-        self.chunk_scratch = chunks;
-        self.chunk_hits = near_chunks;
-        self.reached_scratch = reached;
+    }
+
+    /// Rod and line segments whose middle touches the convex obstacle `o`
+    /// (a pole between two nodes), pushed out through their two nodes.
+    fn resolve_segment_overlaps(
+        &mut self,
+        o: &ObstacleRuntime,
+        near_chunks: &[bool],
+        segments: &[(usize, usize)],
+        max_push: f64,
+        events: &mut Events,
+    ) {
+        let dt = self.dt;
+        for &(a, b) in segments {
+            if !segment_near(
+                near_chunks,
+                o,
+                (a, b),
+                (&self.position, &self.velocity, &self.radius),
+                dt,
+            ) || (self.pinned[a] && self.pinned[b])
+            {
+                continue;
+            }
+            let (xa, xb) = (self.position[a], self.position[b]);
+            let radius = self.radius[a].max(self.radius[b]);
+            let mid = (xa + xb) * 0.5;
+            if !near_bounds(o, &mid, radius + 0.5 * (xb - xa).norm()) {
+                continue;
+            }
+            let (t, d, n) = deepest_on_segment(&xa, &xb, &o.shape, &o.placement);
+            if !(d < radius && within(t, radius, &xa, &xb)) {
+                continue;
+            }
+            let c = xa + (xb - xa) * t;
+            let mut surface = c - n * d;
+            let mut surface_velocity = o.placement.velocity_at(&surface);
+            let contact = crate::contact::collide::SegmentContact {
+                t,
+                normal: -n,
+                depth: (radius - d).min(max_push),
+            };
+            let (xa, xb) = two_mut(&mut self.position, a, b);
+            let (va, vb) = two_mut(&mut self.velocity, a, b);
+            let jn = resolve_segment_contact(
+                ContactBodies {
+                    x: [&mut surface, xa, xb],
+                    v: [&mut surface_velocity, va, vb],
+                    inv_mass: [0.0, self.inv_mass[a], self.inv_mass[b]],
+                },
+                &contact,
+                &o.material,
+            );
+            let node = if t < 0.5 { a } else { b };
+            events.obstacle(ObstacleContact {
+                particle: self.ids[node],
+                obstacle: o.id,
+                point: surface,
+                normal: n,
+                impulse: jn,
+                peak_force: jn / dt,
+            });
+        }
     }
 
     /// The fraction of its step particle `i` goes back to, if it came into
@@ -485,6 +523,25 @@ fn spread_axis(boxes: &[((Vector3, Vector3), f64)]) -> usize {
     }
     let spread = hi - lo;
     (0..3).fold(0, |best, k| if spread[k] > spread[best] { k } else { best })
+}
+
+/// Which of `chunks` the box of `o` meets (all for an unbounded one), into
+/// `hits`.
+fn chunks_met(o: &ObstacleRuntime, chunks: &[(Vector3, Vector3)], hits: &mut Vec<bool>) {
+    hits.clear();
+    hits.extend(chunks.iter().map(|c| match &o.bounds {
+        Some(b) => boxes_overlap(*b, *c, 0.0),
+        None => true,
+    }));
+}
+
+/// Whether `x` is within `reach` of the box of `o` (always for an
+/// unbounded one).
+fn near_bounds(o: &ObstacleRuntime, x: &Vector3, reach: f64) -> bool {
+    match &o.bounds {
+        None => true,
+        Some((lo, hi)) => (0..3).all(|k| x[k] >= lo[k] - reach && x[k] <= hi[k] + reach),
+    }
 }
 
 /// Whether two bounding boxes, grown by `margin`, overlap (a NaN corner

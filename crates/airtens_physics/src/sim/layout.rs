@@ -4,9 +4,11 @@
 //! into the arrays, and afterwards the state and outputs back.
 
 use super::buffers::{Buffers, CableRuntime, FoilRuntime, RodRuntime, TetherRuntime};
-use super::elements::{Cable, Foil, Particle, ParticleId, Point, Rod, RodId, Tether};
+use super::elements::{
+    Cable, CableId, Foil, FoilId, Particle, ParticleId, Point, Rod, RodId, Tether, TetherId,
+};
 use super::events::{ElementId, ErrorKind, SimulationError};
-use super::ids::Slots;
+use super::ids::{Id, Slots};
 use super::relayout::Added;
 use super::settings::{Integrator, Settings};
 use crate::Vector3;
@@ -51,6 +53,27 @@ pub(crate) fn compile(e: &Elements, time: f64, errors: &mut Vec<SimulationError>
     compile_only(e, None, time, errors)
 }
 
+/// The elements of one kind to lay out, in the order they were added: all
+/// of them, or those of `only` that exist.
+fn chosen<'a, T>(slots: &'a Slots<T>, only: Option<&[Id<T>]>) -> Vec<(Id<T>, &'a T)> {
+    match only {
+        None => slots.iter().collect(),
+        Some(ids) => ids
+            .iter()
+            .filter_map(|&id| Some((id, slots.get(id)?)))
+            .collect(),
+    }
+}
+
+/// The particles laid out so far, in order, and where each one is.
+#[derive(Default)]
+struct Placed {
+    ids: Vec<ParticleId>,
+    index: HashMap<ParticleId, usize>,
+    /// Each laid-out rod's place among the rods and its first node's index.
+    rod_index: HashMap<RodId, (usize, usize)>,
+}
+
 /// [`compile`] for the elements in `only` (all when `None`), which must
 /// name no particle or rod outside it; obstacles are laid out only for the
 /// whole world. The structures of `only` are laid out exactly as a
@@ -62,296 +85,49 @@ pub(crate) fn compile_only(
     errors: &mut Vec<SimulationError>,
 ) -> Buffers {
     let errors_before = errors.len();
-    let mut ids: Vec<ParticleId> = Vec::with_capacity(e.particles.len());
-    let mut index: HashMap<ParticleId, usize> = HashMap::new();
-    let mut rods = Vec::new();
-    let mut rod_index: HashMap<RodId, (usize, usize)> = HashMap::new();
-    // The elements to lay out, each kind in the order they were added.
-    macro_rules! chosen {
-        ($field:ident) => {
-            match only {
-                None => e.$field.iter().collect::<Vec<_>>(),
-                Some(a) => a
-                    .$field
-                    .iter()
-                    .filter_map(|&id| Some((id, e.$field.get(id)?)))
-                    .collect(),
-            }
-        };
-    }
-    for (rod_id, rod) in chosen!(rods) {
-        let nodes = rod.nodes();
-        let problem = if nodes.len() < 3 {
-            Some((
-                ErrorKind::InvalidRod,
-                format!("has {} nodes, needs at least 3", nodes.len()),
-            ))
-        } else if nodes.len() != rod.spec.nodes {
-            Some((
-                ErrorKind::InvalidRod,
-                format!(
-                    "lists {} nodes but its spec says N = {}",
-                    nodes.len(),
-                    rod.spec.nodes
-                ),
-            ))
-        } else if let Some(bad) = nodes.iter().find(|&&n| !e.particles.contains(n)) {
-            Some((
-                ErrorKind::MissingReference,
-                format!("node {bad:?} is not a particle of the simulation"),
-            ))
-        } else if let Some(taken) = nodes.iter().find(|n| index.contains_key(*n)) {
-            Some((
-                ErrorKind::InvalidRod,
-                format!(
-                    "node {} already belongs to another rod",
-                    e.particles.get(*taken).map_or("?", |p| &p.label)
-                ),
-            ))
-        } else if nodes
-            .iter()
-            .enumerate()
-            .any(|(k, n)| nodes[..k].contains(n))
-        {
-            Some((ErrorKind::InvalidRod, "lists a node twice".to_owned()))
-        } else {
-            rod.spec
-                .validate(&rod.label)
-                .err()
-                .map(|e| (ErrorKind::InvalidRod, e.detail()))
-        };
-        if let Some((kind, problem)) = problem {
-            refuse(
-                errors,
-                time,
-                kind,
-                ElementId::Rod(rod_id),
-                format!("rod {} {problem}; it is not simulated", rod.label),
-            );
-            continue;
-        }
-        let first = ids.len();
-        for &node in nodes {
-            index.insert(node, ids.len());
-            ids.push(node);
-        }
-        rod_index.insert(rod_id, (rods.len(), first));
-        rods.push(RodRuntime {
-            id: rod_id,
-            first,
-            count: nodes.len(),
-            constants: rod.spec.constants(),
-            solver: RodSolver::new(nodes.len()),
-        });
-    }
-    // Rod nodes come first: a particle index below this is a rod's node.
-    let rod_nodes = ids.len();
-    for (p, _) in chosen!(particles) {
-        if let std::collections::hash_map::Entry::Vacant(slot) = index.entry(p) {
-            slot.insert(ids.len());
-            ids.push(p);
-        }
-    }
-
-    let resolve =
-        |owner: &str, what: &str, point: &Point| -> Result<AttachPoint, (ErrorKind, String)> {
-            match *point {
-                Point::Particle(p) => index.get(&p).map(|&i| AttachPoint::on(i)).ok_or_else(|| {
-                    (
-                        ErrorKind::MissingReference,
-                        format!(
-                            "{what} of {owner} names particle {p:?}, which is not in the simulation"
-                        ),
-                    )
-                }),
-                Point::OnRod { rod, fraction } => {
-                    let Some(&(_, first)) = rod_index.get(&rod) else {
-                        let name = e
-                            .rods
-                            .get(rod)
-                            .map_or(format!("{rod:?}"), |r| r.label.clone());
-                        return Err((
-                            ErrorKind::MissingReference,
-                            format!("{what} of {owner} names rod {name}, which is not simulated"),
-                        ));
-                    };
-                    if !(0.0..=1.0).contains(&fraction) {
-                        return Err((
-                            ErrorKind::OutOfRange,
-                            format!("{what} of {owner}: rod fraction {fraction} is outside [0, 1]"),
-                        ));
-                    }
-                    let spec = &e.rods.get(rod).expect("a simulated rod exists").spec;
-                    let (i, j, w) = spec.point_at(fraction);
-                    Ok(AttachPoint {
-                        i: first + i,
-                        j: first + j,
-                        w,
-                    })
-                }
-            }
-        };
-
-    let mut cables = Vec::new();
-    for (id, c) in chosen!(cables) {
-        let [a, b] = c.ends();
-        let element = ElementId::Cable(id);
-        match (
-            resolve(&c.label, "end a", &a),
-            resolve(&c.label, "end b", &b),
-        ) {
-            (Ok(a), Ok(b)) if a == b => refuse(
-                errors,
-                time,
-                ErrorKind::RepeatedPoint,
-                element,
-                format!(
-                    "cable {} has both ends on the same point; it is not simulated",
-                    c.label
-                ),
-            ),
-            (Ok(a), Ok(b)) => cables.push(CableRuntime {
-                id,
-                ends: [a, b],
-                params: c.spring,
-                motor: None,
-                tension: 0.0,
-                length: 0.0,
-            }),
-            (Err((kind, m)), _) | (_, Err((kind, m))) => refuse(
-                errors,
-                time,
-                kind,
-                element,
-                format!("cable {m}; it is not simulated"),
-            ),
-        }
-    }
-    let mut foils = Vec::new();
-    for (id, f) in chosen!(foils) {
-        let corners: Result<Vec<AttachPoint>, _> = f
-            .corners()
-            .iter()
-            .enumerate()
-            .map(|(k, c)| resolve(&f.label, &format!("corner {}", k + 1), c))
-            .collect();
-        let element = ElementId::Foil(id);
-        match corners {
-            Ok(c) if c[0] == c[1] || c[1] == c[2] || c[0] == c[2] => refuse(
-                errors,
-                time,
-                ErrorKind::RepeatedPoint,
-                element,
-                format!(
-                    "foil {} names the same corner twice; it is not simulated",
-                    f.label
-                ),
-            ),
-            Ok(c) => foils.push(FoilRuntime {
-                id,
-                corners: [c[0], c[1], c[2]],
-                split_masses: f.split_masses,
-                model: f.model,
-                aero: None,
-                wind: Vector3::zeros(),
-            }),
-            Err((kind, m)) => refuse(
-                errors,
-                time,
-                kind,
-                element,
-                format!("foil {m}; it is not simulated"),
-            ),
-        }
-    }
-    let mut tethers = Vec::new();
-    // Particles some line already runs through.
-    let mut line_points: HashMap<usize, String> = HashMap::new();
-    for (id, t) in chosen!(tethers) {
-        let via: Result<Vec<_>, _> = t
-            .via()
-            .iter()
-            .enumerate()
-            .map(|(k, p)| resolve(&t.label, &format!("point {} of the line", k + 1), p))
-            .collect();
-        let checked = resolve(&t.label, "end", &t.end())
-            .and_then(|end| Ok((end, via?)))
-            .and_then(|(end, via)| {
-                line_problem(&t.label, &end, &via, rod_nodes, &line_points)
-                    .map_or(Ok((end, via)), |m| Err((ErrorKind::InvalidTether, m)))
-            });
-        match checked {
-            Ok((end, via)) => tethers.push(TetherRuntime {
-                id,
-                anchor: t.anchor,
-                anchor_velocity: t.anchor_velocity,
-                end,
-                chain_nodes: {
-                    line_points.extend(via.iter().map(|p| (p.i, t.label.clone())));
-                    via.iter().map(|p| p.i).collect()
-                },
-                chain: (!via.is_empty()).then(|| ChainSolver::new(via.len())),
-                segment_winds: vec![Vector3::zeros(); via.len() + 1],
-                via,
-                params: t.spring,
-                drag: t.drag,
-                reel_rate: 0.0,
-                limits: t.reel,
-                tension: 0.0,
-                length: 0.0,
-                pull: Vector3::zeros(),
-            }),
-            Err((kind, m)) => refuse(
-                errors,
-                time,
-                kind,
-                ElementId::Tether(id),
-                format!("tether {m}; it is not simulated"),
-            ),
-        }
-    }
-
-    // Structures: particles joined by any element form one group.
-    let n = ids.len();
-    let mut parent: Vec<usize> = (0..n).collect();
-    fn find(parent: &mut [usize], mut i: usize) -> usize {
-        while parent[i] != i {
-            parent[i] = parent[parent[i]];
-            i = parent[i];
-        }
-        i
-    }
-    let mut join = |a: usize, b: usize| {
-        let (ra, rb) = (find(&mut parent, a), find(&mut parent, b));
-        if ra != rb {
-            parent[ra.max(rb)] = ra.min(rb);
-        }
+    let mut placed = Placed {
+        ids: Vec::with_capacity(e.particles.len()),
+        ..Default::default()
     };
-    for r in &rods {
-        for k in r.first + 1..r.first + r.count {
-            join(r.first, k);
+    let mut rods = lay_out_rods(
+        e,
+        chosen(&e.rods, only.map(|a| &a.rods[..])),
+        &mut placed,
+        time,
+        errors,
+    );
+    // Rod nodes come first: a particle index below this is a rod's node.
+    let rod_nodes = placed.ids.len();
+    for (p, _) in chosen(&e.particles, only.map(|a| &a.particles[..])) {
+        if let std::collections::hash_map::Entry::Vacant(slot) = placed.index.entry(p) {
+            slot.insert(placed.ids.len());
+            placed.ids.push(p);
         }
     }
-    let linked = cables
-        .iter()
-        .map(|c| c.ends.to_vec())
-        .chain(foils.iter().map(|f| f.corners.to_vec()));
-    for points in linked.chain(tethers.iter().map(|t| t.points().copied().collect())) {
-        for p in &points {
-            join(p.i, p.j);
-            join(points[0].i, p.i);
-        }
-    }
-    let mut roots: Vec<usize> = Vec::new();
-    let group: Vec<usize> = (0..n)
-        .map(|i| {
-            let root = find(&mut parent, i);
-            roots.iter().position(|&r| r == root).unwrap_or_else(|| {
-                roots.push(root);
-                roots.len() - 1
-            })
-        })
-        .collect();
+    let points = Resolver { e, placed: &placed };
+    let mut cables = lay_out_cables(
+        &points,
+        chosen(&e.cables, only.map(|a| &a.cables[..])),
+        time,
+        errors,
+    );
+    let mut foils = lay_out_foils(
+        &points,
+        chosen(&e.foils, only.map(|a| &a.foils[..])),
+        time,
+        errors,
+    );
+    let mut tethers = lay_out_tethers(
+        &points,
+        chosen(&e.tethers, only.map(|a| &a.tethers[..])),
+        rod_nodes,
+        time,
+        errors,
+    );
+    let Placed { ids, .. } = placed;
+
+    let n = ids.len();
+    let (group, roots) = structures(n, &rods, &cables, &foils, &tethers);
     let group_names = roots
         .iter()
         .map(|&root| {
@@ -365,43 +141,9 @@ pub(crate) fn compile_only(
             }
         })
         .collect::<Vec<_>>();
-
     let groups = roots.len();
-    // Structure-major order: each structure's particles contiguous (its rods'
-    // nodes, then its free particles, each in the order above) and every
-    // element list sorted by structure, so that a run of structures is a
-    // self-contained range of every array (see `islands`).
-    let mut order: Vec<usize> = (0..n).collect();
-    order.sort_by_key(|&i| group[i]);
-    let mut new_index = vec![0; n];
-    for (new, &old) in order.iter().enumerate() {
-        new_index[old] = new;
-    }
-    let ids: Vec<ParticleId> = order.iter().map(|&i| ids[i]).collect();
-    let group: Vec<usize> = order.iter().map(|&i| group[i]).collect();
-    let moved = |p: &mut AttachPoint| {
-        p.i = new_index[p.i];
-        p.j = new_index[p.j];
-    };
-    for r in &mut rods {
-        r.first = new_index[r.first];
-    }
-    rods.sort_by_key(|r| r.first);
-    for c in &mut cables {
-        c.ends.iter_mut().for_each(moved);
-    }
-    cables.sort_by_key(|c| group[c.ends[0].i]);
-    for f in &mut foils {
-        f.corners.iter_mut().for_each(moved);
-    }
-    foils.sort_by_key(|f| group[f.corners[0].i]);
-    for t in &mut tethers {
-        t.shift_points(|mut p| {
-            moved(&mut p);
-            p
-        });
-    }
-    tethers.sort_by_key(|t| group[t.end.i]);
+    let (ids, group) =
+        structure_major(ids, group, &mut rods, &mut cables, &mut foils, &mut tethers);
     let mut group_start = vec![0; groups + 1];
     for &g in &group {
         group_start[g + 1] += 1;
@@ -470,6 +212,404 @@ pub(crate) fn compile_only(
         refused: errors.len() > errors_before,
         ..Default::default()
     }
+}
+
+/// Why `rod` cannot be simulated, if it cannot: too few nodes, a node count
+/// its spec does not say, a node that is not a particle, already another
+/// rod's or listed twice, or a spec out of range.
+fn rod_problem(
+    e: &Elements,
+    rod: &Rod,
+    index: &HashMap<ParticleId, usize>,
+) -> Option<(ErrorKind, String)> {
+    let nodes = rod.nodes();
+    if nodes.len() < 3 {
+        Some((
+            ErrorKind::InvalidRod,
+            format!("has {} nodes, needs at least 3", nodes.len()),
+        ))
+    } else if nodes.len() != rod.spec.nodes {
+        Some((
+            ErrorKind::InvalidRod,
+            format!(
+                "lists {} nodes but its spec says N = {}",
+                nodes.len(),
+                rod.spec.nodes
+            ),
+        ))
+    } else if let Some(bad) = nodes.iter().find(|&&n| !e.particles.contains(n)) {
+        Some((
+            ErrorKind::MissingReference,
+            format!("node {bad:?} is not a particle of the simulation"),
+        ))
+    } else if let Some(taken) = nodes.iter().find(|n| index.contains_key(*n)) {
+        Some((
+            ErrorKind::InvalidRod,
+            format!(
+                "node {} already belongs to another rod",
+                e.particles.get(*taken).map_or("?", |p| &p.label)
+            ),
+        ))
+    } else if nodes
+        .iter()
+        .enumerate()
+        .any(|(k, n)| nodes[..k].contains(n))
+    {
+        Some((ErrorKind::InvalidRod, "lists a node twice".to_owned()))
+    } else {
+        rod.spec
+            .validate(&rod.label)
+            .err()
+            .map(|e| (ErrorKind::InvalidRod, e.detail()))
+    }
+}
+
+/// Lays out the rods that can be simulated, each rod's nodes contiguous
+/// in `placed`; each one that cannot is refused.
+fn lay_out_rods(
+    e: &Elements,
+    chosen: Vec<(RodId, &Rod)>,
+    placed: &mut Placed,
+    time: f64,
+    errors: &mut Vec<SimulationError>,
+) -> Vec<RodRuntime> {
+    let mut rods = Vec::new();
+    for (rod_id, rod) in chosen {
+        if let Some((kind, problem)) = rod_problem(e, rod, &placed.index) {
+            refuse(
+                errors,
+                time,
+                kind,
+                ElementId::Rod(rod_id),
+                format!("rod {} {problem}; it is not simulated", rod.label),
+            );
+            continue;
+        }
+        let nodes = rod.nodes();
+        let first = placed.ids.len();
+        for &node in nodes {
+            placed.index.insert(node, placed.ids.len());
+            placed.ids.push(node);
+        }
+        placed.rod_index.insert(rod_id, (rods.len(), first));
+        rods.push(RodRuntime {
+            id: rod_id,
+            first,
+            count: nodes.len(),
+            constants: rod.spec.constants(),
+            solver: RodSolver::new(nodes.len()),
+        });
+    }
+    rods
+}
+
+/// Turns an element's [`Point`]s into places in the arrays laid out so far.
+struct Resolver<'a> {
+    e: &'a Elements,
+    placed: &'a Placed,
+}
+
+impl Resolver<'_> {
+    /// Where `point` (the `what` of element `owner`) is, or why it is not.
+    fn resolve(
+        &self,
+        owner: &str,
+        what: &str,
+        point: &Point,
+    ) -> Result<AttachPoint, (ErrorKind, String)> {
+        match *point {
+            Point::Particle(p) => self
+                .placed
+                .index
+                .get(&p)
+                .map(|&i| AttachPoint::on(i))
+                .ok_or_else(|| {
+                    (
+                        ErrorKind::MissingReference,
+                        format!(
+                            "{what} of {owner} names particle {p:?}, which is not in the simulation"
+                        ),
+                    )
+                }),
+            Point::OnRod { rod, fraction } => {
+                let Some(&(_, first)) = self.placed.rod_index.get(&rod) else {
+                    let name = self
+                        .e
+                        .rods
+                        .get(rod)
+                        .map_or(format!("{rod:?}"), |r| r.label.clone());
+                    return Err((
+                        ErrorKind::MissingReference,
+                        format!("{what} of {owner} names rod {name}, which is not simulated"),
+                    ));
+                };
+                if !(0.0..=1.0).contains(&fraction) {
+                    return Err((
+                        ErrorKind::OutOfRange,
+                        format!("{what} of {owner}: rod fraction {fraction} is outside [0, 1]"),
+                    ));
+                }
+                let spec = &self.e.rods.get(rod).expect("a simulated rod exists").spec;
+                let (i, j, w) = spec.point_at(fraction);
+                Ok(AttachPoint {
+                    i: first + i,
+                    j: first + j,
+                    w,
+                })
+            }
+        }
+    }
+}
+
+/// Lays out the cables whose ends resolve to two different points.
+fn lay_out_cables(
+    points: &Resolver,
+    chosen: Vec<(CableId, &Cable)>,
+    time: f64,
+    errors: &mut Vec<SimulationError>,
+) -> Vec<CableRuntime> {
+    let mut cables = Vec::new();
+    for (id, c) in chosen {
+        let [a, b] = c.ends();
+        let element = ElementId::Cable(id);
+        match (
+            points.resolve(&c.label, "end a", &a),
+            points.resolve(&c.label, "end b", &b),
+        ) {
+            (Ok(a), Ok(b)) if a == b => refuse(
+                errors,
+                time,
+                ErrorKind::RepeatedPoint,
+                element,
+                format!(
+                    "cable {} has both ends on the same point; it is not simulated",
+                    c.label
+                ),
+            ),
+            (Ok(a), Ok(b)) => cables.push(CableRuntime {
+                id,
+                ends: [a, b],
+                params: c.spring,
+                motor: None,
+                tension: 0.0,
+                length: 0.0,
+            }),
+            (Err((kind, m)), _) | (_, Err((kind, m))) => refuse(
+                errors,
+                time,
+                kind,
+                element,
+                format!("cable {m}; it is not simulated"),
+            ),
+        }
+    }
+    cables
+}
+
+/// Lays out the foils whose three corners resolve to three different points.
+fn lay_out_foils(
+    points: &Resolver,
+    chosen: Vec<(FoilId, &Foil)>,
+    time: f64,
+    errors: &mut Vec<SimulationError>,
+) -> Vec<FoilRuntime> {
+    let mut foils = Vec::new();
+    for (id, f) in chosen {
+        let corners: Result<Vec<AttachPoint>, _> = f
+            .corners()
+            .iter()
+            .enumerate()
+            .map(|(k, c)| points.resolve(&f.label, &format!("corner {}", k + 1), c))
+            .collect();
+        let element = ElementId::Foil(id);
+        match corners {
+            Ok(c) if c[0] == c[1] || c[1] == c[2] || c[0] == c[2] => refuse(
+                errors,
+                time,
+                ErrorKind::RepeatedPoint,
+                element,
+                format!(
+                    "foil {} names the same corner twice; it is not simulated",
+                    f.label
+                ),
+            ),
+            Ok(c) => foils.push(FoilRuntime {
+                id,
+                corners: [c[0], c[1], c[2]],
+                split_masses: f.split_masses,
+                model: f.model,
+                aero: None,
+                wind: Vector3::zeros(),
+            }),
+            Err((kind, m)) => refuse(
+                errors,
+                time,
+                kind,
+                element,
+                format!("foil {m}; it is not simulated"),
+            ),
+        }
+    }
+    foils
+}
+
+/// Lays out the tethers whose end and line points resolve and make a line
+/// (see [`line_problem`]); `rod_nodes` is the number of rod nodes.
+fn lay_out_tethers(
+    points: &Resolver,
+    chosen: Vec<(TetherId, &Tether)>,
+    rod_nodes: usize,
+    time: f64,
+    errors: &mut Vec<SimulationError>,
+) -> Vec<TetherRuntime> {
+    let mut tethers = Vec::new();
+    // Particles some line already runs through.
+    let mut line_points: HashMap<usize, String> = HashMap::new();
+    for (id, t) in chosen {
+        let via: Result<Vec<_>, _> = t
+            .via()
+            .iter()
+            .enumerate()
+            .map(|(k, p)| points.resolve(&t.label, &format!("point {} of the line", k + 1), p))
+            .collect();
+        let checked = points
+            .resolve(&t.label, "end", &t.end())
+            .and_then(|end| Ok((end, via?)))
+            .and_then(|(end, via)| {
+                line_problem(&t.label, &end, &via, rod_nodes, &line_points)
+                    .map_or(Ok((end, via)), |m| Err((ErrorKind::InvalidTether, m)))
+            });
+        match checked {
+            Ok((end, via)) => tethers.push(TetherRuntime {
+                id,
+                anchor: t.anchor,
+                anchor_velocity: t.anchor_velocity,
+                end,
+                chain_nodes: {
+                    line_points.extend(via.iter().map(|p| (p.i, t.label.clone())));
+                    via.iter().map(|p| p.i).collect()
+                },
+                chain: (!via.is_empty()).then(|| ChainSolver::new(via.len())),
+                segment_winds: vec![Vector3::zeros(); via.len() + 1],
+                via,
+                params: t.spring,
+                drag: t.drag,
+                reel_rate: 0.0,
+                limits: t.reel,
+                tension: 0.0,
+                length: 0.0,
+                pull: Vector3::zeros(),
+            }),
+            Err((kind, m)) => refuse(
+                errors,
+                time,
+                kind,
+                ElementId::Tether(id),
+                format!("tether {m}; it is not simulated"),
+            ),
+        }
+    }
+    tethers
+}
+
+/// Structures: particles joined by any element form one group. Returns
+/// each of the `n` particles' group (numbered in the order their first
+/// particle comes) and each group's root particle.
+fn structures(
+    n: usize,
+    rods: &[RodRuntime],
+    cables: &[CableRuntime],
+    foils: &[FoilRuntime],
+    tethers: &[TetherRuntime],
+) -> (Vec<usize>, Vec<usize>) {
+    let mut parent: Vec<usize> = (0..n).collect();
+    fn find(parent: &mut [usize], mut i: usize) -> usize {
+        while parent[i] != i {
+            parent[i] = parent[parent[i]];
+            i = parent[i];
+        }
+        i
+    }
+    let mut join = |a: usize, b: usize| {
+        let (ra, rb) = (find(&mut parent, a), find(&mut parent, b));
+        if ra != rb {
+            parent[ra.max(rb)] = ra.min(rb);
+        }
+    };
+    for r in rods {
+        for k in r.first + 1..r.first + r.count {
+            join(r.first, k);
+        }
+    }
+    let linked = cables
+        .iter()
+        .map(|c| c.ends.to_vec())
+        .chain(foils.iter().map(|f| f.corners.to_vec()));
+    for points in linked.chain(tethers.iter().map(|t| t.points().copied().collect())) {
+        for p in &points {
+            join(p.i, p.j);
+            join(points[0].i, p.i);
+        }
+    }
+    let mut roots: Vec<usize> = Vec::new();
+    let group: Vec<usize> = (0..n)
+        .map(|i| {
+            let root = find(&mut parent, i);
+            roots.iter().position(|&r| r == root).unwrap_or_else(|| {
+                roots.push(root);
+                roots.len() - 1
+            })
+        })
+        .collect();
+    (group, roots)
+}
+
+/// Structure-major order: each structure's particles contiguous (its rods'
+/// nodes, then its free particles, each in the order laid out) and every
+/// element list sorted by structure, so that a run of structures is a
+/// self-contained range of every array (see `islands`). Returns the
+/// particles and their groups in that order, the elements moved to it.
+fn structure_major(
+    ids: Vec<ParticleId>,
+    group: Vec<usize>,
+    rods: &mut [RodRuntime],
+    cables: &mut [CableRuntime],
+    foils: &mut [FoilRuntime],
+    tethers: &mut [TetherRuntime],
+) -> (Vec<ParticleId>, Vec<usize>) {
+    let n = ids.len();
+    let mut order: Vec<usize> = (0..n).collect();
+    order.sort_by_key(|&i| group[i]);
+    let mut new_index = vec![0; n];
+    for (new, &old) in order.iter().enumerate() {
+        new_index[old] = new;
+    }
+    let ids: Vec<ParticleId> = order.iter().map(|&i| ids[i]).collect();
+    let group: Vec<usize> = order.iter().map(|&i| group[i]).collect();
+    let moved = |p: &mut AttachPoint| {
+        p.i = new_index[p.i];
+        p.j = new_index[p.j];
+    };
+    for r in rods.iter_mut() {
+        r.first = new_index[r.first];
+    }
+    rods.sort_by_key(|r| r.first);
+    for c in cables.iter_mut() {
+        c.ends.iter_mut().for_each(moved);
+    }
+    cables.sort_by_key(|c| group[c.ends[0].i]);
+    for f in foils.iter_mut() {
+        f.corners.iter_mut().for_each(moved);
+    }
+    foils.sort_by_key(|f| group[f.corners[0].i]);
+    for t in tethers.iter_mut() {
+        t.shift_points(|mut p| {
+            moved(&mut p);
+            p
+        });
+    }
+    tethers.sort_by_key(|t| group[t.end.i]);
+    (ids, group)
 }
 
 /// The obstacles' runtimes and where each is among them (each checked; one
