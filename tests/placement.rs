@@ -1,7 +1,8 @@
-//! Transform where a game expects it: the parts of a kite have world-space
+//! Transform where a game expects it: the parts of a kite that follow the
+//! engine (with `SyncTransform`, or something attached) have world-space
 //! `GlobalTransform`s however its root is moved or turned (and the physics
-//! does not notice the root at all), and an anchor moved by its `Transform`
-//! moves, with the move's velocity.
+//! does not notice the root at all), the others keep theirs untouched, and
+//! an anchor moved by its `Transform` moves, with the move's velocity.
 
 mod common;
 
@@ -12,8 +13,24 @@ use bevy::time::TimeUpdateStrategy;
 use common::*;
 
 /// A headless app with Bevy's transform propagation, one 64 Hz tick per
-/// update, and the reference kite anchored at the origin.
+/// update, and the reference kite anchored at the origin, every part of it
+/// following the engine.
 fn kite_app() -> (App, Entity) {
+    let (mut app, root) = plain_kite_app();
+    let parts: Vec<Entity> = app
+        .world_mut()
+        .query_filtered::<Entity, With<BlueprintPart>>()
+        .iter(app.world())
+        .collect();
+    assert!(parts.len() > 20, "{} parts", parts.len());
+    for part in parts {
+        app.world_mut().entity_mut(part).insert(SyncTransform);
+    }
+    (app, root)
+}
+
+/// [`kite_app`] with no part marked.
+fn plain_kite_app() -> (App, Entity) {
     let mut app = App::new();
     app.add_plugins((MinimalPlugins, TransformPlugin, AirtensPlugin::default()))
         .insert_resource(Time::<Fixed>::from_hz(64.0))
@@ -113,4 +130,34 @@ fn an_anchor_moved_by_its_transform_moves_with_that_velocity() {
     let engine = app.world().resource::<PhysicsEngine>();
     let (_, t) = engine.simulation().tethers().next().unwrap();
     assert_eq!(t.anchor.x, 0.5, "the engine has it");
+}
+
+#[test]
+fn only_the_parts_that_follow_the_engine_are_placed() {
+    let (mut app, root) = plain_kite_app();
+    let world = app.world();
+    let kite = world.get::<Kite>(root).unwrap();
+    let (synced, attached, left) = (
+        kite.spine_nodes[2],
+        kite.spine_nodes[5],
+        kite.spine_nodes[8],
+    );
+    let spar = kite.spar;
+    app.world_mut().entity_mut(synced).insert(SyncTransform);
+    // Something attached to a particle: a light on the wing tip, say.
+    app.world_mut()
+        .spawn((Transform::default(), ChildOf(attached)));
+    run(&mut app, 20);
+    let world = app.world();
+    let at = |e: Entity| world.get::<GlobalTransform>(e).unwrap().translation();
+    let state = |e: Entity| world.get::<Particle>(e).unwrap().position.as_vec3();
+    for followed in [synced, attached] {
+        assert!(at(followed).distance(state(followed)) < 1e-3, "{followed}");
+    }
+    // The rest keep the Transform they were spawned with; their state is
+    // written all the same.
+    assert_eq!(world.get::<Transform>(left).unwrap(), &Transform::default());
+    assert!(state(left).length() > 5.0, "the kite flew: {}", state(left));
+    assert_eq!(world.get::<Transform>(spar).unwrap(), &Transform::default());
+    assert!(world.get::<BlueprintPart>(left).is_some());
 }

@@ -80,6 +80,7 @@ pub use kite::{Kite, KiteSteering, SteeredCable, spawn_kite, spawn_kite_design};
 pub use messages::{GroundContact, RodContact, SimulationError, StructureFrozen};
 pub use obstacle::{Obstacle, ObstacleContact, ObstacleMotion, ObstacleShape, ObstacleShapes};
 pub use particle::{Particle, ParticleHandle};
+pub use placement::{BlueprintPart, SyncTransform};
 pub use plugin::{AirtensAppExt, AirtensPlugin, AirtensPlugins, AirtensSystems};
 pub use reflect_remote::{
     BendingLawReflect, IntegratorReflect, RodSpecReflect, StepLimitReflect, StepRuleReflect,
@@ -105,6 +106,8 @@ pub use airtens_physics::sim::{
 /// Registers every public component and resource for reflection.
 fn register_types(app: &mut bevy::prelude::App) {
     app.register_type::<Particle>()
+        .register_type::<BlueprintPart>()
+        .register_type::<SyncTransform>()
         .register_type::<Rod>()
         .register_type::<Cable>()
         .register_type::<CableActuator>()
@@ -135,14 +138,15 @@ fn register_types(app: &mut bevy::prelude::App) {
 pub mod prelude {
     pub use crate::{
         AirtensAppExt, AirtensDiagnosticsPlugin, AirtensPlugin, AirtensPlugins, AirtensSystems,
-        AirtensWorldExt, AnchorFollows, AnchorPull, Attachment, Cable, CableActuator,
-        ControlSystems, ErrorKind, FigureEightPilot, FlightState, Foil, FoilState, ForceContext,
-        ForceLaw, GroundAnchor, GroundContact, Integrator, Kite, KiteAssetPlugin, KiteCrashed,
-        KiteDesignAsset, KiteFlight, KiteSample, KiteSpawnFailed, KiteSteering, KiteTelemetry,
-        MarginKind, MemberMargin, Obstacle, ObstacleContact, ObstacleShape, ObstacleShapes,
-        Particle, PhysicsEngine, PhysicsSettings, Rod, RodContact, SimulationClock,
+        AirtensWorldExt, AnchorFollows, AnchorPull, Attachment, BlueprintPart, Cable,
+        CableActuator, ControlSystems, ErrorKind, FigureEightPilot, FlightState, Foil, FoilState,
+        ForceContext, ForceLaw, GroundAnchor, GroundContact, Integrator, Kite, KiteAssetPlugin,
+        KiteCrashed, KiteDesignAsset, KiteFlight, KiteSample, KiteSpawnFailed, KiteSteering,
+        KiteTelemetry, MarginKind, MemberMargin, Obstacle, ObstacleContact, ObstacleShape,
+        ObstacleShapes, Particle, PhysicsEngine, PhysicsSettings, Rod, RodContact, SimulationClock,
         SimulationError, SpawnKite, SteeringAngleHold, StepLimit, StepMode, StepRule, Structure,
-        StructureFrozen, Tether, Wind, spawn_blueprint, spawn_kite, spawn_kite_design,
+        StructureFrozen, SyncTransform, Tether, Wind, spawn_blueprint, spawn_kite,
+        spawn_kite_design,
     };
     #[cfg(feature = "keyboard")]
     pub use crate::{KeyBindings, KeyboardSteered, KiteKeyboardPlugin};

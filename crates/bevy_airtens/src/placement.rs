@@ -24,6 +24,28 @@ pub type Parents<'w, 's, F> = Query<
     F,
 >;
 
+/// A part the plugin spawned from a blueprint or a kite design (its
+/// particles, rods and foils). Its `Transform` follows the engine only when
+/// something is attached to it (it has `Children`) or it has
+/// [`SyncTransform`]: a kite's hundreds of particles are drawn and measured
+/// from their [`crate::Particle`] state, and placing each of them every tick
+/// cost more than the rest of the copy out. A particle, rod or foil you spawn
+/// yourself always follows.
+#[derive(Component, Reflect, Clone, Copy, Debug, Default, PartialEq, Eq)]
+#[reflect(Component, Default)]
+pub struct BlueprintPart;
+
+/// Keeps a [`BlueprintPart`]'s `Transform` following the engine every tick
+/// even with nothing attached to it (a camera that reads its
+/// `GlobalTransform`, say). Insert it on the parts you read.
+#[derive(Component, Reflect, Clone, Copy, Debug, Default, PartialEq, Eq)]
+#[reflect(Component, Default)]
+pub struct SyncTransform;
+
+/// The parts whose `Transform`s the copy out places: all but the
+/// [`BlueprintPart`]s that have neither children nor [`SyncTransform`].
+pub type FollowsEngine = Or<(Without<BlueprintPart>, With<Children>, With<SyncTransform>)>;
+
 /// Children whose `Transform`s the copy out places (`F` says which).
 pub type Placed<'w, 's, F> = Query<'w, 's, (&'static mut Transform, Option<&'static ChildOf>), F>;
 

@@ -10,6 +10,7 @@ use crate::engine::PhysicsEngine;
 use crate::foil::Foil;
 use crate::kite::{Kite, SteeredCable};
 use crate::particle::Particle;
+use crate::placement::BlueprintPart;
 use crate::rod::Rod;
 use crate::tether::{GroundAnchor, Tether};
 use airtens_physics::design::{DesignError, KiteBlueprint, KiteDesign};
@@ -150,7 +151,9 @@ fn spawn_parts(
             frozen: p.frozen,
             ..Particle::new(p.mass, to_bevy(&p.position)).with_radius(p.radius)
         };
-        world.spawn((Name::new(name), particle, ChildOf(root))).id()
+        world
+            .spawn((Name::new(name), particle, BlueprintPart, ChildOf(root)))
+            .id()
     };
     let particles: Vec<Entity> = ids
         .particles
@@ -179,7 +182,7 @@ fn spawn_parts(
                 spec: sim.rod(id).expect("just added").spec.clone(),
             };
             let name = Name::new(entry.name.clone());
-            world.spawn((name, rod, ChildOf(root))).id()
+            world.spawn((name, rod, BlueprintPart, ChildOf(root))).id()
         })
         .collect();
     let particle_of: HashMap<ParticleId, Entity> = ids
@@ -231,7 +234,12 @@ fn spawn_parts(
                 ..Foil::new(f.corners().map(point))
             };
             world
-                .spawn((Name::new(entry.name.clone()), foil, ChildOf(root)))
+                .spawn((
+                    Name::new(entry.name.clone()),
+                    foil,
+                    BlueprintPart,
+                    ChildOf(root),
+                ))
                 .id()
         })
         .collect();

@@ -8,7 +8,7 @@ use crate::engine::{PhysicsEngine, WrittenBack};
 use crate::foil::{Foil, FoilState};
 use crate::messages::{GroundContact, RodContact, SimulationError, StructureFrozen};
 use crate::particle::{Particle, ParticleHandle};
-use crate::placement::{FrameCache, Parents, Placed};
+use crate::placement::{FollowsEngine, FrameCache, Parents, Placed};
 use crate::rod::Rod;
 use crate::telemetry::{KiteCrashed, KiteFlight, KiteSample, KiteTelemetry};
 use crate::tether::{AnchorPull, GroundAnchor, Tether};
@@ -17,18 +17,26 @@ use airtens_physics::sim::{ElementId, ErrorKind, Simulation};
 use bevy::math::DVec3;
 use bevy::prelude::*;
 
+/// The particles whose `Transform`s follow the engine.
+type PlacedParticles<'w, 's> = Query<
+    'w,
+    's,
+    (
+        &'static ParticleHandle,
+        &'static mut Transform,
+        Option<&'static ChildOf>,
+    ),
+    (With<Particle>, FollowsEngine),
+>;
+
 /// Copies state and outputs back into the components.
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn write_back(
     engine: Res<PhysicsEngine>,
     mut written: ResMut<WrittenBack>,
     ticks: bevy::ecs::system::SystemChangeTick,
-    mut particles: Query<(
-        &ParticleHandle,
-        &mut Particle,
-        &mut Transform,
-        Option<&ChildOf>,
-    )>,
+    mut particles: Query<(&ParticleHandle, &mut Particle)>,
+    mut placed: PlacedParticles,
     mut cables: Query<(&mut Cable, Option<&mut CableActuator>)>,
     mut foils: Query<&mut Foil>,
     mut tethers: Query<&mut Tether>,
@@ -47,7 +55,7 @@ pub(crate) fn write_back(
     let mut frames = FrameCache::default();
     written.0 = ticks.this_run();
     let (sim, maps) = (&engine.sim, &engine.maps);
-    for (handle, mut p, mut transform, parent) in &mut particles {
+    for (handle, mut p) in &mut particles {
         let Some(r) = handle.0.and_then(|id| sim.particle(id)) else {
             continue;
         };
@@ -55,7 +63,12 @@ pub(crate) fn write_back(
         p.velocity = to_bevy(&r.velocity);
         p.force = to_bevy(&r.force);
         p.frozen = r.frozen;
-        let t = p.position.as_vec3();
+    }
+    for (handle, mut transform, parent) in &mut placed {
+        let Some(r) = handle.0.and_then(|id| sim.particle(id)) else {
+            continue;
+        };
+        let t = to_bevy(&r.position).as_vec3();
         if t.is_finite() {
             frames.place(&parents, parent, t, None, &mut transform);
         }
@@ -122,11 +135,11 @@ pub(crate) fn write_back(
 /// Places each rod at its nodes' centroid, its local Y axis from its first
 /// node to its last, and each foil at its centre of pressure, its local Y
 /// axis along its normal (once it has felt the wind): in the world, under
-/// any parent.
+/// any parent. Only the parts that follow the engine ([`FollowsEngine`]).
 pub(crate) fn place_parts(
     engine: Res<PhysicsEngine>,
-    mut rods: Placed<(With<Rod>, Without<Foil>)>,
-    mut foils: Placed<(With<Foil>, Without<Rod>)>,
+    mut rods: Placed<(With<Rod>, Without<Foil>, FollowsEngine)>,
+    mut foils: Placed<(With<Foil>, Without<Rod>, FollowsEngine)>,
     parents: Parents<(Without<Rod>, Without<Foil>)>,
 ) {
     let (sim, maps) = (&engine.sim, &engine.maps);
