@@ -1551,6 +1551,112 @@ mod tests {
         assert!(refused > 100, "{refused} refusals");
     }
 
+    /// A seeded fuzz of whole command lines: 5,000 draws of a command and up
+    /// to four of its and the shared options, with values inside, on and
+    /// past every range, malformed lists and words. Each parses, or is
+    /// refused with an error that names the flag; none that parses took a
+    /// non-finite number for an option that is not a word.
+    #[test]
+    fn thousands_of_drawn_command_lines_parse_or_name_the_flag() {
+        use rand::{RngExt, SeedableRng};
+        let words = ["design", "out", "param", "shard"];
+        let values = [
+            "NaN",
+            "inf",
+            "-inf",
+            "0",
+            "-0",
+            "1",
+            "-1",
+            "1e308",
+            "1e-308",
+            "0.5",
+            "6",
+            "60",
+            "61",
+            "200",
+            "201",
+            "3",
+            "2",
+            "x",
+            "",
+            "1,2",
+            "1,,2",
+            "a,b",
+            "2,14,0.25",
+            "power:0.2",
+            "log:NaN",
+            "steady",
+            "noise,gusts",
+            "implicit",
+            "A+",
+            "0/4",
+            "5/4",
+        ];
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(5);
+        let cli = Cli::command();
+        let long = |a: &clap::Arg| a.get_long().is_some();
+        let globals: Vec<clap::Arg> = cli.get_arguments().filter(|a| long(a)).cloned().collect();
+        let commands: Vec<clap::Command> = cli.get_subcommands().cloned().collect();
+        let (mut parsed, mut refused) = (0, 0);
+        for _ in 0..5000 {
+            let command = &commands[rng.random_range(0..commands.len())];
+            let own: Vec<clap::Arg> = command
+                .get_arguments()
+                .filter(|a| long(a))
+                .cloned()
+                .collect();
+            let mut args = vec!["airtens_lab".to_owned(), command.get_name().to_owned()];
+            let mut non_finite = Vec::new();
+            for _ in 0..rng.random_range(0..5) {
+                let pool = if !own.is_empty() && rng.random_bool(0.5) {
+                    &own
+                } else {
+                    &globals
+                };
+                let arg = &pool[rng.random_range(0..pool.len())];
+                let name = arg.get_long().expect("a long flag");
+                if arg.get_action().takes_values() {
+                    let value = values[rng.random_range(0..values.len())];
+                    if value.parse::<f64>().is_ok_and(|x| !x.is_finite()) && !words.contains(&name)
+                    {
+                        non_finite.push(name);
+                    }
+                    args.push(format!("--{name}={value}"));
+                } else {
+                    args.push(format!("--{name}"));
+                }
+            }
+            match Cli::try_parse_from(&args) {
+                Ok(_) => {
+                    parsed += 1;
+                    assert!(
+                        non_finite.is_empty(),
+                        "{args:?} took a non-finite {non_finite:?}"
+                    );
+                }
+                Err(e)
+                    if matches!(
+                        e.kind(),
+                        ErrorKind::ValueValidation | ErrorKind::InvalidValue
+                    ) =>
+                {
+                    refused += 1;
+                    let text = e.to_string();
+                    assert!(
+                        text.contains("'--"),
+                        "{args:?}: the refusal names no flag: {text}"
+                    );
+                }
+                Err(_) => {}
+            }
+        }
+        assert!(
+            parsed > 500 && refused > 500,
+            "{parsed} parsed, {refused} refused"
+        );
+    }
+
     /// Every command's defaults pass their own range checks (clap parses a
     /// default through the option's parser).
     #[test]

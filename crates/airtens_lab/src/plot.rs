@@ -67,6 +67,17 @@ pub fn line_charts(path: &Path, panels: &[Panel]) -> Result<(), String> {
         .map_err(|e| format!("{}: {e}", path.display()))
 }
 
+/// Decimals of the value axis' labels for a data range of `span`: one for
+/// ranges of 1 or more, enough for ticks to differ below (at most 12; one
+/// for a flat series, whose range is 0).
+fn label_decimals(span: f64) -> usize {
+    if span >= 1.0 || span <= 0.0 || !span.is_finite() {
+        1
+    } else {
+        ((-span.log10()).ceil() as usize + 1).min(12)
+    }
+}
+
 fn draw_panel(
     area: &DrawingArea<BitMapBackend<'_>, plotters::coord::Shift>,
     panel: &Panel,
@@ -85,12 +96,7 @@ fn draw_panel(
         (x0, x1, y0, y1) = (0.0, 1.0, 0.0, 1.0);
     }
     let pad = ((y1 - y0) * 0.08).max(1e-6);
-    // One decimal for ranges of 1 or more; enough for ticks to differ below.
-    let decimals = if y1 - y0 >= 1.0 {
-        1
-    } else {
-        (-(y1 - y0).log10()).ceil() as usize + 1
-    };
+    let decimals = label_decimals(y1 - y0);
     let mut chart = ChartBuilder::on(area)
         .caption(&panel.title, ("sans-serif", 22))
         .margin(12)
@@ -375,4 +381,36 @@ pub fn heat_map(
         Ok(())
     };
     draw().map_err(|e| format!("{}: {e}", path.display()))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_flat_series_gets_labels_not_an_overflow() {
+        assert_eq!(label_decimals(0.0), 1);
+        assert_eq!(label_decimals(5.0), 1);
+        assert_eq!(label_decimals(0.05), 3);
+        assert_eq!(label_decimals(1e-300), 12);
+        assert_eq!(label_decimals(f64::NAN), 1);
+    }
+
+    #[test]
+    fn a_flat_series_is_plotted() {
+        let path = std::env::temp_dir().join(format!("airtens_flat_{}.png", std::process::id()));
+        let panel = Panel {
+            title: "flat".into(),
+            x_label: "t".into(),
+            y_label: "y".into(),
+            series: vec![Series {
+                name: "zero".into(),
+                points: vec![(0.0, 0.0), (1.0, 0.0)],
+                marks: vec![],
+            }],
+        };
+        line_charts(&path, &[panel]).unwrap();
+        assert!(std::fs::metadata(&path).unwrap().len() > 0);
+        std::fs::remove_file(&path).ok();
+    }
 }
