@@ -67,7 +67,7 @@ fn shards_merge_into_the_unsharded_run_and_bad_arguments_exit_2() {
     let shard = |i: usize| shards.join(format!("sweep.shard-{i}-of-3.csv"));
     let merge = |files: &[std::path::PathBuf]| {
         Command::new(LAB)
-            .args(["--design", DESIGN, "--out"])
+            .args(["--out"])
             .arg(&merged)
             .arg("merge")
             .args(files)
@@ -86,17 +86,24 @@ fn shards_merge_into_the_unsharded_run_and_bad_arguments_exit_2() {
     };
     ok(merge(&[shard(2), shard(0), shard(1)]));
     same_as_whole(&merged);
-    // The folder the shards are in (what a Slurm job leaves), merged with
-    // no design file to be found: the same bytes.
+    // The folder the shards are in (what a Slurm job leaves): the same
+    // bytes. Merging reads no design, and takes no --design.
     let from_folder = dir.join("from_folder");
     ok(Command::new(LAB)
-        .args(["--design", "no/such/design.kite.ron", "--out"])
+        .args(["--out"])
         .arg(&from_folder)
         .arg("merge")
         .arg(&shards)
         .output()
         .unwrap());
     same_as_whole(&from_folder);
+    let o = Command::new(LAB)
+        .args(["merge", "--design", "no/such/design.kite.ron"])
+        .arg(&shards)
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("unexpected argument '--design'"));
     let empty = dir.join("empty");
     std::fs::create_dir_all(&empty).unwrap();
     let o = merge(std::slice::from_ref(&empty));

@@ -1,0 +1,46 @@
+//! `foils`: lift and drag of both foil models against the angle of attack,
+//! and the design's sails' operating points.
+
+use super::options::*;
+use airtens_lab::experiments::Lab;
+use clap::Args;
+
+/// The foil models' curves.
+#[derive(Args, Clone)]
+pub struct Foils {
+    #[command(flatten)]
+    pub kite: KiteOptions,
+    #[command(flatten)]
+    pub wind: WindOptions,
+    #[command(flatten)]
+    pub output: Output,
+}
+
+impl Foils {
+    /// The lab these options describe.
+    fn lab(&self) -> Result<Lab, String> {
+        LabOptions {
+            kite: Some(&self.kite),
+            wind: Some(&self.wind),
+            output: Some(&self.output),
+            ..LabOptions::default()
+        }
+        .lab()
+    }
+
+    /// Runs the command.
+    pub fn run(&self) -> Result<(), String> {
+        let lab = &self.lab()?;
+        airtens_lab::foil_curves::foil_curves(lab)?;
+        println!(
+            "| sail of the {} m kite, steady {} m/s, 60 s | angle of attack (deg) | aspect ratio |",
+            lab.design.size, lab.wind_speed
+        );
+        println!("|---|---|---|");
+        for (name, alpha, aspect) in airtens_lab::foil_curves::operating_points(lab, 60.0) {
+            println!("| {name} | {alpha:.1} | {aspect:.2} |");
+        }
+        super::wrote(lab, &["foils.csv", "foils.png"]);
+        Ok(())
+    }
+}

@@ -1,0 +1,113 @@
+//! `trim`: the trim at --wind (a Newton solve on the whole structure) and
+//! the modes there, least stable first.
+
+use super::options::*;
+use airtens_lab::checked::{above, count, within};
+use airtens_lab::experiments::Lab;
+use clap::Args;
+
+/// The trim and its modes.
+#[derive(Args, Clone)]
+pub struct Trim {
+    #[command(flatten)]
+    pub args: TrimArgs,
+    #[command(flatten)]
+    pub kite: KiteOptions,
+    #[command(flatten)]
+    pub wind: WindOptions,
+    #[command(flatten)]
+    pub output: Output,
+}
+
+impl Trim {
+    /// The lab these options describe.
+    fn lab(&self) -> Result<Lab, String> {
+        LabOptions {
+            kite: Some(&self.kite),
+            wind: Some(&self.wind),
+            output: Some(&self.output),
+            ..LabOptions::default()
+        }
+        .lab()
+    }
+
+    /// Runs the command.
+    pub fn run(&self) -> Result<(), String> {
+        let lab = &self.lab()?;
+        let TrimArgs {
+            modes,
+            below_hz,
+            input,
+        } = self.args.clone();
+        let (mut sim, id) = airtens_lab::envelope::kite_sim(lab, lab.design.size, lab.wind_speed)?;
+        if let Some(k) = sim.kite_mut(id) {
+            k.input = input;
+        }
+        let start = std::time::Instant::now();
+        let s = sim
+            .kite_stability(id, &airtens_physics::analysis::TrimOptions::default())
+            .map_err(|e| e.to_string())?;
+        println!(
+            "{} at {} m/s, input {input}: trim in {} Newton steps (largest force left {:.1e} N), \
+         elevation {:.2} deg, steering angle {:.2} deg, tether tension {:.2} N; {} modes ({}); \
+         analysis {:.0} ms",
+            lab.design.name,
+            lab.wind_speed,
+            s.trim.iterations,
+            s.trim.residual,
+            s.elevation,
+            sim.kite(id)
+                .and_then(|k| k.sample())
+                .map_or(f64::NAN, |k| k.steering_angle),
+            s.tether_tension,
+            s.modes.len(),
+            if s.is_stable() {
+                "all decay"
+            } else {
+                "some grow"
+            },
+            start.elapsed().as_secs_f64() * 1e3
+        );
+        println!(
+            "| mode | frequency (Hz) | damping ratio | growth (1/s) | lateral | elevation | radial | roll | pitch | yaw | deformation |"
+        );
+        println!("|---|---|---|---|---|---|---|---|---|---|---|");
+        for m in s
+            .modes
+            .iter()
+            .filter(|m| m.mode.frequency() < below_hz)
+            .take(modes)
+        {
+            let h = m.shares;
+            println!(
+                "| {} | {:.3} | {:+.4} | {:+.4} | {:.2} | {:.2} | {:.2} | {:.2} | {:.2} | {:.2} | {:.2} |",
+                m.kind,
+                m.mode.frequency(),
+                m.mode.damping_ratio(),
+                m.mode.growth_rate(),
+                h.lateral,
+                h.elevation,
+                h.radial,
+                h.roll,
+                h.pitch,
+                h.yaw,
+                h.deformation
+            );
+        }
+        Ok(())
+    }
+}
+
+#[derive(Args, Clone)]
+pub struct TrimArgs {
+    /// Modes to list.
+    #[arg(long, default_value_t = 12, value_parser = count(1usize, 100_000))]
+    pub modes: usize,
+    /// List only the modes under this frequency, Hz.
+    #[arg(long, default_value_t = airtens_lab::envelope::FLIGHT_MODE_MAX_HZ, value_parser = above(0.0, 1e4, "Hz"))]
+    pub below_hz: f64,
+    /// Steering input held, in [-1, 1] (the turned trim: the steering
+    /// angle the kite holds).
+    #[arg(long, default_value_t = 0.0, allow_negative_numbers = true, value_parser = within(-1.0, 1.0, ""))]
+    pub input: f64,
+}
