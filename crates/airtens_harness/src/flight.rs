@@ -251,7 +251,29 @@ impl Flight {
     }
 
     /// Flies and records, calling `progress` with the fraction done now and then.
-    pub fn run_with_progress(&self, mut progress: impl FnMut(f64)) -> FlightRecord {
+    pub fn run_with_progress(&self, progress: impl FnMut(f64)) -> FlightRecord {
+        let steering = self.steering.clone();
+        let steer = move |world: &mut World, kite: Entity, t: f64| {
+            if let Some(mut s) = world.get_mut::<KiteSteering>(kite) {
+                s.input = steering(t);
+            }
+        };
+        self.run_piloted(steer, |_, _, _, _| true, progress)
+    }
+
+    /// The one flight loop: flies and records (samples every `record_every`
+    /// ticks, crash, errors, smallest margin, steps), calling `pilot` before
+    /// each tick with the world, the kite and the time (to steer it, or to
+    /// set a controller's target), and `watch` after each tick that has a
+    /// sample with the world, the kite, the tick's index and the sample; the
+    /// flight stops early when `watch` returns false. `progress` hears the
+    /// fraction done now and then.
+    pub fn run_piloted(
+        &self,
+        mut pilot: impl FnMut(&mut World, Entity, f64),
+        mut watch: impl FnMut(&World, Entity, usize, &KiteSample) -> bool,
+        mut progress: impl FnMut(f64),
+    ) -> FlightRecord {
         let start = std::time::Instant::now();
         let (mut app, kite) = self.app();
         let ticks = (self.duration / self.tick).round() as usize;
@@ -268,37 +290,37 @@ impl Flight {
             .get_cursor();
         for i in 0..ticks {
             let t = app.world().resource::<SimulationClock>().time;
-            let input = (self.steering)(t);
-            if let Some(mut s) = app.world_mut().get_mut::<KiteSteering>(kite) {
-                s.input = input;
-            }
+            pilot(app.world_mut(), kite, t);
             app.update();
             record.steps.note(app.world().resource::<SimulationClock>());
-            let sample = app.world().get::<KiteSample>(kite).cloned();
-            if let Some(sample) = sample {
-                if let Some(m) = sample.smallest_margin()
-                    && record
-                        .smallest_margin
-                        .as_ref()
-                        .is_none_or(|s| m.margin() < s.margin())
-                {
-                    record.smallest_margin = Some(m.clone());
-                }
-                if record.crashed_at.is_none()
-                    && let FlightState::Crashed { at } = sample.state
-                {
-                    record.crashed_at = Some(at);
-                }
-                if i % self.record_every.max(1) == 0 {
-                    record.samples.push(sample);
-                }
-            }
             let messages = app.world().resource::<Messages<SimulationError>>();
             record
                 .errors
                 .extend(errors.read(messages).map(|e| (e.time, e.message.clone())));
             if i % 1000 == 0 {
                 progress(i as f64 / ticks as f64);
+            }
+            let Some(sample) = app.world().get::<KiteSample>(kite) else {
+                continue;
+            };
+            if let Some(m) = sample.smallest_margin()
+                && record
+                    .smallest_margin
+                    .as_ref()
+                    .is_none_or(|s| m.margin() < s.margin())
+            {
+                record.smallest_margin = Some(m.clone());
+            }
+            if record.crashed_at.is_none()
+                && let FlightState::Crashed { at } = sample.state
+            {
+                record.crashed_at = Some(at);
+            }
+            if i % self.record_every.max(1) == 0 {
+                record.samples.push(sample.clone());
+            }
+            if !watch(app.world(), kite, i, sample) {
+                break;
             }
         }
         progress(1.0);

@@ -11,7 +11,7 @@
 //! (the RMS distance on the window from the kite to the nearest point of
 //! the path, after the first loop's period), and crashes.
 
-use crate::experiments::{Lab, WindCase};
+use crate::experiments::{Lab, WindCase, failure};
 use crate::plot::{Panel, Series, line_charts};
 use crate::track::Tuning;
 use airtens_physics::control::pid::AngleHold;
@@ -75,6 +75,8 @@ pub struct EightRun {
     pub samples: Vec<[f64; 6]>,
     /// When it crashed, if it did.
     pub crashed_at: Option<f64>,
+    /// Why it failed (froze or went non-finite), if it did.
+    pub failure: Option<String>,
 }
 
 /// A run's measures.
@@ -174,51 +176,44 @@ fn pilot(plan: &EightPlan, follower: FollowerKind) -> FigureEightPilot {
 
 fn fly(lab: &Lab, wind: WindCase, follower: FollowerKind, plan: &EightPlan) -> EightRun {
     let flight = lab.flight(lab.design.size, wind, plan.duration);
-    let (mut app, kite) = flight.app();
-    let tick = flight.tick;
     // About ten samples a second.
-    let every = ((0.1 / tick).round() as usize).max(1);
-    let mut run = EightRun {
+    let every = ((0.1 / flight.tick).round() as usize).max(1);
+    let mut samples = Vec::new();
+    let mut joined = false;
+    let record = flight.run_piloted(
+        |world, kite, t| {
+            if !joined && t >= JOIN_AT {
+                world.entity_mut(kite).insert(pilot(plan, follower));
+                joined = true;
+            }
+        },
+        |world, kite, i, s| {
+            let target = world.get::<FigureEightPilot>(kite).map(|p| p.0.target());
+            if let (Some(target), 0) = (target, i % every) {
+                samples.push([
+                    s.time,
+                    s.steering_angle,
+                    s.elevation,
+                    target.azimuth,
+                    target.elevation,
+                    s.steering_input,
+                ]);
+            }
+            // A crashed kite flies no more eights.
+            !matches!(s.state, FlightState::Crashed { .. })
+        },
+        |_| {},
+    );
+    EightRun {
         wind,
         follower,
-        samples: Vec::new(),
-        crashed_at: None,
-    };
-    let mut joined = false;
-    for i in 0..(plan.duration / tick).round() as usize {
-        let t = app.world().resource::<SimulationClock>().time;
-        if !joined && t >= JOIN_AT {
-            app.world_mut()
-                .entity_mut(kite)
-                .insert(pilot(plan, follower));
-            joined = true;
-        }
-        app.update();
-        let Some(s) = app.world().get::<KiteSample>(kite) else {
-            continue;
-        };
-        if let (None, FlightState::Crashed { at }) = (run.crashed_at, s.state) {
-            run.crashed_at = Some(at);
-        }
-        let target = app
-            .world()
-            .get::<FigureEightPilot>(kite)
-            .map(|p| p.0.target());
-        if let (Some(target), 0) = (target, i % every) {
-            run.samples.push([
-                s.time,
-                s.steering_angle,
-                s.elevation,
-                target.azimuth,
-                target.elevation,
-                s.steering_input,
-            ]);
-        }
-        if run.crashed_at.is_some() {
-            break;
-        }
+        samples,
+        crashed_at: record.crashed_at,
+        failure: failure(
+            &format!("the {} follower in {}", follower.name(), wind.name()),
+            &record,
+        ),
     }
-    run
 }
 
 /// Flies both followers in steady wind and gusts on both cores, writes
@@ -300,6 +295,7 @@ pub fn eights_study(lab: &Lab, plan: &EightPlan) -> Result<String, String> {
             m.elevations.1,
             r.crashed_at.map_or("no".into(), |t| format!("at {t:.1} s")),
         );
+        failures.extend(r.failure.clone());
         if r.follower == FollowerKind::Course {
             if let Some(t) = r.crashed_at {
                 failures.push(format!("{} by course crashed at {t:.1} s", r.wind.name()));

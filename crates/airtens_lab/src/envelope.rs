@@ -11,7 +11,6 @@ use crate::plot::{Panel, Series, line_charts};
 use airtens_harness::FlightRecord;
 use airtens_physics::Vector3;
 use airtens_physics::analysis::{KiteStability, TrimOptions};
-use airtens_physics::design::KitePose;
 use airtens_physics::sim::{Integrator, KiteId, ParticleId, Settings, Simulation};
 use airtens_physics::wind::{WindSpec, WindState};
 use std::fmt::Write as _;
@@ -174,16 +173,10 @@ pub fn swing(samples: &[&bevy_airtens::KiteSample]) -> f64 {
 
 /// The design at `size` in a simulation in steady wind of `speed`.
 pub fn kite_sim(lab: &Lab, size: f64, speed: f64) -> Result<(Simulation, KiteId), String> {
-    let mut design = lab.design.scaled_to(size).with_nodes(lab.nodes);
-    if let Some(model) = lab.foil_model {
-        design.foil_model = model;
-    }
-    let anchor = Vector3::zeros();
-    let kite = design
-        .build(&KitePose::launch(&design, anchor, Vector3::x()), anchor)
-        .map_err(|e| e.to_string())?;
-    let mut sim = Simulation::new(Settings::default());
-    sim.set_wind(
+    let design = lab.fly_as(lab.design.scaled_to(size));
+    crate::experiments::launched(
+        &design,
+        Settings::default(),
         WindState::new(
             WindSpec {
                 speed,
@@ -192,9 +185,7 @@ pub fn kite_sim(lab: &Lab, size: f64, speed: f64) -> Result<(Simulation, KiteId)
             lab.seed,
         )
         .with_shear(lab.shear),
-    );
-    let id = sim.add_kite(&kite);
-    Ok((sim, id))
+    )
 }
 
 fn summarise(s: &KiteStability, seconds: f64) -> TrimSummary {

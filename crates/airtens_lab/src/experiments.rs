@@ -101,6 +101,33 @@ pub fn failure(what: &str, record: &FlightRecord) -> Option<String> {
     ))
 }
 
+/// The one launch of the bare engine's studies: `design` built at its
+/// launch pose, anchored at the origin with the wind along +X, in a
+/// simulation of `settings` with `wind`. Returns the simulation and the
+/// kite.
+pub fn launched(
+    design: &KiteDesign,
+    settings: airtens_physics::sim::Settings,
+    wind: airtens_physics::wind::WindState,
+) -> Result<
+    (
+        airtens_physics::sim::Simulation,
+        airtens_physics::sim::KiteId,
+    ),
+    String,
+> {
+    use airtens_physics::Vector3;
+    use airtens_physics::design::KitePose;
+    let anchor = Vector3::zeros();
+    let kite = design
+        .build(&KitePose::launch(design, anchor, Vector3::x()), anchor)
+        .map_err(|e| e.to_string())?;
+    let mut sim = airtens_physics::sim::Simulation::new(settings);
+    sim.set_wind(wind);
+    let id = sim.add_kite(&kite);
+    Ok((sim, id))
+}
+
 /// 1 from the first error of `record` on, 0 before, for a CSV column.
 fn failed_by(record: &FlightRecord, time: f64) -> f64 {
     match record.failed_at() {

@@ -39,7 +39,7 @@ use crate::plot::{Panel, Series, line_charts};
 use crate::stats::median;
 use airtens_physics::Vector3;
 use airtens_physics::contact::obstacle::{Placement, Shape};
-use airtens_physics::design::{KiteDesign, KitePose};
+use airtens_physics::design::KiteDesign;
 use airtens_physics::sim::{
     CableId, Integrator, Obstacle, ParticleId, RodId, Settings, Simulation,
 };
@@ -193,24 +193,22 @@ pub fn relax(
     name: &str,
 ) -> Result<RelaxedKite, String> {
     let design = design.clone().with_nodes(nodes);
-    let anchor = Vector3::zeros();
-    let kite = design
-        .build(&KitePose::launch(&design, anchor, Vector3::x()), anchor)
-        .map_err(|e| e.to_string())?;
-    let mut sim = Simulation::new(Settings {
-        dt: RELAX_STEP,
-        gravity: Vector3::zeros(),
-        ground: false,
-        ..Default::default()
-    });
-    sim.set_wind(WindState::new(
-        WindSpec {
-            speed: 0.0,
+    let (mut sim, id) = crate::experiments::launched(
+        &design,
+        Settings {
+            dt: RELAX_STEP,
+            gravity: Vector3::zeros(),
+            ground: false,
             ..Default::default()
         },
-        0,
-    ));
-    let id = sim.add_kite(&kite);
+        WindState::new(
+            WindSpec {
+                speed: 0.0,
+                ..Default::default()
+            },
+            0,
+        ),
+    )?;
     let parts = sim.kite(id).ok_or("no kite")?.parts().clone();
     sim.remove_tether(parts.tether);
     let speed = settle(&mut sim, &parts.particles).map_err(|e| format!("{name}: relaxing: {e}"))?;

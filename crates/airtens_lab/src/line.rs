@@ -11,10 +11,8 @@
 use crate::experiments::Lab;
 use crate::plot::{Panel, Series, line_charts};
 use airtens_harness::{DEFAULT_TICK, StepsTaken};
-use airtens_physics::Vector3;
-use airtens_physics::design::KitePose;
 use airtens_physics::forces::line::LineDrag;
-use airtens_physics::sim::{Point, Serial, Settings, Simulation, StepLimit, StepRule};
+use airtens_physics::sim::{Point, Serial, Settings, StepLimit, StepRule};
 use airtens_physics::wind::{WindSpec, WindState};
 use std::fmt::Write as _;
 
@@ -111,16 +109,13 @@ pub fn fly_line(lab: &Lab, length: f64, model: &LineModel) -> Result<LineRow, St
     t.line_density = model.density;
     t.diameter = model.drag.diameter;
     t.drag_coefficient = model.drag.drag_coefficient;
-    let anchor = Vector3::zeros();
-    let kite = design
-        .build(&KitePose::launch(&design, anchor, Vector3::x()), anchor)
-        .map_err(|e| e.to_string())?;
-    let mut sim = Simulation::new(Settings {
-        dt: lab.dt.unwrap_or(DEFAULT_TICK),
-        integrator: lab.integrator,
-        ..Default::default()
-    });
-    sim.set_wind(
+    let (mut sim, id) = crate::experiments::launched(
+        &design,
+        Settings {
+            dt: lab.dt.unwrap_or(DEFAULT_TICK),
+            integrator: lab.integrator,
+            ..Default::default()
+        },
         WindState::new(
             WindSpec {
                 speed: lab.wind_speed,
@@ -130,8 +125,7 @@ pub fn fly_line(lab: &Lab, length: f64, model: &LineModel) -> Result<LineRow, St
         )
         .with_shear(lab.shear)
         .with_ramp_up(design.launch.wind_ramp),
-    );
-    let id = sim.add_kite(&kite);
+    )?;
     let tether = sim.kite(id).map(|k| k.parts().tether).ok_or("no kite")?;
     // A given step in chunks of 0.1 s; the chosen one tick by tick, as the
     // plugin chooses it.

@@ -7,7 +7,7 @@
 //! (beyond the new target, as a share of the step) and the steady error
 //! (the mean distance from the target over the step's last 10 s).
 
-use crate::experiments::{Lab, WindCase};
+use crate::experiments::{Lab, WindCase, failure};
 use crate::plot::{Panel, Series, line_charts};
 use bevy::prelude::*;
 use bevy_airtens::prelude::*;
@@ -45,6 +45,8 @@ pub struct TrackRun {
     pub samples: Vec<[f64; 4]>,
     /// When it crashed, if it did.
     pub crashed_at: Option<f64>,
+    /// Why it failed (froze or went non-finite), if it did.
+    pub failure: Option<String>,
 }
 
 /// A step's measures.
@@ -69,45 +71,54 @@ pub fn target_at(t: f64, target: f64) -> f64 {
 
 fn fly(lab: &Lab, wind: WindCase, closed: bool, target: f64, tuning: Tuning) -> TrackRun {
     let flight = lab.flight(lab.design.size, wind, END);
-    let (mut app, kite) = flight.app();
-    if closed {
-        app.world_mut()
-            .entity_mut(kite)
-            .insert(SteeringAngleHold::tuned(
-                0.0,
-                tuning.authority,
-                tuning.delay,
-                tuning.lag,
-            ));
-    }
-    let tick = flight.tick;
-    let mut run = TrackRun {
+    // The target of the tick flown now (set before it, read after it).
+    let goal = std::cell::Cell::new(0.0);
+    let mut samples = Vec::new();
+    let mut started = false;
+    let record = flight.run_piloted(
+        |world, kite, t| {
+            if closed && !started {
+                world.entity_mut(kite).insert(SteeringAngleHold::tuned(
+                    0.0,
+                    tuning.authority,
+                    tuning.delay,
+                    tuning.lag,
+                ));
+                started = true;
+            }
+            goal.set(target_at(t, target));
+            if closed {
+                if let Some(mut hold) = world.get_mut::<SteeringAngleHold>(kite) {
+                    hold.0.target = goal.get();
+                }
+            } else if let Some(mut steering) = world.get_mut::<KiteSteering>(kite) {
+                steering.input = goal.get().signum() * f64::from(u8::from(goal.get() != 0.0));
+            }
+        },
+        |_, _, _, s| {
+            samples.push([s.time, goal.get(), s.steering_angle, s.steering_input]);
+            true
+        },
+        |_| {},
+    );
+    TrackRun {
         wind,
         closed,
-        samples: Vec::new(),
-        crashed_at: None,
-    };
-    for _ in 0..(END / tick).round() as usize {
-        let t = app.world().resource::<SimulationClock>().time;
-        let goal = target_at(t, target);
-        if closed {
-            if let Some(mut hold) = app.world_mut().get_mut::<SteeringAngleHold>(kite) {
-                hold.0.target = goal;
-            }
-        } else if let Some(mut steering) = app.world_mut().get_mut::<KiteSteering>(kite) {
-            steering.input = goal.signum() * f64::from(u8::from(goal != 0.0));
-        }
-        app.update();
-        let Some(s) = app.world().get::<KiteSample>(kite) else {
-            continue;
-        };
-        if let (None, FlightState::Crashed { at }) = (run.crashed_at, s.state) {
-            run.crashed_at = Some(at);
-        }
-        run.samples
-            .push([s.time, goal, s.steering_angle, s.steering_input]);
+        samples,
+        crashed_at: record.crashed_at,
+        failure: failure(
+            &format!(
+                "the {} flight in {}",
+                if closed {
+                    "angle hold's"
+                } else {
+                    "open loop's"
+                },
+                wind.name()
+            ),
+            &record,
+        ),
     }
-    run
 }
 
 /// The measures of the step from `from` to `to` degrees between `start`
@@ -197,6 +208,7 @@ pub fn track_study(lab: &Lab, target: f64, tuning: Tuning) -> Result<String, Str
     let _ = writeln!(md, "|---|---|---|---|---|---|");
     let mut crashed = Vec::new();
     for r in &runs {
+        crashed.extend(r.failure.clone());
         if let Some(at) = r.crashed_at {
             crashed.push(format!(
                 "{} {} crashed at {at:.1} s",
