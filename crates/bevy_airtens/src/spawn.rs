@@ -243,6 +243,30 @@ fn spawn_parts(
                 .id()
         })
         .collect();
+    let (tethers, anchors) = spawn_tethers(world, sim, root, blueprint, ids, &point);
+    SpawnedParts {
+        particles,
+        rods,
+        rod_nodes,
+        cables,
+        foils,
+        tethers,
+        anchors,
+        particle_of,
+    }
+}
+
+/// Spawns each tether of `ids` (of `blueprint`) and its anchor under
+/// `root`; `point` is an engine point's attachment. Returns the tethers and
+/// the anchors.
+fn spawn_tethers(
+    world: &mut World,
+    sim: &Simulation,
+    root: Entity,
+    blueprint: &Blueprint,
+    ids: &BlueprintIds,
+    point: &impl Fn(Point) -> Attachment,
+) -> (Vec<Entity>, Vec<Entity>) {
     let (mut tethers, mut anchors) = (Vec::new(), Vec::new());
     for (&id, t) in ids.tethers.iter().zip(&blueprint.tethers) {
         let line = sim.tether(id).expect("just added");
@@ -278,16 +302,7 @@ fn spawn_parts(
                 .id(),
         );
     }
-    SpawnedParts {
-        particles,
-        rods,
-        rod_nodes,
-        cables,
-        foils,
-        tethers,
-        anchors,
-        particle_of,
-    }
+    (tethers, anchors)
 }
 
 /// The [`Kite`] component of the engine's kite `parts`, its handles turned
