@@ -19,8 +19,15 @@ fn plugins_step_and_draw_a_kite_inside_default_plugins() {
         spawn_blueprint(&mut commands, &bench_kite(10, BenchVariant::Soft));
     });
     app.world_mut().resource_mut::<PhysicsSettings>().ground = false;
-    // The first update only starts the clock.
-    for _ in 0..65 {
+    // The first update only starts the clock (and spawns the kite); one of
+    // its particles is then marked to follow the engine with its Transform.
+    app.update();
+    let mut parts = app
+        .world_mut()
+        .query_filtered::<Entity, (With<Particle>, With<BlueprintPart>)>();
+    let first = parts.iter(app.world()).next().expect("a particle");
+    app.world_mut().entity_mut(first).insert(SyncTransform);
+    for _ in 0..64 {
         app.update();
     }
     let clock = app.world().resource::<SimulationClock>();
@@ -30,27 +37,36 @@ fn plugins_step_and_draw_a_kite_inside_default_plugins() {
         clock.time
     );
 
-    // Transforms follow the (interpolated) physics, and Bevy's propagation
-    // gives the same in GlobalTransform.
+    // The drawn positions follow the (interpolated) physics. The Transforms
+    // of the parts that follow the engine (here the one marked
+    // SyncTransform) are the drawn positions, and Bevy's propagation gives
+    // the same in GlobalTransform; the other parts' stay where they were
+    // spawned.
     let world = app.world_mut();
     let mut q = world.query::<(
         &Particle,
         &InterpolatedPosition,
         &Transform,
         &GlobalTransform,
+        Has<SyncTransform>,
     )>();
-    let mut count = 0;
-    for (p, i, t, g) in q.iter(world) {
+    let (mut count, mut followed) = (0, 0);
+    for (p, i, t, g, synced) in q.iter(world) {
         assert!(i.ready);
         assert!((i.current - p.position).length() < 1e-9);
-        assert!((t.translation - i.drawn).length() < 1e-6);
-        assert!(
-            (g.translation() - t.translation).length() < 1e-3,
-            "root at the origin"
-        );
+        if synced {
+            assert!((t.translation - i.drawn).length() < 1e-6);
+            assert!(
+                (g.translation() - t.translation).length() < 1e-3,
+                "root at the origin"
+            );
+            followed += 1;
+        } else {
+            assert_eq!(*t, Transform::default());
+        }
         count += 1;
     }
-    assert_eq!(count, 20);
+    assert_eq!((count, followed), (20, 1));
 
     // One tube per rod segment and one ball per node, on the nodes; one
     // triangle per foil.

@@ -88,13 +88,15 @@ fn command_line(rng: &mut ChaCha8Rng) -> Vec<String> {
     if rng.random_bool(0.4) {
         push(&mut args, "--wind", number(rng, 0.0, 60.0));
     }
-    if rng.random_bool(0.3) {
+    // (converge flies in steady wind: it takes none of the wind's models.)
+    let models = command != "converge";
+    if models && rng.random_bool(0.3) {
         push(&mut args, "--gust-speed", number(rng, 0.0, 30.0));
     }
-    if rng.random_bool(0.2) {
+    if models && rng.random_bool(0.2) {
         push(&mut args, "--gust-time", number(rng, 0.0, 3600.0));
     }
-    if rng.random_bool(0.3) {
+    if models && rng.random_bool(0.3) {
         let lo = rng.random_range(0.0..10.0);
         push(&mut args, "--noise-min", format!("{lo:.2}"));
         push(&mut args, "--noise-max", number(rng, 0.0, 12.0));

@@ -60,8 +60,9 @@ impl AssetLoader for KiteDesignLoader {
 /// its `Transform`: the tether's anchor at its translation (unless
 /// [`SpawnKite::with_anchor`] says otherwise), launched downwind of the
 /// [`crate::Wind`] (unless [`SpawnKite::with_downwind`] says otherwise). The
-/// parts' `GlobalTransform`s are their world positions however the root is
-/// moved or turned later.
+/// `GlobalTransform`s of the parts that follow the engine (those with
+/// children or [`crate::SyncTransform`]) are their world positions however
+/// the root is moved or turned later.
 ///
 /// ```no_run
 /// # use bevy::prelude::*;

@@ -5,9 +5,11 @@ use airtens_physics::sim::ParticleId;
 use bevy::math::DVec3;
 use bevy::prelude::*;
 
-/// A point mass with its own physics state (f64, SI). The simulation copies
-/// its position into `Transform::translation` after each fixed step; it
-/// never reads `Transform`. Write `position` or `velocity` to teleport it.
+/// A point mass with its own physics state (f64, SI), written back after
+/// each fixed tick. The simulation copies its position into its `Transform`
+/// too when it follows the engine (a particle you spawn yourself, or a
+/// blueprint's with children or [`crate::SyncTransform`]); it never reads
+/// `Transform`. Write `position` or `velocity` to teleport it.
 #[derive(Component, Reflect, Clone, Debug, PartialEq)]
 #[reflect(Component)]
 #[require(Transform, ParticleHandle)]

@@ -4,8 +4,8 @@
 
 use bevy::math::DVec3;
 use bevy::prelude::*;
-use bevy_airtens::Particle;
 use bevy_airtens::placement::{FrameCache, Parents};
+use bevy_airtens::{BlueprintPart, Particle, SyncTransform};
 
 /// A particle's positions at the last two fixed ticks and the position drawn
 /// this frame. Required by every [`Particle`] once the render plugin is
@@ -58,9 +58,11 @@ pub(crate) fn record_tick(mut particles: Query<(&Particle, &mut InterpolatedPosi
 }
 
 /// Every frame, after the fixed loop: the drawn position, also written to
-/// the particle's `Transform` so anything a user attaches to it moves
-/// smoothly too. The drawn position is in the world: under a parent (a
-/// kite's root) the `Transform` is that position in the parent's frame.
+/// the `Transform` of a particle that follows the engine (one a game spawned
+/// itself, or a blueprint's part with children or `SyncTransform`, as the
+/// plugin's copy out places them) so anything attached to it moves smoothly
+/// too. The drawn position is in the world: under a parent (a kite's root)
+/// the `Transform` is that position in the parent's frame.
 pub(crate) fn interpolate(
     fixed: Res<Time<Fixed>>,
     mut particles: Query<(
@@ -68,20 +70,39 @@ pub(crate) fn interpolate(
         &mut InterpolatedPosition,
         &mut Transform,
         Option<&ChildOf>,
+        FollowsEngine,
     )>,
     parents: Parents<Without<Particle>>,
 ) {
     let alpha = fixed.overstep_fraction_f64();
     let mut frames = FrameCache::default();
-    for (particle, mut interpolated, mut transform, parent) in &mut particles {
+    for (particle, mut interpolated, mut transform, parent, follows) in &mut particles {
         if !interpolated.ready && particle.position.is_finite() {
             *interpolated = InterpolatedPosition::at(particle.position);
         }
         let drawn = interpolated.blend(alpha).as_vec3();
         if drawn.is_finite() {
             interpolated.drawn = drawn;
-            frames.place(&parents, parent, drawn, None, &mut transform);
+            if follows.placed() {
+                frames.place(&parents, parent, drawn, None, &mut transform);
+            }
         }
+    }
+}
+
+/// Whether a particle's `Transform` follows the engine (see
+/// `bevy_airtens::BlueprintPart`).
+#[derive(bevy::ecs::query::QueryData)]
+pub(crate) struct FollowsEngine {
+    part: Has<BlueprintPart>,
+    children: Has<Children>,
+    synced: Has<SyncTransform>,
+}
+
+impl FollowsEngineItem<'_, '_> {
+    /// Whether its `Transform` is placed.
+    fn placed(&self) -> bool {
+        !self.part || self.children || self.synced
     }
 }
 

@@ -14,13 +14,18 @@ pub struct Converge {
     #[command(flatten)]
     pub groups: KiteGroups,
     #[command(flatten)]
+    pub step: StepOptions,
+    #[command(flatten)]
     pub wind: WindOptions,
 }
 
 impl Converge {
     /// Runs the command.
     pub fn run(&self) -> Result<(), String> {
-        let (lab, a) = (&self.groups.lab(Some(&self.wind), None)?, &self.args);
+        let (lab, a) = (
+            &self.groups.lab(Some(&self.step), Some(&self.wind), None)?,
+            &self.args,
+        );
         let ConvergeArgs {
             resolutions,
             duration,

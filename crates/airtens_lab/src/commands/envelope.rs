@@ -22,7 +22,9 @@ impl Envelope {
     /// Runs the command.
     pub fn run(&self) -> Result<(), String> {
         let (lab, e) = (
-            &self.groups.lab(Some(&self.wind), Some(&self.models))?,
+            &self
+                .groups
+                .lab(None, Some(&self.wind), Some(&self.models))?,
             &self.args,
         );
         use airtens_lab::envelope::*;

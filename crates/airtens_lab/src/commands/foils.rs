@@ -11,6 +11,8 @@ pub struct Foils {
     #[command(flatten)]
     pub kite: KiteOptions,
     #[command(flatten)]
+    pub step: StepOptions,
+    #[command(flatten)]
     pub wind: WindOptions,
     #[command(flatten)]
     pub output: Output,
@@ -21,6 +23,7 @@ impl Foils {
     fn lab(&self) -> Result<Lab, String> {
         LabOptions {
             kite: Some(&self.kite),
+            step: Some(&self.step),
             wind: Some(&self.wind),
             output: Some(&self.output),
             ..LabOptions::default()

@@ -12,12 +12,14 @@ pub struct Impact {
     pub args: ImpactArgs,
     #[command(flatten)]
     pub groups: KiteGroups,
+    #[command(flatten)]
+    pub step: StepOptions,
 }
 
 impl Impact {
     /// Runs the command.
     pub fn run(&self) -> Result<(), String> {
-        let (lab, a) = (&self.groups.lab(None, None)?, &self.args);
+        let (lab, a) = (&self.groups.lab(Some(&self.step), None, None)?, &self.args);
         let ImpactArgs {
             cases,
             convergence_cases,

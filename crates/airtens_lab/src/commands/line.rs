@@ -13,13 +13,18 @@ pub struct Line {
     #[command(flatten)]
     pub groups: KiteGroups,
     #[command(flatten)]
+    pub step: StepOptions,
+    #[command(flatten)]
     pub wind: WindOptions,
 }
 
 impl Line {
     /// Runs the command.
     pub fn run(&self) -> Result<(), String> {
-        let (lab, a) = (&self.groups.lab(Some(&self.wind), None)?, &self.args);
+        let (lab, a) = (
+            &self.groups.lab(Some(&self.step), Some(&self.wind), None)?,
+            &self.args,
+        );
         let LineArgs { lengths, segments } = a;
         if *segments < 2 {
             return Err(format!(

@@ -31,7 +31,7 @@ pub struct DesignOption {
     pub design: PathBuf,
 }
 
-/// The kite a command flies and how it is stepped.
+/// The kite a command flies.
 #[derive(Args, Clone, Debug)]
 #[command(next_help_heading = "The kite")]
 pub struct KiteOptions {
@@ -40,6 +40,17 @@ pub struct KiteOptions {
     /// Nodes per rod.
     #[arg(long, default_value_t = 10, value_parser = count(3usize, 200))]
     pub nodes: usize,
+    /// The foil model, overriding the design's: `report` (the report's
+    /// curves) or `flat-plate` (a flat plate of the sail's aspect ratio).
+    #[arg(long)]
+    pub foil_model: Option<FoilModelArg>,
+}
+
+/// How a command's flights are stepped (the analyses and studies with their
+/// own steps do not take it).
+#[derive(Args, Clone, Debug)]
+#[command(next_help_heading = "The kite")]
+pub struct StepOptions {
     /// Physics step, s. Without it the step is chosen as the plugin chooses
     /// it by default: the fewest steps per 64 Hz tick within the engine's
     /// stable step and the 40 ms accuracy cap, at most 1 ms in the report's
@@ -51,10 +62,6 @@ pub struct KiteOptions {
     /// symplectic Euler).
     #[arg(long, default_value = "implicit")]
     pub integrator: IntegratorArg,
-    /// The foil model, overriding the design's: `report` (the report's
-    /// curves) or `flat-plate` (a flat plate of the sail's aspect ratio).
-    #[arg(long)]
-    pub foil_model: Option<FoilModelArg>,
 }
 
 /// The seed of the wind's noise, gusts and turbulence.
@@ -266,6 +273,8 @@ pub struct FlightGroups {
     #[command(flatten)]
     pub kite: KiteOptions,
     #[command(flatten)]
+    pub step: StepOptions,
+    #[command(flatten)]
     pub seed: SeedOption,
     #[command(flatten)]
     pub threads: ThreadsOption,
@@ -284,6 +293,7 @@ impl FlightGroups {
     pub fn lab(&self) -> Result<Lab, String> {
         LabOptions {
             kite: Some(&self.kite),
+            step: Some(&self.step),
             seed: Some(&self.seed),
             threads: Some(&self.threads),
             wind: Some(&self.wind),
@@ -310,15 +320,17 @@ pub struct KiteGroups {
 }
 
 impl KiteGroups {
-    /// The lab these options describe, with the `wind` and its `models`
-    /// when the command takes them.
+    /// The lab these options describe, with the `step`, the `wind` and its
+    /// `models` when the command takes them.
     pub fn lab(
         &self,
+        step: Option<&StepOptions>,
         wind: Option<&WindOptions>,
         models: Option<&WindModelOptions>,
     ) -> Result<Lab, String> {
         LabOptions {
             kite: Some(&self.kite),
+            step,
             seed: Some(&self.seed),
             threads: Some(&self.threads),
             wind,
@@ -335,6 +347,7 @@ impl KiteGroups {
 #[derive(Default)]
 pub struct LabOptions<'a> {
     pub kite: Option<&'a KiteOptions>,
+    pub step: Option<&'a StepOptions>,
     pub seed: Option<&'a SeedOption>,
     pub threads: Option<&'a ThreadsOption>,
     pub wind: Option<&'a WindOptions>,
@@ -366,19 +379,20 @@ impl LabOptions<'_> {
             given(self.turbulence),
         );
         let (seed, threads) = (given(self.seed).seed, given(self.threads).threads);
+        let step = given(self.step);
         let out = given(self.output).out;
         std::fs::create_dir_all(&out).map_err(|e| format!("{}: {e}", out.display()))?;
         let lab = Lab {
             design,
             nodes: k.nodes,
-            dt: k.dt,
+            dt: step.dt,
             seed,
             wind_speed: w.wind,
             noise: (m.noise_min, m.noise_max),
             gusts: (m.gust_speed, m.gust_direction, m.gust_time),
             yaw_kick: 0.0,
             threads,
-            integrator: k.integrator.engine(),
+            integrator: step.integrator.engine(),
             shear: w.shear,
             turbulence: TurbulenceSpec {
                 intensity: match t.turbulence_intensity {

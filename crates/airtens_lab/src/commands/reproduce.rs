@@ -27,7 +27,7 @@ impl Reproduce {
         let report = WindsOption { winds: None };
         let runs = stability(
             &lab.with_yaw_kick(s.yaw_kick),
-            &report.winds(self.groups.kite.dt, &super::SIZE_WINDS)?,
+            &report.winds(self.groups.step.dt, &super::SIZE_WINDS)?,
             &s.sizes,
             s.duration,
             s.seeds,
@@ -35,7 +35,7 @@ impl Reproduce {
         let turn = super::turn_of(
             lab,
             turn,
-            &report.winds(self.groups.kite.dt, &super::TURN_WINDS)?,
+            &report.winds(self.groups.step.dt, &super::TURN_WINDS)?,
         );
         write_steer(lab, &turn)?;
         write_tensions(lab, &turn)?;

@@ -34,7 +34,7 @@ impl SmallestStable {
                 "{USAGE}--from and --to must be sizes with from < to, got {from} and {to}"
             ));
         }
-        let wind = self.winds.one(self.groups.kite.dt, WindCase::Gusts)?;
+        let wind = self.winds.one(self.groups.step.dt, WindCase::Gusts)?;
         let found = airtens_lab::smallest::smallest_stable(
             lab,
             wind,

@@ -20,7 +20,7 @@ impl Stability {
     /// Runs the command.
     pub fn run(&self) -> Result<(), String> {
         let (lab, s) = (&self.groups.lab()?, &self.study);
-        let winds = self.winds.winds(self.groups.kite.dt, &super::SIZE_WINDS)?;
+        let winds = self.winds.winds(self.groups.step.dt, &super::SIZE_WINDS)?;
         let runs = stability(
             &lab.with_yaw_kick(s.yaw_kick),
             &winds,

@@ -40,7 +40,7 @@ impl Sweep {
                 airtens_lab::sweep::STEER_AT
             ));
         }
-        let wind = self.winds.one(self.groups.kite.dt, WindCase::Steady)?;
+        let wind = self.winds.one(self.groups.step.dt, WindCase::Steady)?;
         let shard = shard_from(shard.as_deref(), *shards)?;
         let sweep = Sweep {
             params,

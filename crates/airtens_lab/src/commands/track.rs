@@ -13,6 +13,8 @@ pub struct Track {
     #[command(flatten)]
     pub groups: KiteGroups,
     #[command(flatten)]
+    pub step: StepOptions,
+    #[command(flatten)]
     pub wind: WindOptions,
     #[command(flatten)]
     pub models: WindModelOptions,
@@ -22,7 +24,9 @@ impl Track {
     /// Runs the command.
     pub fn run(&self) -> Result<(), String> {
         let (lab, a) = (
-            &self.groups.lab(Some(&self.wind), Some(&self.models))?,
+            &self
+                .groups
+                .lab(Some(&self.step), Some(&self.wind), Some(&self.models))?,
             &self.args,
         );
         let TrackArgs {

@@ -25,7 +25,7 @@ impl Turn {
         let runs = super::turn_of(
             lab,
             t,
-            &self.winds.winds(self.groups.kite.dt, &super::TURN_WINDS)?,
+            &self.winds.winds(self.groups.step.dt, &super::TURN_WINDS)?,
         );
         let files = if tensions {
             write_tensions(lab, &runs)?;

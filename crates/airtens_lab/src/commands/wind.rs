@@ -11,8 +11,9 @@ use clap::Args;
 pub struct Wind {
     #[command(flatten)]
     pub seed: SeedOption,
-    #[command(flatten)]
-    pub wind: WindOptions,
+    /// Mean wind speed, m/s (the field's shear is not part of the report).
+    #[arg(long, default_value_t = 6.0, value_parser = airtens_lab::checked::within(0.0, 60.0, "m/s"))]
+    pub wind: f64,
     #[command(flatten)]
     pub turbulence: TurbulenceOptions,
     #[command(flatten)]
@@ -22,9 +23,13 @@ pub struct Wind {
 impl Wind {
     /// The lab these options describe.
     fn lab(&self) -> Result<Lab, String> {
+        let wind = WindOptions {
+            wind: self.wind,
+            ..defaults()
+        };
         LabOptions {
             seed: Some(&self.seed),
-            wind: Some(&self.wind),
+            wind: Some(&wind),
             turbulence: Some(&self.turbulence),
             output: Some(&self.output),
             ..LabOptions::default()
