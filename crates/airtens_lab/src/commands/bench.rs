@@ -17,7 +17,7 @@ pub struct Bench {
     #[command(flatten)]
     pub seed: SeedOption,
     #[command(flatten)]
-    pub turbulence: TurbulenceOptions,
+    pub grid: TurbulenceGridOptions,
     #[command(flatten)]
     pub output: Output,
 }
@@ -32,7 +32,7 @@ impl Bench {
         LabOptions {
             kite: Some(&kite),
             seed: Some(&self.seed),
-            turbulence: Some(&self.turbulence),
+            grid: Some(&self.grid),
             output: Some(&self.output),
             ..LabOptions::default()
         }

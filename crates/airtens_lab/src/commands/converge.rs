@@ -14,6 +14,8 @@ pub struct Converge {
     #[command(flatten)]
     pub groups: KiteGroups,
     #[command(flatten)]
+    pub foil: FoilOption,
+    #[command(flatten)]
     pub step: StepOptions,
     #[command(flatten)]
     pub wind: WindOptions,
@@ -23,7 +25,9 @@ impl Converge {
     /// Runs the command.
     pub fn run(&self) -> Result<(), String> {
         let (lab, a) = (
-            &self.groups.lab(Some(&self.step), Some(&self.wind), None)?,
+            &self
+                .groups
+                .lab(Some(&self.foil), Some(&self.step), Some(&self.wind), None)?,
             &self.args,
         );
         let ConvergeArgs {

@@ -13,9 +13,11 @@ pub struct Envelope {
     #[command(flatten)]
     pub groups: KiteGroups,
     #[command(flatten)]
+    pub foil: FoilOption,
+    #[command(flatten)]
     pub wind: WindOptions,
     #[command(flatten)]
-    pub models: WindModelOptions,
+    pub gusts: GustOptions,
 }
 
 impl Envelope {
@@ -24,7 +26,7 @@ impl Envelope {
         let (lab, e) = (
             &self
                 .groups
-                .lab(None, Some(&self.wind), Some(&self.models))?,
+                .lab(Some(&self.foil), None, Some(&self.wind), Some(&self.gusts))?,
             &self.args,
         );
         use airtens_lab::envelope::*;

@@ -11,6 +11,8 @@ pub struct Foils {
     #[command(flatten)]
     pub kite: KiteOptions,
     #[command(flatten)]
+    pub foil: FoilOption,
+    #[command(flatten)]
     pub step: StepOptions,
     #[command(flatten)]
     pub wind: WindOptions,
@@ -23,6 +25,7 @@ impl Foils {
     fn lab(&self) -> Result<Lab, String> {
         LabOptions {
             kite: Some(&self.kite),
+            foil: Some(&self.foil),
             step: Some(&self.step),
             wind: Some(&self.wind),
             output: Some(&self.output),

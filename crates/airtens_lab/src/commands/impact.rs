@@ -19,7 +19,10 @@ pub struct Impact {
 impl Impact {
     /// Runs the command.
     pub fn run(&self) -> Result<(), String> {
-        let (lab, a) = (&self.groups.lab(Some(&self.step), None, None)?, &self.args);
+        let (lab, a) = (
+            &self.groups.lab(None, Some(&self.step), None, None)?,
+            &self.args,
+        );
         let ImpactArgs {
             cases,
             convergence_cases,

@@ -13,6 +13,8 @@ pub struct Line {
     #[command(flatten)]
     pub groups: KiteGroups,
     #[command(flatten)]
+    pub foil: FoilOption,
+    #[command(flatten)]
     pub step: StepOptions,
     #[command(flatten)]
     pub wind: WindOptions,
@@ -22,7 +24,9 @@ impl Line {
     /// Runs the command.
     pub fn run(&self) -> Result<(), String> {
         let (lab, a) = (
-            &self.groups.lab(Some(&self.step), Some(&self.wind), None)?,
+            &self
+                .groups
+                .lab(Some(&self.foil), Some(&self.step), Some(&self.wind), None)?,
             &self.args,
         );
         let LineArgs { lengths, segments } = a;

@@ -40,6 +40,12 @@ pub struct KiteOptions {
     /// Nodes per rod.
     #[arg(long, default_value_t = 10, value_parser = count(3usize, 200))]
     pub nodes: usize,
+}
+
+/// The foil model a command's sails fly with.
+#[derive(Args, Clone, Debug)]
+#[command(next_help_heading = "The kite")]
+pub struct FoilOption {
     /// The foil model, overriding the design's: `report` (the report's
     /// curves) or `flat-plate` (a flat plate of the sail's aspect ratio).
     #[arg(long)]
@@ -96,16 +102,22 @@ pub struct WindOptions {
     pub shear: Shear,
 }
 
-/// The report's noise, the gusts and the IEC gust events.
+/// The report's uniform speed noise.
 #[derive(Args, Clone, Debug)]
 #[command(next_help_heading = "Wind")]
-pub struct WindModelOptions {
+pub struct NoiseOptions {
     /// Lowest speed of the report's uniform noise, m/s.
     #[arg(long, default_value_t = 5.0, value_parser = within(0.0, 60.0, "m/s"))]
     pub noise_min: f64,
     /// Highest speed of the report's uniform noise, m/s.
     #[arg(long, default_value_t = 7.0, value_parser = within(0.0, 60.0, "m/s"))]
     pub noise_max: f64,
+}
+
+/// Correlated gusts in speed and direction.
+#[derive(Args, Clone, Debug)]
+#[command(next_help_heading = "Wind")]
+pub struct GustOptions {
     /// Gusts: standard deviation of the speed, m/s (0.58 matches the uniform 5-7 noise).
     #[arg(long, default_value_t = 0.58, value_parser = within(0.0, 30.0, "m/s"))]
     pub gust_speed: f64,
@@ -115,12 +127,18 @@ pub struct WindModelOptions {
     /// Gusts: correlation time, s.
     #[arg(long, default_value_t = 2.0, value_parser = above(0.0, 3600.0, "s"))]
     pub gust_time: f64,
+}
+
+/// When the IEC gust events begin.
+#[derive(Args, Clone, Debug)]
+#[command(next_help_heading = "Wind")]
+pub struct GustEventOption {
     /// When the IEC operating gust and direction change begin, s.
     #[arg(long, default_value_t = 30.0, value_parser = within(0.0, 1e7, "s"))]
     pub gust_start: f64,
 }
 
-/// The IEC turbulence: its category, intensity, length scales and grid.
+/// The IEC turbulence: its category or a given intensity.
 #[derive(Args, Clone, Debug)]
 #[command(next_help_heading = "Turbulence")]
 pub struct TurbulenceOptions {
@@ -131,6 +149,12 @@ pub struct TurbulenceOptions {
     /// A given turbulence intensity sigma_1 / V instead of the category's.
     #[arg(long, value_parser = within(0.0, 1.0, ""))]
     pub turbulence_intensity: Option<f64>,
+}
+
+/// The turbulence field's length scales and grid.
+#[derive(Args, Clone, Debug)]
+#[command(next_help_heading = "Turbulence")]
+pub struct TurbulenceGridOptions {
     /// The height that sets the turbulence's length scales (IEC's hub height), m.
     #[arg(long, default_value_t = 25.0, value_parser = above(0.0, 1000.0, "m"))]
     pub turbulence_height: f64,
@@ -273,6 +297,8 @@ pub struct FlightGroups {
     #[command(flatten)]
     pub kite: KiteOptions,
     #[command(flatten)]
+    pub foil: FoilOption,
+    #[command(flatten)]
     pub step: StepOptions,
     #[command(flatten)]
     pub seed: SeedOption,
@@ -281,9 +307,15 @@ pub struct FlightGroups {
     #[command(flatten)]
     pub wind: WindOptions,
     #[command(flatten)]
-    pub models: WindModelOptions,
+    pub noise: NoiseOptions,
+    #[command(flatten)]
+    pub gusts: GustOptions,
+    #[command(flatten)]
+    pub events: GustEventOption,
     #[command(flatten)]
     pub turbulence: TurbulenceOptions,
+    #[command(flatten)]
+    pub grid: TurbulenceGridOptions,
     #[command(flatten)]
     pub output: Output,
 }
@@ -293,12 +325,16 @@ impl FlightGroups {
     pub fn lab(&self) -> Result<Lab, String> {
         LabOptions {
             kite: Some(&self.kite),
+            foil: Some(&self.foil),
             step: Some(&self.step),
             seed: Some(&self.seed),
             threads: Some(&self.threads),
             wind: Some(&self.wind),
-            models: Some(&self.models),
+            noise: Some(&self.noise),
+            gusts: Some(&self.gusts),
+            events: Some(&self.events),
             turbulence: Some(&self.turbulence),
+            grid: Some(&self.grid),
             output: Some(&self.output),
         }
         .lab()
@@ -320,23 +356,25 @@ pub struct KiteGroups {
 }
 
 impl KiteGroups {
-    /// The lab these options describe, with the `step`, the `wind` and its
-    /// `models` when the command takes them.
+    /// The lab these options describe, with the `foil` model, the `step`,
+    /// the `wind` and its `gusts` when the command takes them.
     pub fn lab(
         &self,
+        foil: Option<&FoilOption>,
         step: Option<&StepOptions>,
         wind: Option<&WindOptions>,
-        models: Option<&WindModelOptions>,
+        gusts: Option<&GustOptions>,
     ) -> Result<Lab, String> {
         LabOptions {
             kite: Some(&self.kite),
+            foil,
             step,
             seed: Some(&self.seed),
             threads: Some(&self.threads),
             wind,
-            models,
-            turbulence: None,
+            gusts,
             output: Some(&self.output),
+            ..LabOptions::default()
         }
         .lab()
     }
@@ -347,12 +385,16 @@ impl KiteGroups {
 #[derive(Default)]
 pub struct LabOptions<'a> {
     pub kite: Option<&'a KiteOptions>,
+    pub foil: Option<&'a FoilOption>,
     pub step: Option<&'a StepOptions>,
     pub seed: Option<&'a SeedOption>,
     pub threads: Option<&'a ThreadsOption>,
     pub wind: Option<&'a WindOptions>,
-    pub models: Option<&'a WindModelOptions>,
+    pub noise: Option<&'a NoiseOptions>,
+    pub gusts: Option<&'a GustOptions>,
+    pub events: Option<&'a GustEventOption>,
     pub turbulence: Option<&'a TurbulenceOptions>,
+    pub grid: Option<&'a TurbulenceGridOptions>,
     pub output: Option<&'a Output>,
 }
 
@@ -372,12 +414,15 @@ impl LabOptions<'_> {
 
     /// [`Self::lab`] with `design` instead of the file's.
     pub fn lab_of(&self, design: KiteDesign) -> Result<Lab, String> {
-        let (k, w, m, t) = (
+        let (k, w, t, grid) = (
             given(self.kite),
             given(self.wind),
-            given(self.models),
             given(self.turbulence),
+            given(self.grid),
         );
+        let (noise, gusts) = (given(self.noise), given(self.gusts));
+        let gust_start = given(self.events).gust_start;
+        let foil_model = given(self.foil).foil_model;
         let (seed, threads) = (given(self.seed).seed, given(self.threads).threads);
         let step = given(self.step);
         let out = given(self.output).out;
@@ -388,8 +433,8 @@ impl LabOptions<'_> {
             dt: step.dt,
             seed,
             wind_speed: w.wind,
-            noise: (m.noise_min, m.noise_max),
-            gusts: (m.gust_speed, m.gust_direction, m.gust_time),
+            noise: (noise.noise_min, noise.noise_max),
+            gusts: (gusts.gust_speed, gusts.gust_direction, gusts.gust_time),
             yaw_kick: 0.0,
             threads,
             integrator: step.integrator.engine(),
@@ -399,16 +444,16 @@ impl LabOptions<'_> {
                     Some(i) => Intensity::Given(i),
                     None => Intensity::Class(t.turbulence_class),
                 },
-                height: t.turbulence_height,
+                height: grid.turbulence_height,
                 grid: TurbulenceGrid {
-                    cells: turbulence_cells(&t.turbulence_cells)?,
-                    spacing: [t.turbulence_spacing; 3],
+                    cells: turbulence_cells(&grid.turbulence_cells)?,
+                    spacing: [grid.turbulence_spacing; 3],
                 },
                 seed,
             },
             gust_class: t.turbulence_class,
-            gust_start: m.gust_start,
-            foil_model: k.foil_model.map(|m| match m {
+            gust_start,
+            foil_model: foil_model.map(|m| match m {
                 FoilModelArg::Report => FoilModel::Report,
                 FoilModelArg::FlatPlate => FoilModel::FlatPlate,
             }),

@@ -13,20 +13,25 @@ pub struct Track {
     #[command(flatten)]
     pub groups: KiteGroups,
     #[command(flatten)]
+    pub foil: FoilOption,
+    #[command(flatten)]
     pub step: StepOptions,
     #[command(flatten)]
     pub wind: WindOptions,
     #[command(flatten)]
-    pub models: WindModelOptions,
+    pub gusts: GustOptions,
 }
 
 impl Track {
     /// Runs the command.
     pub fn run(&self) -> Result<(), String> {
         let (lab, a) = (
-            &self
-                .groups
-                .lab(Some(&self.step), Some(&self.wind), Some(&self.models))?,
+            &self.groups.lab(
+                Some(&self.foil),
+                Some(&self.step),
+                Some(&self.wind),
+                Some(&self.gusts),
+            )?,
             &self.args,
         );
         let TrackArgs {

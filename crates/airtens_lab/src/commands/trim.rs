@@ -14,6 +14,8 @@ pub struct Trim {
     #[command(flatten)]
     pub kite: KiteOptions,
     #[command(flatten)]
+    pub foil: FoilOption,
+    #[command(flatten)]
     pub wind: WindOptions,
     #[command(flatten)]
     pub output: Output,
@@ -24,6 +26,7 @@ impl Trim {
     fn lab(&self) -> Result<Lab, String> {
         LabOptions {
             kite: Some(&self.kite),
+            foil: Some(&self.foil),
             wind: Some(&self.wind),
             output: Some(&self.output),
             ..LabOptions::default()

@@ -17,6 +17,8 @@ pub struct Wind {
     #[command(flatten)]
     pub turbulence: TurbulenceOptions,
     #[command(flatten)]
+    pub grid: TurbulenceGridOptions,
+    #[command(flatten)]
     pub output: Output,
 }
 
@@ -31,6 +33,7 @@ impl Wind {
             seed: Some(&self.seed),
             wind: Some(&wind),
             turbulence: Some(&self.turbulence),
+            grid: Some(&self.grid),
             output: Some(&self.output),
             ..LabOptions::default()
         }
