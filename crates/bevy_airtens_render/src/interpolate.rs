@@ -4,8 +4,8 @@
 
 use bevy::math::DVec3;
 use bevy::prelude::*;
-use bevy_airtens::placement::{FrameCache, Parents};
-use bevy_airtens::{BlueprintPart, Particle, SyncTransform};
+use bevy_airtens::Particle;
+use bevy_airtens::placement::{FollowsEngine, FrameCache, Parents};
 
 /// A particle's positions at the last two fixed ticks and the position drawn
 /// this frame. Required by every [`Particle`] once the render plugin is
@@ -57,6 +57,18 @@ pub(crate) fn record_tick(mut particles: Query<(&Particle, &mut InterpolatedPosi
     }
 }
 
+/// The particles whose `Transform`s follow the engine (the copy out's rule).
+type PlacedParticles<'w, 's> = Query<
+    'w,
+    's,
+    (
+        &'static InterpolatedPosition,
+        &'static mut Transform,
+        Option<&'static ChildOf>,
+    ),
+    (With<Particle>, FollowsEngine),
+>;
+
 /// Every frame, after the fixed loop: the drawn position, also written to
 /// the `Transform` of a particle that follows the engine (one a game spawned
 /// itself, or a blueprint's part with children or `SyncTransform`, as the
@@ -65,44 +77,27 @@ pub(crate) fn record_tick(mut particles: Query<(&Particle, &mut InterpolatedPosi
 /// the `Transform` is that position in the parent's frame.
 pub(crate) fn interpolate(
     fixed: Res<Time<Fixed>>,
-    mut particles: Query<(
-        &Particle,
-        &mut InterpolatedPosition,
-        &mut Transform,
-        Option<&ChildOf>,
-        FollowsEngine,
+    mut particles: ParamSet<(
+        Query<(&Particle, &mut InterpolatedPosition)>,
+        PlacedParticles,
     )>,
     parents: Parents<Without<Particle>>,
 ) {
     let alpha = fixed.overstep_fraction_f64();
-    let mut frames = FrameCache::default();
-    for (particle, mut interpolated, mut transform, parent, follows) in &mut particles {
+    for (particle, mut interpolated) in &mut particles.p0() {
         if !interpolated.ready && particle.position.is_finite() {
             *interpolated = InterpolatedPosition::at(particle.position);
         }
         let drawn = interpolated.blend(alpha).as_vec3();
         if drawn.is_finite() {
             interpolated.drawn = drawn;
-            if follows.placed() {
-                frames.place(&parents, parent, drawn, None, &mut transform);
-            }
         }
     }
-}
-
-/// Whether a particle's `Transform` follows the engine (see
-/// `bevy_airtens::BlueprintPart`).
-#[derive(bevy::ecs::query::QueryData)]
-pub(crate) struct FollowsEngine {
-    part: Has<BlueprintPart>,
-    children: Has<Children>,
-    synced: Has<SyncTransform>,
-}
-
-impl FollowsEngineItem<'_, '_> {
-    /// Whether its `Transform` is placed.
-    fn placed(&self) -> bool {
-        !self.part || self.children || self.synced
+    let mut frames = FrameCache::default();
+    for (interpolated, mut transform, parent) in &mut particles.p1() {
+        if interpolated.drawn.is_finite() {
+            frames.place(&parents, parent, interpolated.drawn, None, &mut transform);
+        }
     }
 }
 

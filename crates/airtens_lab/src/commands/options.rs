@@ -88,13 +88,21 @@ pub struct ThreadsOption {
     pub threads: usize,
 }
 
+/// The mean wind speed.
+#[derive(Args, Clone, Debug)]
+#[command(next_help_heading = "Wind")]
+pub struct WindSpeedOption {
+    /// Mean wind speed, m/s.
+    #[arg(long, default_value_t = 6.0, value_parser = within(0.0, 60.0, "m/s"))]
+    pub wind: f64,
+}
+
 /// The mean wind and its height profile.
 #[derive(Args, Clone, Debug)]
 #[command(next_help_heading = "Wind")]
 pub struct WindOptions {
-    /// Mean wind speed, m/s.
-    #[arg(long, default_value_t = 6.0, value_parser = within(0.0, 60.0, "m/s"))]
-    pub wind: f64,
+    #[command(flatten)]
+    pub speed: WindSpeedOption,
     /// The wind's height profile, for every wind: `none`,
     /// `power:EXPONENT[:REFERENCE_HEIGHT]` or `log:ROUGHNESS[:REFERENCE_HEIGHT]`
     /// (reference height 10 m unless given; IEC's normal profile is power:0.2).
@@ -432,7 +440,7 @@ impl LabOptions<'_> {
             nodes: k.nodes,
             dt: step.dt,
             seed,
-            wind_speed: w.wind,
+            wind_speed: w.speed.wind,
             noise: (noise.noise_min, noise.noise_max),
             gusts: (gusts.gust_speed, gusts.gust_direction, gusts.gust_time),
             yaw_kick: 0.0,

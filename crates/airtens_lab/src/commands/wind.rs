@@ -11,9 +11,8 @@ use clap::Args;
 pub struct Wind {
     #[command(flatten)]
     pub seed: SeedOption,
-    /// Mean wind speed, m/s (the field's shear is not part of the report).
-    #[arg(long, default_value_t = 6.0, value_parser = airtens_lab::checked::within(0.0, 60.0, "m/s"))]
-    pub wind: f64,
+    #[command(flatten)]
+    pub speed: WindSpeedOption,
     #[command(flatten)]
     pub turbulence: TurbulenceOptions,
     #[command(flatten)]
@@ -25,8 +24,9 @@ pub struct Wind {
 impl Wind {
     /// The lab these options describe.
     fn lab(&self) -> Result<Lab, String> {
+        // (The field's shear is not part of the report.)
         let wind = WindOptions {
-            wind: self.wind,
+            speed: self.speed.clone(),
             ..defaults()
         };
         LabOptions {
