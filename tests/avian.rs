@@ -57,7 +57,7 @@ fn a_kite_falls_onto_an_avian_static_collider_and_rests_on_it() {
     let parts = app.world().get::<Kite>(kite).unwrap().particles.clone();
     let lowest = parts
         .iter()
-        .map(|p| app.world().get::<Particle>(*p).unwrap().position.y)
+        .map(|p| common::particle(&app, *p).position.y)
         .fold(f64::MAX, f64::min);
     // A 40 x 2 x 40 m slab whose top is 3 m below the kite: only avian's
     // components.
@@ -81,7 +81,7 @@ fn a_kite_falls_onto_an_avian_static_collider_and_rests_on_it() {
     assert!(app.world().get::<AvianObstacle>(slab).is_some());
     assert!(contacts > 0, "no contact with the slab");
     for p in &parts {
-        let p = app.world().get::<Particle>(*p).unwrap();
+        let p = common::particle(&app, *p);
         assert!(p.position.y > top - 0.1, "sank into it: {:?}", p.position);
         assert!(p.velocity.length() < 0.05, "still moving: {:?}", p.velocity);
     }

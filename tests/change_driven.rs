@@ -9,12 +9,21 @@ mod common;
 use airtens::physics::structure::presets::{BenchVariant, bench_kite};
 use airtens::plugin::PhysicsTimings;
 use airtens::prelude::*;
+use bevy::math::DVec3;
 use bevy::prelude::*;
 use common::*;
 
 /// The bench kite (N = 10) at one substep per 64 Hz tick, and one of its
-/// particles.
+/// particles, its state written back ([`SyncParticle`]).
 fn kite_app() -> (App, Entity) {
+    let (mut app, node) = unsynced_kite_app();
+    app.world_mut().entity_mut(node).insert(SyncParticle);
+    (app, node)
+}
+
+/// The same, the particle's state not written back (a blueprint part's
+/// default).
+fn unsynced_kite_app() -> (App, Entity) {
     let mut app = headless_app(64.0, 1);
     spawn(&mut app, &bench_kite(10, BenchVariant::Spec));
     let mut q = app.world_mut().query::<(Entity, &Name, &Particle)>();
@@ -26,8 +35,82 @@ fn kite_app() -> (App, Entity) {
     (app, node)
 }
 
+#[test]
+fn a_part_without_sync_particle_keeps_its_spawn_state_and_takes_only_what_the_game_wrote() {
+    let (mut app, node) = unsynced_kite_app();
+    let spawned = app.world().get::<Particle>(node).unwrap().clone();
+    run(&mut app, 20);
+    // The engine moved on; the component kept its spawn state.
+    let live = particle(&app, node);
+    assert!((live.position - spawned.position).length() > 1e-3);
+    assert_eq!(app.world().get::<Particle>(node).unwrap(), &spawned);
+    // A push written into the stale component is taken in without taking
+    // the stale position, velocity or frozen flag back with it.
+    let (mut alone, _) = unsynced_kite_app();
+    run(&mut alone, 20);
+    app.world_mut()
+        .get_mut::<Particle>(node)
+        .unwrap()
+        .external_force
+        .y = 1e-9;
+    run(&mut app, 1);
+    run(&mut alone, 1);
+    assert_eq!(taken_in(&app), 1);
+    let apart = (particle(&app, node).position - particle(&alone, node).position).length();
+    assert!(
+        apart < 1e-6,
+        "teleported back to its spawn state: {apart} m"
+    );
+    // A position written into it teleports it (5 cm up, against the twin).
+    let to = particle(&app, node).position + DVec3::new(0.0, 0.05, 0.0);
+    app.world_mut().get_mut::<Particle>(node).unwrap().position = to;
+    run(&mut app, 1);
+    run(&mut alone, 1);
+    let up = particle(&app, node).position.y - particle(&alone, node).position.y;
+    // (Its rod pulls it most of the way back within the tick; not taken in,
+    // it would be within a micrometre of its twin, as above.)
+    assert!(up > 5e-3, "not taken in: {up} m above its twin");
+    // With SyncParticle its component follows the engine again.
+    app.world_mut().entity_mut(node).insert(SyncParticle);
+    run(&mut app, 1);
+    assert_eq!(
+        app.world().get::<Particle>(node).unwrap().position,
+        particle(&app, node).position
+    );
+}
+
 fn taken_in(app: &App) -> usize {
     app.world().resource::<PhysicsTimings>().particles_taken_in
+}
+
+#[test]
+fn a_world_laid_out_whole_again_carries_the_parts_state_over() {
+    let (mut app, node) = unsynced_kite_app();
+    let (mut alone, _) = unsynced_kite_app();
+    run(&mut app, 20);
+    run(&mut alone, 20);
+    let spawned = app.world().get::<Particle>(node).unwrap().position;
+    // A cable inserted again over itself lays the world out whole from the
+    // components, whose particle states are stale.
+    let world = app.world_mut();
+    let (cable, c) = world
+        .query::<(Entity, &Cable)>()
+        .iter(world)
+        .map(|(e, c)| (e, c.clone()))
+        .next()
+        .unwrap();
+    world.entity_mut(cable).insert(c);
+    run(&mut app, 1);
+    run(&mut alone, 1);
+    let (here, there) = (
+        particle(&app, node).position,
+        particle(&alone, node).position,
+    );
+    assert!(
+        (here - there).length() < 1e-6,
+        "{here} against {there} (spawned at {spawned})"
+    );
+    assert!((here - spawned).length() > 1e-2);
 }
 
 #[test]

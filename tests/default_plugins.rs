@@ -43,16 +43,18 @@ fn plugins_step_and_draw_a_kite_inside_default_plugins() {
     // the same in GlobalTransform; the other parts' stay where they were
     // spawned.
     let world = app.world_mut();
-    let mut q = world.query::<(
-        &Particle,
+    let mut q = world.query_filtered::<(
+        Entity,
         &InterpolatedPosition,
         &Transform,
         &GlobalTransform,
         Has<SyncTransform>,
-    )>();
+    ), With<Particle>>();
     let (mut count, mut followed) = (0, 0);
-    for (p, i, t, g, synced) in q.iter(world) {
+    let engine = world.resource::<PhysicsEngine>();
+    for (e, i, t, g, synced) in q.iter(world) {
         assert!(i.ready);
+        let p = engine.particle(e).expect("in the engine");
         assert!((i.current - p.position).length() < 1e-9);
         if synced {
             assert!((t.translation - i.drawn).length() < 1e-6);
@@ -151,9 +153,10 @@ fn the_mode_viewer_draws_the_kite_along_its_mode_and_gives_it_back() {
     }
     let offsets = |app: &mut App| -> f64 {
         let world = app.world_mut();
-        let mut q = world.query::<(&Particle, &InterpolatedPosition)>();
+        let mut q = world.query::<(Entity, &InterpolatedPosition)>();
+        let engine = world.resource::<PhysicsEngine>();
         q.iter(world)
-            .map(|(p, i)| (i.drawn.as_dvec3() - p.position).length())
+            .filter_map(|(e, i)| Some((i.drawn.as_dvec3() - engine.particle(e)?.position).length()))
             .fold(0.0, f64::max)
     };
     assert!(offsets(&mut app) < 0.05, "drawn where it flies");

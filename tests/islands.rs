@@ -159,7 +159,7 @@ fn a_users_force_law_acts_in_every_substep_and_keeps_the_islands() {
     assert!(island_runs >= 2 * ticks, "islands used: {island_runs}");
     let dt = app.world().resource::<SimulationClock>().dt;
     let expected = 3.0 * (1.0 - drag * dt / 2.0f64).powi(16 * ticks as i32);
-    let v = app.world().get::<Particle>(ball).unwrap().velocity.x;
+    let v = common::particle(&app, ball).velocity.x;
     assert!(
         (v - expected).abs() < 1e-12,
         "{v} vs {expected} (per substep)"

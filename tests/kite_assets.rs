@@ -53,7 +53,7 @@ fn a_design_file_loads_through_the_asset_server_and_spawns_a_kite() {
     let mass: f64 = kite
         .particles
         .iter()
-        .map(|&e| app.world().get::<Particle>(e).unwrap().mass)
+        .map(|&e| common::particle(&app, e).mass)
         .sum();
     assert!((mass - 1.2).abs() < 1e-9, "{mass}");
     // Despawning the root removes every part.

@@ -160,7 +160,7 @@ fn a_kite_without_wind_falls_crashes_and_stays_above_the_ground() {
         crashes += cursor.read(messages).filter(|c| c.kite == kite).count();
         let parts = app.world().get::<Kite>(kite).unwrap().particles.clone();
         for e in parts {
-            let p = app.world().get::<Particle>(e).unwrap();
+            let p = common::particle(&app, e);
             assert!(
                 p.position.y >= p.radius - 1e-9,
                 "{:?} below ground",
@@ -218,8 +218,8 @@ fn rods_shorten_by_less_than_one_percent_under_the_flying_loads() {
             let length: f64 = nodes
                 .windows(2)
                 .map(|w| {
-                    let a = app.world().get::<Particle>(w[0]).unwrap().position;
-                    let b = app.world().get::<Particle>(w[1]).unwrap().position;
+                    let a = common::particle(&app, w[0]).position;
+                    let b = common::particle(&app, w[1]).position;
                     (a - b).length()
                 })
                 .sum();
@@ -249,7 +249,7 @@ fn telemetry_follows_a_tether_tied_to_a_point_along_a_rod() {
         .clone();
     let nodes = app.world().get::<Kite>(kite).unwrap().spine_nodes.clone();
     // N = 10: fraction 0.5 is halfway between nodes 4 and 5.
-    let p = |i: usize| app.world().get::<Particle>(nodes[i]).unwrap().position;
+    let p = |i: usize| common::particle(&app, nodes[i]).position;
     let expected = (p(4) + p(5)) * 0.5;
     assert!(
         (sample.tether() - expected).length() < 1e-12,

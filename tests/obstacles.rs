@@ -27,7 +27,7 @@ fn a_kite_falls_onto_a_box_entity_and_rests_on_it() {
     let parts = app.world().get::<Kite>(kite).unwrap().particles.clone();
     let lowest = parts
         .iter()
-        .map(|p| app.world().get::<Particle>(*p).unwrap().position.y)
+        .map(|p| common::particle(&app, *p).position.y)
         .fold(f64::MAX, f64::min);
     // A 40 x 2 x 40 m box whose top is 3 m below the kite's lowest point.
     let top = lowest - 3.0;
@@ -49,7 +49,7 @@ fn a_kite_falls_onto_a_box_entity_and_rests_on_it() {
     }
     assert!(contacts > 0, "no contact with the box");
     for p in &parts {
-        let p = app.world().get::<Particle>(*p).unwrap();
+        let p = common::particle(&app, *p);
         assert!(
             p.position.y > top - 0.1,
             "sank into the box: {:?}",
@@ -90,7 +90,7 @@ fn a_bad_obstacle_is_refused_naming_the_entity_and_the_field() {
     // The kite fell on, finite.
     let parts = app.world().get::<Kite>(kite).unwrap().particles.clone();
     assert!(parts.iter().all(|p| {
-        let p = app.world().get::<Particle>(*p).unwrap();
+        let p = common::particle(&app, *p);
         p.position.is_finite() && p.velocity.y.abs() > 0.0
     }));
 }

@@ -75,7 +75,13 @@ fn kite_centre(park: &mut Park) -> DVec3 {
     let points: Vec<DVec3> = kite
         .particles
         .iter()
-        .map(|&p| world.get::<Particle>(p).unwrap().position)
+        .map(|&p| {
+            world
+                .resource::<PhysicsEngine>()
+                .particle(p)
+                .unwrap()
+                .position
+        })
         .collect();
     points.iter().sum::<DVec3>() / points.len() as f64
 }
@@ -216,11 +222,11 @@ fn reeled_in_under_a_tree_the_kite_is_caught_in_its_crown() {
         (centre - crown_at).length() < tree.crown_radius + 2.0,
         "the kite is at the crown: {centre:?} against {crown_at:?}"
     );
-    let world = park.app.world_mut();
-    let mut particles = world.query::<&Particle>();
-    assert!(
-        particles
-            .iter(world)
-            .all(|p| p.position.is_finite() && p.velocity.is_finite())
-    );
+    let engine = park.app.world().resource::<PhysicsEngine>();
+    assert!(engine.simulation().particles().all(|(_, p)| {
+        p.position
+            .iter()
+            .chain(p.velocity.iter())
+            .all(|x| x.is_finite())
+    }));
 }

@@ -14,7 +14,7 @@ use common::*;
 
 /// A headless app with Bevy's transform propagation, one 64 Hz tick per
 /// update, and the reference kite anchored at the origin, every part of it
-/// following the engine.
+/// following the engine (its `Transform`, and a particle's state).
 fn kite_app() -> (App, Entity) {
     let (mut app, root) = plain_kite_app();
     let parts: Vec<Entity> = app
@@ -26,6 +26,7 @@ fn kite_app() -> (App, Entity) {
     for part in parts {
         app.world_mut().entity_mut(part).insert(SyncTransform);
     }
+    sync_particles(&mut app);
     (app, root)
 }
 
@@ -143,6 +144,7 @@ fn only_the_parts_that_follow_the_engine_are_placed() {
         kite.spine_nodes[8],
     );
     let spar = kite.spar;
+    let spawned = world.get::<Particle>(left).unwrap().clone();
     app.world_mut().entity_mut(synced).insert(SyncTransform);
     // Something attached to a particle: a light on the wing tip, say.
     app.world_mut()
@@ -150,14 +152,18 @@ fn only_the_parts_that_follow_the_engine_are_placed() {
     run(&mut app, 20);
     let world = app.world();
     let at = |e: Entity| world.get::<GlobalTransform>(e).unwrap().translation();
-    let state = |e: Entity| world.get::<Particle>(e).unwrap().position.as_vec3();
+    let engine = world.resource::<PhysicsEngine>();
+    let state = |e: Entity| engine.particle(e).unwrap().position.as_vec3();
     for followed in [synced, attached] {
         assert!(at(followed).distance(state(followed)) < 1e-3, "{followed}");
     }
-    // The rest keep the Transform they were spawned with; their state is
-    // written all the same.
+    // The rest keep the Transform they were spawned with, and (without
+    // SyncParticle) the state they were spawned with; the engine has theirs.
     assert_eq!(world.get::<Transform>(left).unwrap(), &Transform::default());
     assert!(state(left).length() > 5.0, "the kite flew: {}", state(left));
+    assert_eq!(world.get::<Particle>(left).unwrap(), &spawned);
+    let moved = spawned.position.as_vec3().distance(state(left));
+    assert!(moved > 1e-2, "it moved {moved} m");
     assert_eq!(world.get::<Transform>(spar).unwrap(), &Transform::default());
     assert!(world.get::<BlueprintPart>(left).is_some());
 }

@@ -62,6 +62,9 @@ fn non_finite_state_freezes_only_its_structure_and_names_it() {
             Particle::new(1.0, DVec3::new(50.0, 10.0, 0.0)),
         ))
         .id();
+    // (Every part's component follows the engine, to check the freeze
+    // reaches them.)
+    sync_particles(&mut app);
     run(&mut app, 10);
     let mut q = app.world_mut().query::<(Entity, &Name, &mut Particle)>();
     let victim = q

@@ -39,7 +39,7 @@ fn the_engine_analyses_a_kite_on_a_copy_and_names_its_entities() {
     assert_eq!(analysis.particles.len(), s.linearisation.particles.len());
     for (k, e) in analysis.particles.iter().enumerate() {
         assert!(parts.contains(e) || app.world().get::<Particle>(*e).is_some());
-        let p = app.world().get::<Particle>(*e).unwrap();
+        let p = common::particle(&app, *e);
         // The trim is near where the kite flies after a second.
         let trim = DVec3::new(
             s.linearisation.positions[3 * k],

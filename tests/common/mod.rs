@@ -16,12 +16,28 @@ pub fn headless_app(hz: f64, substeps: u32) -> App {
     airtens_harness::headless_app(1.0 / hz, substeps)
 }
 
-/// The particle of `entity`.
+/// The particle of `entity` with its live state, as the engine has it (a
+/// blueprint's part without `SyncParticle` keeps only its spawn state in its
+/// component); before the engine has it, its component.
 pub fn particle(app: &App, entity: Entity) -> Particle {
     app.world()
-        .get::<Particle>(entity)
+        .resource::<PhysicsEngine>()
+        .particle(entity)
+        .or_else(|| app.world().get::<Particle>(entity).cloned())
         .expect("particle")
-        .clone()
+}
+
+/// Gives every blueprint part's particle [`SyncParticle`]: their components
+/// follow the engine from the next tick.
+pub fn sync_particles(app: &mut App) {
+    let world = app.world_mut();
+    let parts: Vec<Entity> = world
+        .query_filtered::<Entity, (With<Particle>, With<BlueprintPart>)>()
+        .iter(world)
+        .collect();
+    for e in parts {
+        world.entity_mut(e).insert(SyncParticle);
+    }
 }
 
 /// Spawns a blueprint.
@@ -35,11 +51,19 @@ pub fn messages<M: Message + Clone>(app: &App) -> Vec<M> {
     m.iter_current_update_messages().cloned().collect()
 }
 
-/// Every particle of the app, in spawn order, with its name.
+/// Every particle of the app, in spawn order, with its name and its live
+/// state (see [`particle`]).
 pub fn named_particles(app: &mut App) -> Vec<(String, Particle)> {
-    let mut q = app.world_mut().query::<(&Name, &Particle)>();
-    q.iter(app.world())
-        .map(|(n, p)| (n.to_string(), p.clone()))
+    let mut q = app
+        .world_mut()
+        .query_filtered::<(Entity, &Name), With<Particle>>();
+    let named: Vec<(Entity, String)> = q
+        .iter(app.world())
+        .map(|(e, n)| (e, n.to_string()))
+        .collect();
+    named
+        .into_iter()
+        .map(|(e, n)| (n, particle(app, e)))
         .collect()
 }
 

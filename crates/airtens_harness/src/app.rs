@@ -50,11 +50,11 @@ pub fn single_threaded_schedules(app: &mut App) {
 /// Every particle's position and velocity as bits, sorted: equal for two
 /// apps exactly when their states are equal bit for bit.
 pub fn state_bits(app: &mut App) -> Vec<[u64; 6]> {
-    let world = app.world_mut();
-    let mut q = world.query::<&Particle>();
-    let mut out: Vec<[u64; 6]> = q
-        .iter(world)
-        .map(|p| {
+    let engine = app.world().resource::<PhysicsEngine>();
+    let mut out: Vec<[u64; 6]> = engine
+        .simulation()
+        .particles()
+        .map(|(_, p)| {
             let (x, v) = (p.position, p.velocity);
             [x.x, x.y, x.z, v.x, v.y, v.z].map(f64::to_bits)
         })

@@ -345,10 +345,9 @@ impl Flight {
 /// Whether the app's state is sane: nothing frozen by a non-finite state,
 /// every particle finite and slower than 100 m/s.
 pub fn healthy(app: &mut App) -> bool {
-    let world = app.world_mut();
-    let mut particles = world.query::<&Particle>();
-    particles.iter(world).all(|p| {
-        !p.frozen && p.position.is_finite() && p.velocity.is_finite() && p.velocity.length() < 100.0
+    let engine = app.world().resource::<PhysicsEngine>();
+    engine.simulation().particles().all(|(_, p)| {
+        !p.frozen && p.position.iter().all(|x| x.is_finite()) && p.velocity.norm() < 100.0
     })
 }
 

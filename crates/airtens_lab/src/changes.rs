@@ -24,16 +24,13 @@ pub struct ChangeRow {
     pub tick_ms: f64,
     /// The engine's step in a plain tick, ms (median).
     pub engine_ms: f64,
+    /// The plugin's systems over the engine's step in the same plain tick
+    /// (median: a tick's two times see the same machine, whose speed drifts
+    /// between ticks).
+    pub plugin_over_engine: f64,
     /// Extra time of the tick a kite is spawned in, of the tick it is
     /// despawned in, and the same for an obstacle, ms (medians).
     pub extra_ms: [f64; 4],
-}
-
-impl ChangeRow {
-    /// The plugin's systems over the engine's step.
-    pub fn plugin_over_engine(&self) -> f64 {
-        self.tick_ms / self.engine_ms
-    }
 }
 
 /// `count` kites of `design` at N = `nodes`, 20 m apart, at full right
@@ -71,13 +68,16 @@ pub fn change_table(
         for _ in 0..32 {
             app.update();
         }
-        let (mut plain, mut engine) = (Vec::new(), Vec::new());
+        let (mut plain, mut engine, mut ratio) = (Vec::new(), Vec::new(), Vec::new());
         let mut extra: [Vec<f64>; 4] = Default::default();
         let new_kite = design.with_nodes(nodes);
         for r in 0..repeats.max(1) {
             for _ in 0..5 {
-                plain.push(tick(&mut app));
-                engine.push(app.world().resource::<PhysicsTimings>().step_seconds * 1e3);
+                let t = tick(&mut app);
+                let e = app.world().resource::<PhysicsTimings>().step_seconds * 1e3;
+                plain.push(t);
+                engine.push(e);
+                ratio.push(t / e);
             }
             let base = median(plain.clone());
             let anchor = DVec3::new(0.0, 0.0, -20.0 * (r + 1) as f64);
@@ -105,6 +105,7 @@ pub fn change_table(
             kites: count,
             tick_ms: median(plain),
             engine_ms: median(engine),
+            plugin_over_engine: median(ratio),
             extra_ms: extra.map(median),
         });
     }
@@ -123,7 +124,7 @@ pub fn change_markdown(rows: &[ChangeRow]) -> String {
             r.kites,
             r.tick_ms,
             r.engine_ms,
-            r.plugin_over_engine(),
+            r.plugin_over_engine,
             a / r.tick_ms
         );
     }
@@ -185,7 +186,6 @@ pub fn churn_soak(
     let (mut errors, mut finite, mut churned) = (Vec::new(), true, 0);
     let (mut heap_start, mut heap_half) = (None, None);
     let mut current: Option<(Entity, Entity)> = None;
-    let mut particles = app.world_mut().query::<&Particle>();
     for tick in 0..ticks {
         if tick % 64 == 0 {
             if let Some((kite, pole)) = current.take() {
@@ -206,10 +206,13 @@ pub fn churn_soak(
                 .id();
             current = Some((kite, pole));
             churned += 1;
-            let world = app.world();
-            finite &= particles
-                .iter(world)
-                .all(|p| p.position.is_finite() && p.velocity.is_finite());
+            let engine = app.world().resource::<PhysicsEngine>();
+            finite &= engine.simulation().particles().all(|(_, p)| {
+                p.position
+                    .iter()
+                    .chain(p.velocity.iter())
+                    .all(|x| x.is_finite())
+            });
         }
         app.update();
         let world = app.world_mut();

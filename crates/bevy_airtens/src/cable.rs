@@ -2,6 +2,7 @@
 
 use crate::attachment::Attachment;
 use crate::registry::{Change, Kind, track};
+use airtens_physics::sim::CableId;
 use bevy::prelude::*;
 
 /// A tension-only cable between two points: `T = c (x - l) + d xdot` when
@@ -9,6 +10,7 @@ use bevy::prelude::*;
 /// ends `a` or `b` takes effect when the component is inserted again.
 #[derive(Component, Reflect, Clone, Debug, PartialEq)]
 #[reflect(Component)]
+#[require(CableHandle)]
 #[component(
     on_add = track(Kind::Cable, Change::Added),
     on_insert = track(Kind::Cable, Change::Inserted),
@@ -29,6 +31,20 @@ pub struct Cable {
     pub tension: f64,
     /// Length in the last substep, m (an output).
     pub length: f64,
+}
+
+/// The engine's handle of a cable entity, set by the plugin when the engine
+/// takes the cable in (`None` before that): the copy out goes through the
+/// cables in order through it, without looking each entity up.
+#[derive(Component, Reflect, Clone, Copy, Debug, Default, PartialEq)]
+#[reflect(Component)]
+pub struct CableHandle(#[reflect(ignore)] pub(crate) Option<CableId>);
+
+impl CableHandle {
+    /// The engine's handle, once the engine has the cable.
+    pub fn id(&self) -> Option<CableId> {
+        self.0
+    }
 }
 
 impl Cable {

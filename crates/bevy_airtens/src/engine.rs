@@ -6,13 +6,14 @@
 //! what went) builds the engine's elements again from every component.
 
 use crate::attachment::Attachment;
-use crate::cable::{Cable, CableActuator};
+use crate::cable::{Cable, CableActuator, CableHandle};
+use crate::convert::to_bevy;
 use crate::convert::to_core;
-use crate::foil::Foil;
+use crate::foil::{Foil, FoilHandle};
 use crate::kite::{Kite, KiteSteering};
 use crate::messages::SimulationError;
 use crate::obstacle::{Obstacle, ObstacleMotion};
-use crate::particle::{Particle, ParticleHandle};
+use crate::particle::{Held, Particle, ParticleHandle};
 use crate::registry::{Changes, Kind, Registry};
 use crate::rod::Rod;
 use crate::telemetry::KiteFlight;
@@ -131,6 +132,28 @@ impl PhysicsEngine {
         self.maps.particle.get(&entity).copied()
     }
 
+    /// A particle's live position as of the last tick, through its handle
+    /// (no lookup of the entity): how the render crate draws a kite.
+    pub fn particle_position(&self, handle: &ParticleHandle) -> Option<bevy::math::DVec3> {
+        Some(to_bevy(&self.sim.particle(handle.0?)?.position))
+    }
+
+    /// A particle entity's live state and parameters, as of the last tick
+    /// (a blueprint's part without [`crate::SyncParticle`] keeps only its
+    /// spawn state in its component).
+    pub fn particle(&self, entity: Entity) -> Option<Particle> {
+        let p = self.sim.particle(self.particle_id(entity)?)?;
+        Some(Particle {
+            mass: p.mass,
+            position: to_bevy(&p.position),
+            velocity: to_bevy(&p.velocity),
+            force: to_bevy(&p.force),
+            external_force: to_bevy(&p.external_force),
+            radius: p.radius,
+            frozen: p.frozen,
+        })
+    }
+
     /// The trim and linear stability of a kite in the engine's current mean
     /// wind (see `airtens_physics::analysis`), found on a copy of the engine
     /// (`Simulation::snapshot`): nothing in the app moves. The trim starts
@@ -202,15 +225,33 @@ pub(crate) fn rebuild(world: &mut World) {
         let changes = std::mem::take(&mut registry.changes);
         world.resource_scope(|world, mut engine: Mut<PhysicsEngine>| {
             let incremental = !changes.replaced && engine.follow(world, &changes);
-            let new_particles = if incremental {
-                &changes.added[0][..]
+            let (new_particles, from_components) = if incremental {
+                (&changes.added[0][..], None)
             } else {
-                engine.rebuild(world, &registry);
-                &registry.particles[..]
+                let carried = engine.rebuild(world, &registry, &changes.reinserted);
+                (&registry.particles[..], Some(carried))
             };
+            let (new_cables, new_foils) = if incremental {
+                (&changes.added[2][..], &changes.added[3][..])
+            } else {
+                (&registry.cables[..], &registry.foils[..])
+            };
+            engine.hand_out(world, new_cables, new_foils);
             for &e in new_particles {
                 let id = engine.maps.particle.get(&e).copied();
+                let carried = from_components.as_ref().is_some_and(|c| c.contains(&e));
+                let Some(held) = world.get::<Particle>(e).map(Held::of) else {
+                    continue;
+                };
                 if let Some(mut handle) = world.get_mut::<ParticleHandle>(e) {
+                    // The engine took its state from its component, unless it
+                    // was carried over or bound at its spawn (then it keeps
+                    // what its component held: the copy in takes the game's
+                    // changes since against it).
+                    let bound = handle.0.is_some() && from_components.is_none();
+                    if !carried && !bound {
+                        handle.1 = held;
+                    }
                     handle.0 = id;
                 }
             }
@@ -247,24 +288,40 @@ impl PhysicsEngine {
     }
 
     /// Builds the engine's elements again from every component, in the
-    /// order they were added.
-    fn rebuild(&mut self, world: &World, registry: &Registry) {
+    /// order they were added. A particle the engine had goes on from its
+    /// state in the engine (its component may hold a stale one: see
+    /// [`crate::SyncParticle`]) unless it was inserted again (`reinserted`);
+    /// returns the particles carried over so.
+    fn rebuild(
+        &mut self,
+        world: &World,
+        registry: &Registry,
+        reinserted: &bevy::platform::collections::HashSet<Entity>,
+    ) -> bevy::platform::collections::HashSet<Entity> {
+        let carried: HashMap<Entity, sim::Particle> = self
+            .maps
+            .particles
+            .iter()
+            .filter(|(e, _)| !reinserted.contains(e))
+            .filter_map(|&(e, id)| Some((e, self.sim.particle(id)?.clone())))
+            .collect();
         self.sim.clear();
         self.maps = EntityMaps::default();
         let r = registry;
+        self.add_particles(world, &r.particles, &carried);
         self.add(
             world,
             [
-                &r.particles,
+                &[][..],
                 &r.rods,
                 &r.cables,
                 &r.foils,
                 &r.tethers,
                 &r.kites,
                 &r.obstacles,
-            ]
-            .map(Vec::as_slice),
+            ],
         );
+        carried.into_keys().collect()
     }
 
     /// Adds the elements of these entities, given by kind in the order of
@@ -275,7 +332,7 @@ impl PhysicsEngine {
         world: &World,
         [particles, rods, cables, foils, tethers, kites, obstacles]: [&[Entity]; 7],
     ) {
-        self.add_particles(world, particles);
+        self.add_particles(world, particles, &HashMap::default());
         self.add_rods(world, rods);
         self.add_cables(world, cables);
         self.add_foils(world, foils);
@@ -390,8 +447,15 @@ impl PhysicsEngine {
         }
     }
 
-    /// The particles of `entities`.
-    fn add_particles(&mut self, world: &World, entities: &[Entity]) {
+    /// The particles of `entities`: their parameters from their components,
+    /// their state from `carried` where it has them, else from their
+    /// components.
+    fn add_particles(
+        &mut self,
+        world: &World,
+        entities: &[Entity],
+        carried: &HashMap<Entity, sim::Particle>,
+    ) {
         for &e in entities {
             let Some(p) = world.get::<Particle>(e) else {
                 continue;
@@ -404,6 +468,12 @@ impl PhysicsEngine {
                 .with_radius(p.radius);
             particle.external_force = to_core(p.external_force);
             particle.frozen = p.frozen;
+            if let Some(old) = carried.get(&e) {
+                particle.position = old.position;
+                particle.velocity = old.velocity;
+                particle.force = old.force;
+                particle.frozen = old.frozen;
+            }
             name_particle(world, e, &mut particle);
             let id = self.sim.add_particle(particle);
             self.record_particle(e, id);
@@ -678,6 +748,20 @@ impl PhysicsEngine {
         self.maps.refer(e, parts);
     }
 
+    /// Gives the entities of new cables and foils their engine handles.
+    fn hand_out(&self, world: &mut World, cables: &[Entity], foils: &[Entity]) {
+        for &e in cables {
+            if let Some(mut handle) = world.get_mut::<CableHandle>(e) {
+                handle.0 = self.maps.cable.get(&e).copied();
+            }
+        }
+        for &e in foils {
+            if let Some(mut handle) = world.get_mut::<FoilHandle>(e) {
+                handle.0 = self.maps.foil.get(&e).copied();
+            }
+        }
+    }
+
     /// Binds entities spawned from the engine's own elements to them
     /// (`crate::spawn_blueprint` and the kites' spawns: the engine added
     /// the structure, and its parts were spawned from what it returned).
@@ -687,13 +771,20 @@ impl PhysicsEngine {
                 ElementId::Particle(id) => {
                     name_particle(world, e, self.sim.particle_mut(id).expect("in the engine"));
                     self.record_particle(e, id);
+                    let held = world.get::<Particle>(e).map(Held::of).unwrap_or_default();
                     if let Some(mut handle) = world.get_mut::<ParticleHandle>(e) {
-                        handle.0 = Some(id);
+                        *handle = ParticleHandle(Some(id), held);
                     }
                 }
                 ElementId::Rod(id) => self.record_rod(world, e, id),
-                ElementId::Cable(id) => self.record_cable(world, e, id),
-                ElementId::Foil(id) => self.record_foil(world, e, id),
+                ElementId::Cable(id) => {
+                    self.record_cable(world, e, id);
+                    self.hand_out(world, &[e], &[]);
+                }
+                ElementId::Foil(id) => {
+                    self.record_foil(world, e, id);
+                    self.hand_out(world, &[], &[e]);
+                }
                 ElementId::Tether(id) => self.record_tether(world, e, id),
                 ElementId::Kite(id) => self.record_kite(world, e, id),
                 // (A spawned structure has neither.)
@@ -814,7 +905,7 @@ type ChangedObstacles<'w, 's> = Query<
 /// The particles changed since the last copy in (by the game, or by the
 /// last copy out: [`WrittenBack`] tells them apart).
 type ChangedParticles<'w, 's> =
-    Query<'w, 's, (&'static ParticleHandle, Ref<'static, Particle>), Changed<Particle>>;
+    Query<'w, 's, (&'static mut ParticleHandle, Ref<'static, Particle>), Changed<Particle>>;
 
 /// The cables changed since the last copy in.
 type ChangedCables<'w, 's> = Query<
@@ -838,7 +929,7 @@ pub(crate) fn sync_in(
     wind: Res<Wind>,
     written: Res<WrittenBack>,
     ticks: bevy::ecs::system::SystemChangeTick,
-    particles: ChangedParticles,
+    mut particles: ChangedParticles,
     rods: Query<(Entity, &Rod), Changed<Rod>>,
     cables: ChangedCables,
     foils: Query<(Entity, Ref<Foil>), Changed<Foil>>,
@@ -864,18 +955,30 @@ pub(crate) fn sync_in(
             }
         }
     }
-    for (handle, p) in &particles {
+    // A state field is taken when the game wrote a value other than the
+    // one the component held (a blueprint's part keeps a stale state, which
+    // must not teleport it back); the parameters always are.
+    for (mut handle, p) in &mut particles {
         if !by_game(p.last_changed()) {
             continue;
         }
+        let handle = handle.bypass_change_detection();
+        let held = handle.1;
         if let Some(r) = handle.0.and_then(|id| sim.particle_mut(id)) {
             r.mass = p.mass;
-            r.position = to_core(p.position);
-            r.velocity = to_core(p.velocity);
+            if p.position != held.position {
+                r.position = to_core(p.position);
+            }
+            if p.velocity != held.velocity {
+                r.velocity = to_core(p.velocity);
+            }
+            if p.frozen != held.frozen {
+                r.frozen = p.frozen;
+            }
             r.external_force = to_core(p.external_force);
             r.radius = p.radius;
-            r.frozen = p.frozen;
         }
+        handle.1 = Held::of(&p);
     }
     for (e, rod) in &rods {
         if let Some(r) = maps.rod.get(&e).and_then(|&id| sim.rod_mut(id)) {

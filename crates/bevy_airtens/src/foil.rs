@@ -3,8 +3,23 @@
 use crate::attachment::Attachment;
 use crate::registry::{Change, Kind, track};
 use airtens_physics::forces::foil::FoilModel;
+use airtens_physics::sim::FoilId;
 use bevy::math::DVec3;
 use bevy::prelude::*;
+
+/// The engine's handle of a foil entity, set by the plugin when the engine
+/// takes the foil in (`None` before that): the copy out goes through the
+/// foils in order through it, without looking each entity up.
+#[derive(Component, Reflect, Clone, Copy, Debug, Default, PartialEq)]
+#[reflect(Component)]
+pub struct FoilHandle(#[reflect(ignore)] pub(crate) Option<FoilId>);
+
+impl FoilHandle {
+    /// The engine's handle, once the engine has the foil.
+    pub fn id(&self) -> Option<FoilId> {
+        self.0
+    }
+}
 
 /// A flat triangular sail on three points. Its aerodynamic force acts at the
 /// centre of pressure and is split onto the corners as a virtual rigid body
@@ -12,7 +27,7 @@ use bevy::prelude::*;
 /// particle masses, which change with a rod's N).
 #[derive(Component, Reflect, Clone, Debug, PartialEq)]
 #[reflect(Component)]
-#[require(Transform)]
+#[require(Transform, FoilHandle)]
 #[component(
     on_add = track(Kind::Foil, Change::Added),
     on_insert = track(Kind::Foil, Change::Inserted),

@@ -65,7 +65,7 @@ mod writeback;
 
 pub use asset::{KiteAssetPlugin, KiteDesignAsset, KiteDesignLoader, KiteSpawnFailed, SpawnKite};
 pub use attachment::Attachment;
-pub use cable::{Cable, CableActuator};
+pub use cable::{Cable, CableActuator, CableHandle};
 pub use clock::SimulationClock;
 pub use controller::{ControlSystems, FigureEightPilot, SteeringAngleHold};
 #[cfg(feature = "keyboard")]
@@ -75,11 +75,11 @@ pub use diagnostics::{
     SUBSTEPS,
 };
 pub use engine::{KiteAnalysis, PhysicsEngine};
-pub use foil::{Foil, FoilState};
+pub use foil::{Foil, FoilHandle, FoilState};
 pub use kite::{Kite, KiteSteering, SteeredCable, spawn_kite, spawn_kite_design};
 pub use messages::{GroundContact, RodContact, SimulationError, StructureFrozen};
 pub use obstacle::{Obstacle, ObstacleContact, ObstacleMotion, ObstacleShape, ObstacleShapes};
-pub use particle::{Particle, ParticleHandle};
+pub use particle::{Particle, ParticleHandle, StateFollowsEngine, SyncParticle};
 pub use placement::{BlueprintPart, SyncTransform};
 pub use plugin::{AirtensAppExt, AirtensPlugin, AirtensPlugins, AirtensSystems};
 pub use reflect_remote::{
@@ -108,6 +108,7 @@ fn register_types(app: &mut bevy::prelude::App) {
     app.register_type::<Particle>()
         .register_type::<BlueprintPart>()
         .register_type::<SyncTransform>()
+        .register_type::<SyncParticle>()
         .register_type::<Rod>()
         .register_type::<Cable>()
         .register_type::<CableActuator>()
@@ -145,7 +146,7 @@ pub mod prelude {
         KiteTelemetry, MarginKind, MemberMargin, Obstacle, ObstacleContact, ObstacleShape,
         ObstacleShapes, Particle, PhysicsEngine, PhysicsSettings, Rod, RodContact, SimulationClock,
         SimulationError, SpawnKite, SteeringAngleHold, StepLimit, StepMode, StepRule, Structure,
-        StructureFrozen, SyncTransform, Tether, Wind, spawn_blueprint, spawn_kite,
+        StructureFrozen, SyncParticle, SyncTransform, Tether, Wind, spawn_blueprint, spawn_kite,
         spawn_kite_design,
     };
     #[cfg(feature = "keyboard")]

@@ -27,8 +27,9 @@ pub type Parents<'w, 's, F> = Query<
 /// A part the plugin spawned from a blueprint or a kite design (its
 /// particles, rods and foils). Its `Transform` follows the engine only when
 /// something is attached to it (it has `Children`) or it has
-/// [`SyncTransform`]: a kite's hundreds of particles are drawn and measured
-/// from their [`crate::Particle`] state, and placing each of them every tick
+/// [`SyncTransform`], and its [`crate::Particle`] state only with
+/// [`crate::SyncParticle`]: a kite's hundreds of particles are drawn and
+/// measured from the engine's state, and placing each of them every tick
 /// cost more than the rest of the copy out. A particle, rod or foil you spawn
 /// yourself always follows.
 #[derive(Component, Reflect, Clone, Copy, Debug, Default, PartialEq, Eq)]

@@ -83,6 +83,8 @@ impl Plugin for AirtensPlugin {
         app.register_type::<Registry>()
             .register_type::<crate::engine::WrittenBack>()
             .register_type::<crate::particle::ParticleHandle>()
+            .register_type::<crate::cable::CableHandle>()
+            .register_type::<crate::foil::FoilHandle>()
             .register_type::<crate::step::TickStart>();
         app.configure_sets(
             self.schedule,

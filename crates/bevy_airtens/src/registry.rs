@@ -56,6 +56,10 @@ pub(crate) struct Changes {
     pub removed: Vec<(Kind, Entity)>,
     /// An element was inserted again over itself.
     pub replaced: bool,
+    /// The entities whose element was inserted again over itself (a
+    /// particle's state is then taken from its new component, not carried
+    /// over from the engine).
+    pub reinserted: bevy::platform::collections::HashSet<Entity>,
 }
 
 impl Registry {
@@ -119,7 +123,11 @@ pub(crate) fn track(kind: Kind, change: Change) -> impl Fn(DeferredWorld, HookCo
             // An anchor's position is copied every tick it changes: a new
             // one needs no rebuild.
             Change::Inserted if kind == Kind::Anchor => {}
-            Change::Inserted => changes.replaced |= !changes.fresh.contains(&e),
+            Change::Inserted if !changes.fresh.contains(&e) => {
+                changes.replaced = true;
+                changes.reinserted.insert(e);
+            }
+            Change::Inserted => {}
             Change::Removed => match kind.slot() {
                 Some(k) if changes.fresh.contains(&e) => changes.added[k].retain(|&x| x != e),
                 _ => changes.removed.push((kind, e)),

@@ -2,12 +2,12 @@
 //! components (positions into `Transform`), and the tick's errors, contacts,
 //! kite samples and crashes out as messages.
 
-use crate::cable::{Cable, CableActuator};
+use crate::cable::{Cable, CableActuator, CableHandle};
 use crate::convert::to_bevy;
 use crate::engine::{PhysicsEngine, WrittenBack};
-use crate::foil::{Foil, FoilState};
+use crate::foil::{Foil, FoilHandle, FoilState};
 use crate::messages::{GroundContact, RodContact, SimulationError, StructureFrozen};
-use crate::particle::{Particle, ParticleHandle};
+use crate::particle::{Held, Particle, ParticleHandle, StateFollowsEngine};
 use crate::placement::{FollowsEngine, FrameCache, Parents, Placed};
 use crate::rod::Rod;
 use crate::telemetry::{KiteCrashed, KiteFlight, KiteSample, KiteTelemetry};
@@ -29,16 +29,19 @@ type PlacedParticles<'w, 's> = Query<
     (With<Particle>, FollowsEngine),
 >;
 
+/// The particles whose `Particle` state follows the engine.
+type StatedParticles<'w, 's> =
+    Query<'w, 's, (&'static mut ParticleHandle, &'static mut Particle), StateFollowsEngine>;
+
 /// Copies state and outputs back into the components.
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn write_back(
     engine: Res<PhysicsEngine>,
     mut written: ResMut<WrittenBack>,
     ticks: bevy::ecs::system::SystemChangeTick,
-    mut particles: Query<(&ParticleHandle, &mut Particle)>,
-    mut placed: PlacedParticles,
-    mut cables: Query<(&mut Cable, Option<&mut CableActuator>)>,
-    mut foils: Query<&mut Foil>,
+    mut particles: ParamSet<(StatedParticles, PlacedParticles)>,
+    mut cables: Query<(&CableHandle, &mut Cable, Option<&mut CableActuator>)>,
+    mut foils: Query<(&FoilHandle, &mut Foil)>,
     mut tethers: Query<&mut Tether>,
     mut anchors: Query<
         (
@@ -55,7 +58,8 @@ pub(crate) fn write_back(
     let mut frames = FrameCache::default();
     written.0 = ticks.this_run();
     let (sim, maps) = (&engine.sim, &engine.maps);
-    for (handle, mut p) in &mut particles {
+    for (mut handle, mut p) in &mut particles.p0() {
+        let handle = handle.bypass_change_detection();
         let Some(r) = handle.0.and_then(|id| sim.particle(id)) else {
             continue;
         };
@@ -63,8 +67,9 @@ pub(crate) fn write_back(
         p.velocity = to_bevy(&r.velocity);
         p.force = to_bevy(&r.force);
         p.frozen = r.frozen;
+        handle.1 = Held::of(&p);
     }
-    for (handle, mut transform, parent) in &mut placed {
+    for (handle, mut transform, parent) in &mut particles.p1() {
         let Some(r) = handle.0.and_then(|id| sim.particle(id)) else {
             continue;
         };
@@ -73,8 +78,8 @@ pub(crate) fn write_back(
             frames.place(&parents, parent, t, None, &mut transform);
         }
     }
-    for &(e, id) in &maps.cables {
-        let (Ok((mut cable, actuator)), Some(r)) = (cables.get_mut(e), sim.cable(id)) else {
+    for (handle, mut cable, actuator) in &mut cables {
+        let Some(r) = handle.0.and_then(|id| sim.cable(id)) else {
             continue;
         };
         cable.rest_length = r.spring.rest_length;
@@ -86,8 +91,8 @@ pub(crate) fn write_back(
             a.target_length = m.target_length;
         }
     }
-    for &(e, id) in &maps.foils {
-        let (Ok(mut foil), Some(r)) = (foils.get_mut(e), sim.foil(id)) else {
+    for (handle, mut foil) in &mut foils {
+        let Some(r) = handle.0.and_then(|id| sim.foil(id)) else {
             continue;
         };
         foil.state = match &r.aero {

@@ -4,8 +4,8 @@
 
 use bevy::math::DVec3;
 use bevy::prelude::*;
-use bevy_airtens::Particle;
 use bevy_airtens::placement::{FollowsEngine, FrameCache, Parents};
+use bevy_airtens::{Particle, ParticleHandle, PhysicsEngine};
 
 /// A particle's positions at the last two fixed ticks and the position drawn
 /// this frame. Required by every [`Particle`] once the render plugin is
@@ -41,10 +41,17 @@ impl InterpolatedPosition {
     }
 }
 
-/// After each fixed tick: the last position becomes the previous one.
-pub(crate) fn record_tick(mut particles: Query<(&Particle, &mut InterpolatedPosition)>) {
-    for (particle, mut interpolated) in &mut particles {
-        let position = particle.position;
+/// After each fixed tick: the last position (the engine's, which every
+/// particle has, whether or not its component is written back) becomes the
+/// previous one.
+pub(crate) fn record_tick(
+    engine: Res<PhysicsEngine>,
+    mut particles: Query<(&ParticleHandle, &mut InterpolatedPosition)>,
+) {
+    for (handle, mut interpolated) in &mut particles {
+        let Some(position) = engine.particle_position(handle) else {
+            continue;
+        };
         if !position.is_finite() {
             continue;
         }
@@ -56,6 +63,18 @@ pub(crate) fn record_tick(mut particles: Query<(&Particle, &mut InterpolatedPosi
         }
     }
 }
+
+/// Every particle's drawn position, with its spawn state (before its first
+/// tick) and its engine handle.
+type DrawnParticles<'w, 's> = Query<
+    'w,
+    's,
+    (
+        &'static Particle,
+        &'static ParticleHandle,
+        &'static mut InterpolatedPosition,
+    ),
+>;
 
 /// The particles whose `Transform`s follow the engine (the copy out's rule).
 type PlacedParticles<'w, 's> = Query<
@@ -77,16 +96,21 @@ type PlacedParticles<'w, 's> = Query<
 /// the `Transform` is that position in the parent's frame.
 pub(crate) fn interpolate(
     fixed: Res<Time<Fixed>>,
-    mut particles: ParamSet<(
-        Query<(&Particle, &mut InterpolatedPosition)>,
-        PlacedParticles,
-    )>,
+    engine: Option<Res<PhysicsEngine>>,
+    mut particles: ParamSet<(DrawnParticles, PlacedParticles)>,
     parents: Parents<Without<Particle>>,
 ) {
     let alpha = fixed.overstep_fraction_f64();
-    for (particle, mut interpolated) in &mut particles.p0() {
-        if !interpolated.ready && particle.position.is_finite() {
-            *interpolated = InterpolatedPosition::at(particle.position);
+    for (particle, handle, mut interpolated) in &mut particles.p0() {
+        if !interpolated.ready {
+            // (Before its first tick a particle is where it was spawned.)
+            let at = engine
+                .as_ref()
+                .and_then(|e| e.particle_position(handle))
+                .unwrap_or(particle.position);
+            if at.is_finite() {
+                *interpolated = InterpolatedPosition::at(at);
+            }
         }
         let drawn = interpolated.blend(alpha).as_vec3();
         if drawn.is_finite() {

@@ -9,7 +9,7 @@ use crate::interpolate::InterpolatedPosition;
 use bevy::math::DVec3;
 use bevy::prelude::*;
 use bevy_airtens::airtens_physics::analysis::TrimOptions;
-use bevy_airtens::{Kite, Particle, PhysicsEngine, PhysicsSettings};
+use bevy_airtens::{Kite, ParticleHandle, PhysicsEngine, PhysicsSettings};
 
 /// The mode viewer's state. Call [`ModeViewer::toggle`] (the `kite`
 /// example binds M, the panel has a button).
@@ -102,7 +102,7 @@ pub(crate) fn open_or_close(
     engine: Option<Res<PhysicsEngine>>,
     settings: Option<ResMut<PhysicsSettings>>,
     kites: Query<Entity, With<Kite>>,
-    mut drawn: Query<(&Particle, &mut InterpolatedPosition)>,
+    mut drawn: Query<(&ParticleHandle, &mut InterpolatedPosition)>,
 ) {
     let (Some(engine), Some(mut settings)) = (engine, settings) else {
         return;
@@ -115,8 +115,10 @@ pub(crate) fn open_or_close(
             settings.paused = shown.was_paused;
         }
         for (entity, ..) in &shown.particles {
-            if let Ok((particle, mut at)) = drawn.get_mut(*entity) {
-                *at = InterpolatedPosition::at(particle.position);
+            if let Ok((handle, mut at)) = drawn.get_mut(*entity)
+                && let Some(position) = engine.particle_position(handle)
+            {
+                *at = InterpolatedPosition::at(position);
             }
         }
         return;

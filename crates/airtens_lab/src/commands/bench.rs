@@ -350,10 +350,12 @@ fn changes_bench(lab: &Lab, b: &BenchArgs) -> Result<(), String> {
     );
     let md = format!(
         "Changes to the world ({}, N = {}, the chosen step, one core): the plugin's systems \
-         per 64 Hz tick, the engine's step in it, and the extra time of the tick a kite or an \
-         obstacle is spawned or despawned in (medians of {} changes each).\n\n{}",
+         per 64 Hz tick, the engine's step in it, their ratio in the same tick (medians of {} \
+         plain ticks), and the extra time of the tick a kite or an obstacle is spawned or \
+         despawned in (medians of {} changes each).\n\n{}",
         lab.design.name,
         b.scaling_nodes,
+        5 * b.repeats.max(1),
         b.repeats.max(1),
         airtens_lab::changes::change_markdown(&rows)
     );
