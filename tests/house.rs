@@ -1,4 +1,5 @@
-//! The house stays legible: no function in the workspace is over 150 lines,
+//! The house stays legible: no function in the workspace (or the Python
+//! package's Rust) is over 150 lines,
 //! and the core has at most ten modules at its root, each in lib.rs's index.
 
 use std::fs;
@@ -106,7 +107,7 @@ fn long_functions(text: &str, most: usize) -> Vec<(usize, String, usize)> {
 #[test]
 fn no_function_is_over_150_lines() {
     let mut files = Vec::new();
-    for dir in ["src", "crates", "tests", "examples"] {
+    for dir in ["src", "crates", "tests", "examples", "python/src"] {
         rust_files(&root().join(dir), &mut files);
     }
     assert!(files.len() > 100, "{} files", files.len());
