@@ -8,8 +8,8 @@ use crate::wind::WindArgs;
 use airtens_physics::Vector3;
 use airtens_physics::design::KitePose;
 use airtens_physics::sim::{
-    ErrorKind, KiteId, KiteSample, ScopedThreads, Settings, Simulation, StepConditions, StepRule,
-    margins,
+    ErrorKind, Integrator, KiteId, KiteSample, ScopedThreads, Settings, Simulation, StepConditions,
+    StepRule, margins,
 };
 use numpy::ndarray::Array2;
 use numpy::{IntoPyArray, PyArray1, PyArray2, PyReadonlyArray1};
@@ -130,10 +130,15 @@ impl World {
     /// `shear` `("power", exponent, reference height m)` or `("log",
     /// roughness m, reference height m)`; `seed` seeds the gusts and the
     /// turbulence. `ramp_up` (s) raises the wind from zero (default: the
-    /// first kite's design's).
+    /// first kite's design's). The engine's settings: `integrator`
+    /// (`"implicit"`, the implicit rods, or `"explicit"`, symplectic Euler at
+    /// a much shorter step), `gravity` (m/s^2, down), `air_density`
+    /// (kg/m^3), `ground` (the plane y = 0) and `islands` (kites far apart
+    /// step in parallel).
     #[new]
     #[pyo3(signature = (wind = 6.0, *, gusts = None, turbulence = None, turbulence_grid = None,
-        shear = None, seed = 0, dt = None, tick = 1.0 / 64.0, ramp_up = None, ground = true,
+        shear = None, seed = 0, dt = None, tick = 1.0 / 64.0, ramp_up = None,
+        integrator = "implicit", gravity = 9.81, air_density = 1.225, ground = true,
         islands = true))]
     #[allow(clippy::too_many_arguments)]
     fn new(
@@ -146,9 +151,28 @@ impl World {
         dt: Option<f64>,
         tick: f64,
         ramp_up: Option<f64>,
+        integrator: &str,
+        gravity: f64,
+        air_density: f64,
         ground: bool,
         islands: bool,
     ) -> PyResult<World> {
+        let integrator = match integrator {
+            "implicit" => Integrator::ImplicitRods,
+            "explicit" => Integrator::SymplecticEuler,
+            other => {
+                return Err(value_error(format!(
+                    "integrator: \"implicit\" or \"explicit\", not {other:?}"
+                )));
+            }
+        };
+        for (name, x) in [("gravity", gravity), ("air_density", air_density)] {
+            if !(x.is_finite() && x >= 0.0) {
+                return Err(value_error(format!(
+                    "{name} must be finite and not negative, not {x}"
+                )));
+            }
+        }
         if let Some(dt) = dt
             && !(dt.is_finite() && dt > 0.0)
         {
@@ -171,6 +195,9 @@ impl World {
         };
         let mut sim = Simulation::new(Settings {
             dt: dt.unwrap_or(tick),
+            integrator,
+            gravity: Vector3::new(0.0, -gravity, 0.0),
+            air_density,
             ground,
             islands,
             ..Settings::default()

@@ -167,3 +167,24 @@ def test_the_pi_angle_hold_steers_toward_its_target():
     assert hold.input(20.0, 1 / 64) < hold.input(0.0, 1 / 64)
     with pytest.raises(ValueError):
         airtens.AngleHold(target=float("nan"))
+
+
+def test_the_engine_settings_reach_the_engine():
+    explicit = airtens.World(integrator="explicit")
+    explicit.add_kite(airtens.Design.reference())
+    explicit.step(1)
+    assert explicit.dt < 1e-3 < 1 / 64, explicit.dt
+    # In thinner air the sails pull less on the line.
+    tension = {}
+    for rho in (0.6, 1.225):
+        w, k = flown(5.0, air_density=rho)
+        tension[rho] = w.sample(k)["tether_tension"]
+    assert tension[0.6] < 0.7 * tension[1.225], tension
+    # Gravity pulls it lower on its line at the same wind.
+    light, k = flown(5.0, gravity=1.0)
+    heavy, _ = flown(5.0, gravity=20.0)
+    assert light.sample(k)["elevation"] > heavy.sample(k)["elevation"]
+    with pytest.raises(ValueError, match="integrator"):
+        airtens.World(integrator="rk4")
+    with pytest.raises(ValueError, match="gravity"):
+        airtens.World(gravity=float("nan"))
