@@ -66,6 +66,7 @@ pub(crate) struct TetherRuntime {
     pub drag: crate::forces::line::LineDrag,
     pub reel_rate: f64,
     pub limits: MotorLimits,
+    pub winch: Option<crate::structure::winch::Winch>,
     pub tension: f64,
     pub length: f64,
     /// The pull on the anchor, N.

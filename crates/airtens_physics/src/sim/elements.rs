@@ -242,6 +242,12 @@ pub struct Tether {
     pub reel_rate: f64,
     /// Reel speed limit and length limits.
     pub reel: MotorLimits,
+    /// A winch the line pays out from (`None`: it reels at `reel_rate`):
+    /// the drum turns under the line's tension against its motor's torque
+    /// set point, and the paid-out length follows it (within the length
+    /// limits; `reel_rate` is then unused). Its speed, force, power and
+    /// energies are written by the step.
+    pub winch: Option<crate::structure::winch::Winch>,
     /// The line's cross-flow drag (each segment in the wind at its middle).
     pub drag: crate::forces::line::LineDrag,
     /// Tension at the held end in the last substep, N (written by the
@@ -270,6 +276,7 @@ impl Tether {
             spring,
             reel_rate: 0.0,
             reel,
+            winch: None,
             drag: crate::forces::line::LineDrag::NONE,
             tension: 0.0,
             length: 0.0,

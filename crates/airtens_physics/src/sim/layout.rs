@@ -496,6 +496,7 @@ fn lay_out_tethers(
                 drag: t.drag,
                 reel_rate: 0.0,
                 limits: t.reel,
+                winch: t.winch,
                 tension: 0.0,
                 length: 0.0,
                 pull: Vector3::zeros(),
@@ -790,6 +791,7 @@ impl Buffers {
                 t.drag = tether.drag;
                 t.reel_rate = tether.reel_rate;
                 t.limits = tether.reel;
+                t.winch = tether.winch;
                 t.anchor = tether.anchor;
                 t.anchor_velocity = tether.anchor_velocity;
             }
@@ -831,6 +833,7 @@ impl Buffers {
                 tether.tension = t.tension;
                 tether.length = t.length;
                 tether.pull = t.pull;
+                tether.winch = t.winch;
             }
         }
     }

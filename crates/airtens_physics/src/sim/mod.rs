@@ -757,6 +757,7 @@ impl Simulation {
             );
         }
         self.buffers.load_elements(&self.elements, &self.settings);
+        self.refuse_bad_winches();
         self.refresh_obstacles();
         let sweep = self.settings.dt * steps as f64;
         for o in self.buffers.obstacles.iter_mut().filter(|o| o.moving) {
@@ -871,6 +872,29 @@ impl Simulation {
     /// since the last advance (their placement, material and shape): one
     /// that became unusable is left out with an error (once: it is taken
     /// back when it is fixed).
+    /// Takes a winch whose machine is not physical off its tether (the line
+    /// then holds its length), saying why once: the next store writes the
+    /// tether back without it.
+    fn refuse_bad_winches(&mut self) {
+        for t in &mut self.buffers.tethers {
+            let Some(why) = t.winch.as_ref().and_then(|w| w.machine.problem()) else {
+                continue;
+            };
+            t.winch = None;
+            let label = self
+                .elements
+                .tethers
+                .get(t.id)
+                .map_or("", |e| e.label.as_str());
+            self.events.errors.push(SimulationError {
+                kind: ErrorKind::InvalidTether,
+                element: ElementId::Tether(t.id),
+                time: self.time,
+                message: format!("tether '{label}': {why}; its winch is off"),
+            });
+        }
+    }
+
     fn refresh_obstacles(&mut self) {
         let mut touched = std::mem::take(&mut self.touched_obstacles);
         // A moving obstacle's copy moves with the steps: every advance

@@ -264,7 +264,9 @@ impl Buffers {
         }
     }
 
-    /// Motors move cable rest lengths toward their targets; tethers reel.
+    /// Motors move cable rest lengths toward their targets; tethers reel
+    /// (at their rate, or as their winch's drum turns under the line's
+    /// tension of the last substep; at a length limit the drum stops).
     fn drive_actuators(&mut self) {
         let dt = self.dt;
         for c in &mut self.cables {
@@ -273,9 +275,17 @@ impl Buffers {
             }
         }
         for t in &mut self.tethers {
-            let rate = t.reel_rate.clamp(-t.limits.max_speed, t.limits.max_speed);
+            let rate = match &mut t.winch {
+                Some(w) => w.step(t.tension, dt),
+                None => t.reel_rate.clamp(-t.limits.max_speed, t.limits.max_speed),
+            };
             let goal = t.params.rest_length + rate * dt;
             t.params.rest_length = goal.clamp(t.limits.min_length, t.limits.max_length);
+            if let Some(w) = &mut t.winch
+                && goal != t.params.rest_length
+            {
+                w.speed = 0.0;
+            }
         }
     }
 

@@ -5,6 +5,7 @@
 //! - [`material`]: rods as a builder buys them (a tube of a material);
 //! - [`attachment`]: points that sit between two particles (positions along a rod);
 //! - [`motor`]: a length actuator with a speed limit and end stops;
+//! - [`winch`]: a torque-controlled drum the tether pays out from;
 //! - [`blueprint`]: a named, validated description of a structure;
 //! - [`presets`]: ready-made structures (the bench kite).
 
@@ -15,3 +16,4 @@ pub mod motor;
 pub mod parabola;
 pub mod presets;
 pub mod rod;
+pub mod winch;

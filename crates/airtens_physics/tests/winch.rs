@@ -1,0 +1,127 @@
+//! A kite on a winch: the tether pays out as the drum turns under the line's
+//! tension against the motor's torque, and the winch measures the force,
+//! the reel speed, the power and the energy.
+
+use airtens_physics::Vector3;
+use airtens_physics::design::{KiteDesign, KitePose};
+use airtens_physics::sim::{ErrorKind, KiteId, Settings, Simulation, TetherId};
+use airtens_physics::structure::winch::{Winch, WinchMachine};
+
+const MACHINE: WinchMachine = WinchMachine {
+    radius: 0.1,
+    inertia: 0.02,
+    coulomb_friction: 0.2,
+    viscous_friction: 0.01,
+    max_torque: 100.0,
+    max_speed: 40.0,
+};
+
+/// The reference kite after 5 s of flight at 64 Hz, and its tether.
+fn flying() -> (Simulation, KiteId, TetherId) {
+    let design = KiteDesign::load(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../assets/kites/reference.kite.ron"
+    ))
+    .unwrap();
+    let anchor = Vector3::zeros();
+    let pose = KitePose::launch(&design, anchor, Vector3::x());
+    let mut sim = Simulation::new(Settings {
+        dt: 1.0 / 64.0,
+        ..Settings::default()
+    });
+    let id = sim.add_kite(&design.build(&pose, anchor).unwrap());
+    sim.advance(5 * 64);
+    let tether = sim.kite(id).unwrap().parts().tether;
+    (sim, id, tether)
+}
+
+fn on_winch(sim: &mut Simulation, tether: TetherId, torque: f64) {
+    let t = sim.tether_mut(tether).unwrap();
+    t.reel.max_length = 60.0;
+    t.reel.min_length = 5.0;
+    t.winch = Some(Winch {
+        torque,
+        ..Winch::new(MACHINE)
+    });
+}
+
+#[test]
+fn a_light_holding_torque_pays_the_line_out_and_generates() {
+    let (mut sim, _, tether) = flying();
+    let before = sim.tether(tether).unwrap().spring.rest_length;
+    let tension = sim.tether(tether).unwrap().tension;
+    // Holding back half the line's torque.
+    on_winch(&mut sim, tether, 0.5 * tension * MACHINE.radius);
+    sim.advance(2 * 64);
+    let t = sim.tether(tether).unwrap();
+    let w = t.winch.unwrap();
+    let paid = t.spring.rest_length - before;
+    assert!(paid > 0.5, "paid out {paid} m");
+    assert!(w.reel_speed() > 0.0 && w.force > 0.0);
+    // The line's work is the force times what it paid out, near enough
+    // (the force varies as the kite gives way).
+    assert!(w.energy > 0.0 && w.motor_energy > 0.0, "{w:?}");
+    let mean_force = w.energy / paid;
+    assert!(
+        (0.3 * tension..1.5 * tension).contains(&mean_force),
+        "{mean_force} N against {tension} N"
+    );
+    // What the drum gained is what the line gave less the motor and friction.
+    let balance = w.energy - w.motor_energy - w.friction_energy - w.kinetic_energy();
+    assert!(balance.abs() < 1e-6 * w.energy, "{balance}");
+}
+
+#[test]
+fn a_torque_above_the_line_s_reels_it_in_against_the_kite() {
+    let (mut sim, _, tether) = flying();
+    let before = sim.tether(tether).unwrap().spring.rest_length;
+    let tension = sim.tether(tether).unwrap().tension;
+    on_winch(&mut sim, tether, 2.0 * tension * MACHINE.radius);
+    sim.advance(64);
+    let t = sim.tether(tether).unwrap();
+    let w = t.winch.unwrap();
+    assert!(
+        t.spring.rest_length < before - 0.2,
+        "{} from {before}",
+        t.spring.rest_length
+    );
+    assert!(w.energy < 0.0, "the motor did the work: {w:?}");
+}
+
+#[test]
+fn at_its_longest_the_line_stops_the_drum() {
+    let (mut sim, _, tether) = flying();
+    on_winch(&mut sim, tether, 0.0);
+    sim.tether_mut(tether).unwrap().reel.max_length = 31.0;
+    sim.advance(4 * 64);
+    let t = sim.tether(tether).unwrap();
+    assert_eq!(t.spring.rest_length, 31.0);
+    assert!(t.winch.unwrap().speed.abs() < 1e-9, "{:?}", t.winch);
+}
+
+#[test]
+fn a_winch_with_a_bad_machine_is_taken_off_naming_the_field_and_the_line_holds() {
+    let (mut sim, _, tether) = flying();
+    on_winch(&mut sim, tether, 0.0);
+    sim.tether_mut(tether)
+        .unwrap()
+        .winch
+        .as_mut()
+        .unwrap()
+        .machine
+        .radius = 0.0;
+    let before = sim.tether(tether).unwrap().spring.rest_length;
+    let errors = sim.advance(1).errors.clone();
+    assert_eq!(errors.len(), 1, "{errors:?}");
+    assert_eq!(errors[0].kind, ErrorKind::InvalidTether);
+    assert!(
+        errors[0].message.contains("radius"),
+        "{}",
+        errors[0].message
+    );
+    sim.advance(64);
+    assert!(sim.advance(1).errors.is_empty(), "said once");
+    let t = sim.tether(tether).unwrap();
+    assert!(t.winch.is_none());
+    assert_eq!(t.spring.rest_length, before);
+}
