@@ -24,6 +24,19 @@
     ``-distance / 30 deg`` per step to the point that advances along the
     path at a fixed rate; otherwise as AngleHold (60 s).
 
+``airtens/Pumping-v0``
+    Fly a pumping cycle: the kite's tether pays out from a torque-controlled
+    winch (drum 0.1 m, up to 60 N m, the line between 20 and 100 m).
+
+    * Observation (float32, 6): the elevation over 90 deg, the steering
+      angle over 30 deg, the tether length over 100 m, the reel speed over
+      10 m/s, the tether tension over 500 N, the steering input.
+    * Action (float32, 2): the steering input in [-1, 1], and the winch's
+      torque from 0 (-1) to 60 N m (+1), which holds the line back.
+    * Reward: the mechanical energy the line delivered at the drum this
+      step over 100 J (``F v dt``; negative while the winch reels in).
+    * Terminated on a crash; truncated after 60 s.
+
 ``AngleHoldVector``
     ``AngleHold`` for ``num_envs`` kites in one world, stepped together in
     one call (a Gymnasium ``VectorEnv``; observations ``(num_envs, 5)``,
@@ -53,6 +66,12 @@ SPACING = 40.0
 
 FIELDS = ["steering_angle", "elevation", "steering_input"]
 """The sample fields an angle-hold observation is made of."""
+
+PUMPING_FIELDS = ["elevation", "steering_angle", "tether_length", "reel_speed", "tether_tension", "steering_input"]
+"""The sample fields a pumping observation is made of."""
+
+WINCH_TORQUE = 60.0
+"""The pumping winch's largest motor torque, N m (its drum: 0.1 m)."""
 
 OBSERVATION_BOUND = 10.0
 """Every observation is scaled to about [-1, 1] and clipped to this."""
@@ -193,6 +212,37 @@ class FigureEightEnv(_OneKite):
         return self._observation(), reward, crashed, truncated, {}
 
 
+class PumpingEnv(_OneKite):
+    """Fly a pumping cycle on a winch: reel out under load, reel in light
+    (see the module's docs)."""
+
+    def __init__(self, max_seconds: float = 60.0, wind: float = 6.0, nodes: int = 10):
+        super().__init__(6, max_seconds, wind, nodes)
+        self.action_space = spaces.Box(-1.0, 1.0, shape=(2,), dtype=np.float32)
+        self.energy = 0.0
+
+    def _observation(self) -> np.ndarray:
+        e, a, length, v, f, u = self.world.observe(PUMPING_FIELDS)[0]
+        return self._clipped([e / 90.0, a / 30.0, length / 100.0, v / 10.0, f / 500.0, u])
+
+    def reset(self, *, seed: int | None = None, options: dict | None = None):
+        super().reset(seed=seed)
+        self._launch()
+        self.world.set_winch(0, max_torque=WINCH_TORQUE, min_length=20.0, max_length=100.0)
+        self.energy = 0.0
+        return self._observation(), {}
+
+    def step(self, action):
+        action = np.asarray(action, dtype=np.float64).reshape(2)
+        torque = 0.5 * (float(np.clip(action[1], -1.0, 1.0)) + 1.0) * WINCH_TORQUE
+        self.world.set_winch_torque(0, torque)
+        crashed = self._fly(action[:1])
+        energy = float(self.world.observe(["winch_energy"])[0, 0])
+        reward, truncated = self._end((energy - self.energy) / 100.0, crashed)
+        self.energy = energy
+        return self._observation(), reward, crashed, truncated, {"energy": energy}
+
+
 class AngleHoldVector(gym.vector.VectorEnv):
     """``AngleHold`` for ``num_envs`` kites in one world, stepped together
     in one call: observations ``(num_envs, 5)``, actions ``(num_envs, 1)``.
@@ -273,3 +323,4 @@ def pid_policy(env: AngleHoldEnv) -> AngleHold:
 
 gym.register(id="airtens/AngleHold-v0", entry_point=AngleHoldEnv, vector_entry_point=AngleHoldVector)
 gym.register(id="airtens/FigureEight-v0", entry_point=FigureEightEnv)
+gym.register(id="airtens/Pumping-v0", entry_point=PumpingEnv)

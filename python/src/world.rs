@@ -11,6 +11,7 @@ use airtens_physics::sim::{
     ErrorKind, Integrator, KiteId, KiteSample, ScopedThreads, Settings, Simulation, StepConditions,
     StepRule, margins,
 };
+use airtens_physics::structure::winch::{Winch, WinchMachine};
 use numpy::ndarray::Array2;
 use numpy::{IntoPyArray, PyArray1, PyArray2, PyReadonlyArray1};
 use pyo3::exceptions::{PyIndexError, PyRuntimeError};
@@ -19,7 +20,7 @@ use pyo3::types::PyDict;
 
 /// The scalar fields of a kite's sample, by name: what `World.sample`
 /// holds beside its vectors and what `World.observe` stacks.
-pub const SAMPLE_FIELDS: [&str; 16] = [
+pub const SAMPLE_FIELDS: [&str; 20] = [
     "time",
     "elevation",
     "steering_angle",
@@ -36,11 +37,26 @@ pub const SAMPLE_FIELDS: [&str; 16] = [
     "smallest_margin",
     "frozen",
     "crashed",
+    "tether_length",
+    "reel_speed",
+    "winch_power",
+    "winch_energy",
 ];
 
-/// One scalar of a sample (see [`SAMPLE_FIELDS`]); `wind` is the mean wind.
-fn field(s: &KiteSample, name: &str, wind: &Vector3) -> Option<f64> {
+/// One scalar of a sample (see [`SAMPLE_FIELDS`]); `wind` is the mean wind,
+/// `tether` the kite's tether (for its length and winch).
+fn field(
+    s: &KiteSample,
+    name: &str,
+    wind: &Vector3,
+    tether: Option<&airtens_physics::sim::Tether>,
+) -> Option<f64> {
+    let winch = tether.and_then(|t| t.winch);
     Some(match name {
+        "tether_length" => tether.map_or(f64::NAN, |t| t.spring.rest_length),
+        "reel_speed" => winch.map_or(0.0, |w| w.reel_speed()),
+        "winch_power" => winch.map_or(0.0, |w| w.power),
+        "winch_energy" => winch.map_or(0.0, |w| w.energy),
         "time" => s.time,
         "elevation" => s.elevation,
         "steering_angle" => s.steering_angle,
@@ -98,6 +114,13 @@ impl World {
             .kite(id)
             .and_then(|k| k.sample())
             .ok_or_else(|| PyRuntimeError::new_err(format!("kite {index} has no sample yet")))
+    }
+
+    /// The kite's tether element.
+    fn tether_of(&self, index: usize) -> PyResult<Option<&airtens_physics::sim::Tether>> {
+        let id = self.kite(index)?;
+        let tether = self.sim.kite(id).expect("live").parts().tether;
+        Ok(self.sim.tether(tether))
     }
 
     /// The step the next advance takes, s.
@@ -313,9 +336,10 @@ impl World {
     fn sample<'py>(&self, py: Python<'py>, kite: usize) -> PyResult<Bound<'py, PyDict>> {
         let s = self.sample_of(kite)?;
         let wind = self.sim.wind().spec.mean();
+        let tether = self.tether_of(kite)?;
         let d = PyDict::new(py);
         for name in SAMPLE_FIELDS {
-            d.set_item(name, field(s, name, &wind))?;
+            d.set_item(name, field(s, name, &wind, tether))?;
         }
         for (name, v) in [
             ("centre_of_mass", s.centre_of_mass),
@@ -352,8 +376,9 @@ impl World {
         let mut flat = Vec::with_capacity(self.kites.len() * fields.len());
         for k in 0..self.kites.len() {
             let s = self.sample_of(k)?;
+            let tether = self.tether_of(k)?;
             for f in &fields {
-                flat.push(field(s, f, &wind).ok_or_else(|| {
+                flat.push(field(s, f, &wind, tether).ok_or_else(|| {
                     value_error(format!(
                         "no sample field {f:?}; the fields are {SAMPLE_FIELDS:?}"
                     ))
@@ -408,6 +433,83 @@ impl World {
             t.reel_rate = rate;
         }
         Ok(())
+    }
+
+    /// Puts the kite's tether on a torque-controlled winch (see
+    /// `airtens_physics::structure::winch`): a drum of `radius` m and
+    /// `inertia` kg m^2 with Coulomb (N m) and viscous (N m s/rad) friction,
+    /// the motor's `max_torque` (N m) and `max_speed` (rad/s), the line
+    /// between `min_length` and `max_length` m. Its torque starts at what
+    /// holds the line's tension now. A bad field raises `ValueError`
+    /// naming it.
+    #[pyo3(signature = (kite, *, radius = 0.1, inertia = 0.05, coulomb_friction = 0.5,
+        viscous_friction = 0.05, max_torque = 100.0, max_speed = 60.0, min_length = 10.0,
+        max_length = 200.0))]
+    #[allow(clippy::too_many_arguments)]
+    fn set_winch(
+        &mut self,
+        kite: usize,
+        radius: f64,
+        inertia: f64,
+        coulomb_friction: f64,
+        viscous_friction: f64,
+        max_torque: f64,
+        max_speed: f64,
+        min_length: f64,
+        max_length: f64,
+    ) -> PyResult<()> {
+        let machine = WinchMachine {
+            radius,
+            inertia,
+            coulomb_friction,
+            viscous_friction,
+            max_torque,
+            max_speed,
+        };
+        if let Some(why) = machine.problem() {
+            return Err(value_error(why));
+        }
+        if !(min_length.is_finite()
+            && max_length.is_finite()
+            && 0.0 < min_length
+            && min_length < max_length)
+        {
+            return Err(value_error(format!(
+                "winch lengths: 0 < min_length < max_length, not {min_length} and {max_length}"
+            )));
+        }
+        let id = self.kite(kite)?;
+        let tether = self.sim.kite(id).expect("live").parts().tether;
+        if let Some(t) = self.sim.tether_mut(tether) {
+            t.reel.min_length = min_length;
+            t.reel.max_length = max_length;
+            t.winch = Some(Winch {
+                torque: (t.tension * radius).min(max_torque),
+                ..Winch::new(machine)
+            });
+        }
+        Ok(())
+    }
+
+    /// Sets the kite's winch's motor torque, N m (positive holds the line
+    /// back; clamped to the machine's). Raises if it has no winch.
+    fn set_winch_torque(&mut self, kite: usize, torque: f64) -> PyResult<()> {
+        if !torque.is_finite() {
+            return Err(value_error(format!(
+                "winch torque must be finite, not {torque}"
+            )));
+        }
+        let id = self.kite(kite)?;
+        let tether = self.sim.kite(id).expect("live").parts().tether;
+        match self.sim.tether_mut(tether).and_then(|t| t.winch.as_mut()) {
+            Some(w) => {
+                w.torque = torque;
+                Ok(())
+            }
+            None => Err(PyRuntimeError::new_err(format!(
+                "kite {kite} has no winch: set_winch first"
+            ))),
+        }
     }
 
     /// A kite's tether length now, m.

@@ -188,3 +188,22 @@ def test_the_engine_settings_reach_the_engine():
         airtens.World(integrator="rk4")
     with pytest.raises(ValueError, match="gravity"):
         airtens.World(gravity=float("nan"))
+
+
+def test_a_winch_pays_the_line_out_under_its_tension_and_measures_the_energy():
+    w, k = flown(3.0)
+    start = w.sample(k)
+    assert start["reel_speed"] == 0.0 and start["winch_energy"] == 0.0
+    w.set_winch(k, max_length=60.0)
+    w.set_winch_torque(k, 0.5 * start["tether_tension"] * 0.1)
+    w.step(2 * 64)
+    s = w.sample(k)
+    assert s["tether_length"] > start["tether_length"] + 0.5
+    assert s["reel_speed"] > 0.0 and s["winch_energy"] > 0.0 and s["winch_power"] > 0.0
+    with pytest.raises(ValueError, match="radius"):
+        w.set_winch(k, radius=0.0)
+    with pytest.raises(ValueError, match="min_length"):
+        w.set_winch(k, min_length=50.0, max_length=40.0)
+    fresh, j = flown(0.1)
+    with pytest.raises(RuntimeError, match="no winch"):
+        fresh.set_winch_torque(j, 1.0)

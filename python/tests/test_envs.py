@@ -9,7 +9,7 @@ import airtens
 from airtens.envs import AngleHoldVector
 
 
-@pytest.mark.parametrize("name", ["airtens/AngleHold-v0", "airtens/FigureEight-v0"])
+@pytest.mark.parametrize("name", ["airtens/AngleHold-v0", "airtens/FigureEight-v0", "airtens/Pumping-v0"])
 def test_each_environment_is_registered_and_passes_the_checker(name):
     env = gym.make(name)
     check_env(env.unwrapped, skip_render_check=True)
@@ -20,7 +20,8 @@ def rollout(env, seed, steps=200):
     out = [obs]
     rewards = []
     for k in range(steps):
-        obs, r, term, trunc, _ = env.step(np.array([np.sin(k / 20.0)], dtype=np.float32))
+        action = np.full(env.action_space.shape, np.sin(k / 20.0), dtype=np.float32)
+        obs, r, term, trunc, _ = env.step(action)
         out.append(obs)
         rewards.append(r)
         if term or trunc:
@@ -28,7 +29,7 @@ def rollout(env, seed, steps=200):
     return np.array(out), np.array(rewards)
 
 
-@pytest.mark.parametrize("name", ["airtens/AngleHold-v0", "airtens/FigureEight-v0"])
+@pytest.mark.parametrize("name", ["airtens/AngleHold-v0", "airtens/FigureEight-v0", "airtens/Pumping-v0"])
 def test_reset_with_a_seed_gives_the_same_episode_bit_for_bit(name):
     env = gym.make(name).unwrapped
     a, ra = rollout(env, 7)
@@ -70,3 +71,15 @@ def test_the_vector_environment_steps_every_kite_in_one_call():
     assert len(set(info["target"])) == 4
     again, _ = v.reset(seed=2)
     assert np.array_equal(first, again)
+
+
+def test_the_pumping_environment_pays_out_under_load_and_costs_energy_to_reel_in():
+    env = gym.make("airtens/Pumping-v0", max_seconds=4.0).unwrapped
+    check_env(env, skip_render_check=True)
+    env.reset(seed=1)
+    out = sum(env.step(np.array([0.0, -0.6], dtype=np.float32))[1] for _ in range(128))
+    out_length = env.world.sample(0)["tether_length"]
+    assert out > 0.0, "reeling out under load delivers energy"
+    back = sum(env.step(np.array([0.0, 1.0], dtype=np.float32))[1] for _ in range(64))
+    assert back < 0.0, "reeling in against the kite costs energy"
+    assert env.world.sample(0)["tether_length"] < out_length
