@@ -43,14 +43,10 @@ pub const SAMPLE_FIELDS: [&str; 20] = [
     "winch_energy",
 ];
 
-/// One scalar of a sample (see [`SAMPLE_FIELDS`]); `wind` is the mean wind,
-/// `tether` the kite's tether (for its length and winch).
-fn field(
-    s: &KiteSample,
-    name: &str,
-    wind: &Vector3,
-    tether: Option<&airtens_physics::sim::Tether>,
-) -> Option<f64> {
+/// One scalar of a sample (see [`SAMPLE_FIELDS`]); `tether` is the kite's
+/// tether (for its length and winch). The airspeed is the apparent wind's
+/// length at the centre of mass (turbulence and shear included).
+fn field(s: &KiteSample, name: &str, tether: Option<&airtens_physics::sim::Tether>) -> Option<f64> {
     let winch = tether.and_then(|t| t.winch);
     Some(match name {
         "tether_length" => tether.map_or(f64::NAN, |t| t.spring.rest_length),
@@ -69,7 +65,7 @@ fn field(
         "vx" => s.velocity.x,
         "vy" => s.velocity.y,
         "vz" => s.velocity.z,
-        "airspeed" => (wind - s.velocity).norm(),
+        "airspeed" => s.airspeed(),
         "smallest_margin" => margins::smallest(&s.margins).map_or(f64::INFINITY, |m| m.margin()),
         "frozen" => f64::from(u8::from(matches!(
             s.state,
@@ -335,15 +331,15 @@ impl World {
     /// `"Crashed"`, ...).
     fn sample<'py>(&self, py: Python<'py>, kite: usize) -> PyResult<Bound<'py, PyDict>> {
         let s = self.sample_of(kite)?;
-        let wind = self.sim.wind().spec.mean();
         let tether = self.tether_of(kite)?;
         let d = PyDict::new(py);
         for name in SAMPLE_FIELDS {
-            d.set_item(name, field(s, name, &wind, tether))?;
+            d.set_item(name, field(s, name, tether))?;
         }
         for (name, v) in [
             ("centre_of_mass", s.centre_of_mass),
             ("velocity", s.velocity),
+            ("apparent_wind", s.apparent_wind),
             ("tether", s.tether),
             ("normal", s.normal),
         ] {
@@ -372,13 +368,12 @@ impl World {
         py: Python<'py>,
         fields: Vec<String>,
     ) -> PyResult<Bound<'py, PyArray2<f64>>> {
-        let wind = self.sim.wind().spec.mean();
         let mut flat = Vec::with_capacity(self.kites.len() * fields.len());
         for k in 0..self.kites.len() {
             let s = self.sample_of(k)?;
             let tether = self.tether_of(k)?;
             for f in &fields {
-                flat.push(field(s, f, &wind, tether).ok_or_else(|| {
+                flat.push(field(s, f, tether).ok_or_else(|| {
                     value_error(format!(
                         "no sample field {f:?}; the fields are {SAMPLE_FIELDS:?}"
                     ))

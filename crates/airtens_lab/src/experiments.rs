@@ -232,11 +232,14 @@ impl Lab {
     }
 
     /// `design` as the lab flies it: its rods at [`Lab::nodes`], and the
-    /// foil model of `--foil-model` when one is given.
+    /// foil model of `--foil-model` on every sail when one is given.
     pub fn fly_as(&self, design: KiteDesign) -> KiteDesign {
         let mut design = design.with_nodes(self.nodes);
         if let Some(model) = self.foil_model {
             design.foil_model = model;
+            for f in &mut design.foils {
+                f.model = None;
+            }
         }
         design
     }

@@ -193,39 +193,56 @@ fn figure_eights_are_flown_measured_and_a_bad_path_is_refused() {
         "--out",
         out,
         "--design",
-        "assets/kites/eights.kite.ron",
-        "--dt",
-        "0.004",
+        "assets/kites/power.kite.ron",
         "track",
         "--figure-eight",
-        "--authority",
-        "28",
-        "--delay",
-        "1.5",
+        "--winds",
+        "steady",
     ];
     let mut args = common.to_vec();
-    args.extend(["--minutes", "1"]);
+    args.extend([
+        "--centre-elevation",
+        "30",
+        "--width",
+        "50",
+        "--height",
+        "16",
+        "--minutes",
+        "3",
+    ]);
     let (code, stderr) = lab(&args);
     assert_eq!(code, 0, "{stderr}");
     let md = std::fs::read_to_string(dir.join("eights.md")).unwrap();
-    // Steady wind by course: at least two loops in a minute, a few degrees
-    // off the path at most, no crash.
+    // The power kite by course in steady wind at the chosen step: round the
+    // eight's both lobes, up at the ends, about three times faster than the
+    // wind in the middle, near the point it should be at.
     let row = md
         .lines()
-        .find(|l| l.starts_with("| steady wind | by course |"))
+        .find(|l| l.starts_with("| steady wind | 1 | by course |"))
         .expect("a row");
     let cells: Vec<&str> = row.split('|').map(str::trim).collect();
-    let loops: u32 = cells[3].parse().unwrap();
-    let error: f64 = cells[4].parse().unwrap();
-    assert!(loops >= 2, "{row}");
-    assert!(error < 3.0, "{row}");
-    assert_eq!(cells[7], "no", "{row}");
+    let number = |k: usize| cells[k].parse::<f64>().unwrap();
+    assert!(number(4) >= 2.0, "loops: {row}");
+    assert!(number(5) < 4.0, "phase error: {row}");
+    assert!(number(6) <= number(5), "nearest-point error: {row}");
+    assert!(number(7) >= 0.8 && number(8) >= 0.8, "cover: {row}");
+    for turns in [cells[9], cells[10]] {
+        let (up, down) = turns.split_once('/').unwrap();
+        let (up, down): (u32, u32) = (up.parse().unwrap(), down.parse().unwrap());
+        assert!(up >= 1 && down == 0, "end turns: {row}");
+    }
+    assert!(number(11) >= 2.5, "speed ratio: {row}");
+    assert_eq!(cells[14], "no", "{row}");
     let csv = std::fs::read_to_string(dir.join("eights.csv")).unwrap();
     assert!(
-        csv.lines().count() > 4 * 400,
-        "ten samples a second, four runs"
+        csv.lines().count() > 2 * 1700,
+        "ten samples a second, two runs"
     );
     assert!(dir.join("eights.png").exists());
+    // Winds and seeds are for the eights only.
+    let (code, stderr) = lab(&["--out", out, "track", "--winds", "steady"]);
+    assert_eq!(code, 2, "{stderr}");
+    assert!(stderr.contains("--figure-eight"), "{stderr}");
     for (bad, says) in [
         (["--width", "0"], "width"),
         (["--centre-elevation", "2"], "ground"),

@@ -301,3 +301,36 @@ fn too_little_wind_and_a_solve_that_stops_are_named() {
             .all(|(_, p)| p.position.iter().all(|v| v.is_finite()))
     );
 }
+
+/// The power kite (issue 26) trims with a lift-to-drag ratio of at least 4
+/// and every mode decaying, from 6 to 12 m/s; with its rear sails as flat
+/// plates like the front ones (no tail) the ratio is higher but a lateral
+/// swing grows.
+#[test]
+fn the_power_kite_trims_at_a_lift_to_drag_ratio_over_4_and_is_stable() {
+    for speed in [6.0, 8.0, 12.0] {
+        let (mut sim, id) = kite("power", speed, Settings::default());
+        let s = sim.kite_stability(id, &TrimOptions::default()).unwrap();
+        let aero = sim.kite_aero_in_mean_wind(id).unwrap();
+        assert!(aero.lift_to_drag() >= 4.0, "{speed} m/s: {aero:?}");
+        assert!(s.is_stable(), "{speed} m/s: {:?}", s.least_damped());
+        // The trim's apparent wind is the mean wind: the kite is at rest.
+        let sample = sim.kite(id).unwrap().sample().unwrap();
+        assert!((sample.apparent_wind - Vector3::x() * speed).norm() < 1e-9);
+    }
+    let (mut sim, id) = kite("power", 6.0, Settings::default());
+    let foils = sim.kite(id).unwrap().parts().foils.clone();
+    for f in foils {
+        sim.foil_mut(f).unwrap().model = airtens_physics::forces::foil::FoilModel::FlatPlate;
+    }
+    let s = sim.kite_stability(id, &TrimOptions::default()).unwrap();
+    let aero = sim.kite_aero_in_mean_wind(id).unwrap();
+    assert!(aero.lift_to_drag() > 4.45, "{aero:?}");
+    let worst = s.least_damped_flight_mode().unwrap();
+    assert!(
+        worst.mode.growth_rate() > 0.0
+            && worst.kind == airtens_physics::analysis::ModeKind::LateralSwing,
+        "{}",
+        worst.describe()
+    );
+}

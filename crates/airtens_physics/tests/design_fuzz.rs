@@ -15,7 +15,7 @@ use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use support::numbers;
 
-const DESIGNS: [(&str, &str); 4] = [
+const DESIGNS: [(&str, &str); 5] = [
     (
         "reference",
         include_str!("../../../assets/kites/reference.kite.ron"),
@@ -31,6 +31,10 @@ const DESIGNS: [(&str, &str); 4] = [
     (
         "eights",
         include_str!("../../../assets/kites/eights.kite.ron"),
+    ),
+    (
+        "power",
+        include_str!("../../../assets/kites/power.kite.ron"),
     ),
 ];
 

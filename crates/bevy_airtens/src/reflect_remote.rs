@@ -254,6 +254,9 @@ pub struct KiteSampleReflect {
     /// Velocity of the centre of mass, m/s.
     #[reflect(ignore)]
     pub velocity: airtens_physics::Vector3,
+    /// The apparent wind at the centre of mass, m/s.
+    #[reflect(ignore)]
+    pub apparent_wind: airtens_physics::Vector3,
     /// From the anchor to the tether's end, m.
     #[reflect(ignore)]
     pub tether: airtens_physics::Vector3,

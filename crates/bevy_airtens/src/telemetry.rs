@@ -73,6 +73,17 @@ impl KiteSample {
         to_bevy(&self.engine.velocity)
     }
 
+    /// The apparent wind at the centre of mass (the wind there minus its
+    /// velocity), m/s.
+    pub fn apparent_wind(&self) -> DVec3 {
+        to_bevy(&self.engine.apparent_wind)
+    }
+
+    /// The kite's airspeed: the apparent wind's length, m/s.
+    pub fn airspeed(&self) -> f64 {
+        self.engine.apparent_wind.norm()
+    }
+
     /// From the anchor to the tether's end, m.
     pub fn tether(&self) -> DVec3 {
         to_bevy(&self.engine.tether)

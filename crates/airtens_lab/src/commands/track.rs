@@ -2,7 +2,7 @@
 //! input in steady wind and gusts, or figure-eights (`--figure-eight`).
 
 use super::options::*;
-use airtens_lab::checked::{above, within};
+use airtens_lab::checked::{above, count, within};
 use clap::Args;
 
 /// The angle hold's step response, or figure-eights.
@@ -20,20 +20,32 @@ pub struct Track {
     pub wind: WindOptions,
     #[command(flatten)]
     pub gusts: GustOptions,
+    #[command(flatten)]
+    pub winds: WindsOption,
+    #[command(flatten)]
+    pub turbulence: TurbulenceOptions,
+    #[command(flatten)]
+    pub grid: TurbulenceGridOptions,
 }
 
 impl Track {
     /// Runs the command.
     pub fn run(&self) -> Result<(), String> {
-        let (lab, a) = (
-            &self.groups.lab(
-                Some(&self.foil),
-                Some(&self.step),
-                Some(&self.wind),
-                Some(&self.gusts),
-            )?,
-            &self.args,
-        );
+        let lab = &LabOptions {
+            kite: Some(&self.groups.kite),
+            foil: Some(&self.foil),
+            step: Some(&self.step),
+            seed: Some(&self.groups.seed),
+            threads: Some(&self.groups.threads),
+            wind: Some(&self.wind),
+            gusts: Some(&self.gusts),
+            turbulence: Some(&self.turbulence),
+            grid: Some(&self.grid),
+            output: Some(&self.groups.output),
+            ..LabOptions::default()
+        }
+        .lab()?;
+        let a = &self.args;
         let TrackArgs {
             target,
             authority,
@@ -47,6 +59,7 @@ impl Track {
             period,
             look_ahead,
             minutes,
+            seeds,
         } = a;
         let tuning = airtens_lab::track::Tuning {
             authority: *authority,
@@ -70,11 +83,26 @@ impl Track {
                 look_ahead: *look_ahead,
                 tuning,
                 duration: airtens_lab::eights::JOIN_AT + 60.0 * minutes,
+                winds: self.winds.winds(
+                    self.step.dt,
+                    &[
+                        airtens_lab::experiments::WindCase::Steady,
+                        airtens_lab::experiments::WindCase::Gusts,
+                    ],
+                )?,
+                seeds: *seeds,
             };
             let md = airtens_lab::eights::eights_study(lab, &plan)?;
             print!("{md}");
             super::wrote(lab, &["eights.csv", "eights.md", "eights.png"]);
             return Ok(());
+        }
+        if self.winds.winds.is_some() || *seeds != 1 {
+            return Err(format!(
+                "{}--winds and --seeds are for --figure-eight; the step response flies steady \
+                 wind and gusts",
+                airtens_lab::sweep::USAGE
+            ));
         }
         if !target.is_finite() || *target == 0.0 {
             return Err(format!("--target must be finite and not 0, got {target}"));
@@ -124,4 +152,8 @@ pub struct TrackArgs {
     /// Minutes of figure-eights (after the 20 s climb).
     #[arg(long, default_value_t = 10.0, value_parser = above(0.0, 1e5, "minutes"))]
     pub minutes: f64,
+    /// Figure-eights: wind seeds from --seed on, in every wind but the
+    /// steady one.
+    #[arg(long, default_value_t = 1, value_parser = count(1u64, 10_000))]
+    pub seeds: u64,
 }

@@ -71,6 +71,7 @@ impl Trim {
             },
             start.elapsed().as_secs_f64() * 1e3
         );
+        print_aero(&sim, id);
         println!(
             "| mode | frequency (Hz) | damping ratio | growth (1/s) | lateral | elevation | radial | roll | pitch | yaw | deformation |"
         );
@@ -98,6 +99,42 @@ impl Trim {
             );
         }
         Ok(())
+    }
+}
+
+/// The kite's lift, drag and lift-to-drag ratio at the trim, and each sail's
+/// angle of attack and coefficients.
+fn print_aero(sim: &airtens_physics::sim::Simulation, id: airtens_physics::sim::KiteId) {
+    let Some(aero) = sim.kite_aero_in_mean_wind(id) else {
+        return;
+    };
+    let rho = sim.settings().air_density;
+    println!(
+        "sails at the trim: lift {:.2} N, drag {:.2} N, lift-to-drag ratio {:.2} \
+         (C_L {:.3}, C_D {:.3} on {:.2} m^2), mean angle of attack {:.2} deg",
+        aero.lift,
+        aero.drag,
+        aero.lift_to_drag(),
+        aero.lift_coefficient(rho),
+        aero.drag_coefficient(rho),
+        aero.area,
+        aero.mean_angle_of_attack()
+    );
+    println!("| sail | angle of attack (deg) | aspect ratio | C_L | C_D | C_L / C_D |");
+    println!("|---|---|---|---|---|---|");
+    for sail in &aero.sails {
+        match &sail.aero {
+            Some(a) => println!(
+                "| {} | {:.2} | {:.2} | {:.3} | {:.3} | {:.2} |",
+                sail.label,
+                a.alpha.to_degrees(),
+                a.aspect,
+                a.c_l,
+                a.c_d,
+                a.c_l / a.c_d
+            ),
+            None => println!("| {} | edge-on | | | | |", sail.label),
+        }
     }
 }
 

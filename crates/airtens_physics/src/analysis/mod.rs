@@ -28,10 +28,12 @@
 //! assert!(stability.is_stable());
 //! ```
 
+pub mod aero;
 pub mod kite_modes;
 pub mod linear;
 pub mod trim;
 
+pub use aero::{KiteAero, SailAero};
 pub use kite_modes::{
     FLIGHT_MODE_MAX_HZ, KiteMode, KiteStability, ModeKind, MotionShares, StabilityError,
 };

@@ -3,7 +3,9 @@
 //! - [`pid`]: a PID with output limits and anti-windup, and the
 //!   steering-angle hold built on it;
 //! - [`guidance`]: where a kite is on the wind window, a figure-eight path
-//!   and the course controller that follows it.
+//!   and the course controller that follows it;
+//! - [`eight_score`]: how well a flown track follows a figure-eight.
 
+pub mod eight_score;
 pub mod guidance;
 pub mod pid;

@@ -191,7 +191,7 @@ impl KiteDesign {
                 corners: f.corners.clone().map(|c| point_ref(&c)),
                 split_masses: None,
                 mass: 0.0,
-                model: self.foil_model,
+                model: f.model.unwrap_or(self.foil_model),
             });
         }
         let t = &self.tether;

@@ -73,7 +73,8 @@ pub struct KiteDesign {
     /// Triangular sails.
     pub foils: Vec<FoilDesign>,
     /// The sails' lift and drag coefficients: `Report` (the report's, the
-    /// default) or `FlatPlate` (a low-aspect-ratio plate that stalls).
+    /// default) or `FlatPlate` (a low-aspect-ratio plate that stalls); a
+    /// sail may name its own.
     #[serde(default)]
     pub foil_model: crate::forces::foil::FoilModel,
     /// Sail mass, kg, spread over the foils by area (a third of each foil's at each corner).
@@ -190,6 +191,10 @@ pub struct FoilDesign {
     pub name: String,
     /// Its three corners.
     pub corners: [At; 3],
+    /// Its own lift and drag coefficients, overriding the design's
+    /// `foil_model` (a draggier tail sail on a kite of flat plates, say).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub model: Option<crate::forces::foil::FoilModel>,
 }
 
 /// The tether from a ground anchor to the kite.
@@ -377,6 +382,35 @@ pub(crate) mod tests {
         let d = reference();
         let again = KiteDesign::from_ron(&d.to_ron(), "written").unwrap();
         assert_eq!(d, again);
+    }
+
+    /// A sail that names its own model gets it; the others keep the
+    /// design's, and the file round-trips.
+    #[test]
+    fn a_sail_may_name_its_own_model() {
+        use crate::forces::foil::FoilModel;
+        let text = edited(
+            r#"Rod("spine", 0.4444444444444444))),
+    ],"#,
+            r#"Rod("spine", 0.4444444444444444)), model: Some(FlatPlate)),
+    ],"#,
+        );
+        let d = KiteDesign::from_ron(&text, "tail.kite.ron").unwrap();
+        let models: Vec<(String, FoilModel)> = launched(&d)
+            .blueprint
+            .foils
+            .iter()
+            .map(|(f, _)| (f.name.clone(), f.model))
+            .collect();
+        for (name, model) in &models {
+            let own = if name == "rear-left" {
+                FoilModel::FlatPlate
+            } else {
+                FoilModel::Report
+            };
+            assert_eq!(*model, own, "{models:?}");
+        }
+        assert_eq!(KiteDesign::from_ron(&d.to_ron(), "written").unwrap(), d);
     }
 
     /// The reference text with `from` replaced by `to` (which must occur once).

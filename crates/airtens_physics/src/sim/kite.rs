@@ -188,6 +188,10 @@ pub struct KiteSample {
     pub centre_of_mass: Vector3,
     /// Velocity of the centre of mass, m/s.
     pub velocity: Vector3,
+    /// The apparent wind: the wind at the centre of mass in the last step
+    /// (after a trim, the mean wind) minus the centre of mass's velocity,
+    /// m/s. Its length is the kite's airspeed.
+    pub apparent_wind: Vector3,
     /// From the anchor to the tether's end, m.
     pub tether: Vector3,
     /// Tether tension, N.
@@ -229,6 +233,7 @@ impl Clone for KiteSample {
             time,
             centre_of_mass,
             velocity,
+            apparent_wind,
             tether,
             tether_tension,
             elevation,
@@ -243,6 +248,7 @@ impl Clone for KiteSample {
         self.time = *time;
         self.centre_of_mass = *centre_of_mass;
         self.velocity = *velocity;
+        self.apparent_wind = *apparent_wind;
         self.tether = *tether;
         self.tether_tension = *tether_tension;
         self.elevation = *elevation;
@@ -257,6 +263,11 @@ impl Clone for KiteSample {
 }
 
 impl KiteSample {
+    /// The kite's airspeed: the apparent wind's length, m/s.
+    pub fn airspeed(&self) -> f64 {
+        self.apparent_wind.norm()
+    }
+
     /// CSV column names for a kite with these cable names.
     pub fn csv_header(cable_names: &[String]) -> Vec<String> {
         let mut h: Vec<String> = [
@@ -391,6 +402,7 @@ impl Kite {
         e: &Elements,
         time: f64,
         mean_wind: &Vector3,
+        wind_at: &dyn Fn(&Vector3) -> Vector3,
         touching: &Touching,
     ) -> Option<KiteCrash> {
         let parts = &self.parts;
@@ -445,6 +457,7 @@ impl Kite {
             time,
             centre_of_mass: com,
             velocity: momentum / mass,
+            apparent_wind: wind_at(&com) - momentum / mass,
             tether: tether_vec,
             tether_tension: tension,
             elevation: elevation(&tether_vec),
@@ -529,6 +542,7 @@ mod tests {
             time: 1.5,
             centre_of_mass: Vector3::new(1.0, 2.0, 3.0),
             velocity: Vector3::new(-1.0, 0.5, 0.0),
+            apparent_wind: Vector3::new(7.0, -0.5, 0.2),
             tether: Vector3::new(20.0, 25.0, 1.0),
             tether_tension: 230.0,
             elevation: 51.0,

@@ -835,7 +835,9 @@ impl Simulation {
         }
         self.buffers.store(&mut self.elements);
         let mean_wind = self.wind.spec.mean();
-        let (elements, time) = (&self.elements, self.time);
+        let (elements, time, wind) = (&self.elements, self.time, &self.wind);
+        let sample = wind.last_sample();
+        let wind_at = |p: &crate::Vector3| wind.at(&sample, p, time);
         let Events {
             ground_contacts,
             obstacle_contacts,
@@ -844,7 +846,7 @@ impl Simulation {
         } = &mut self.events;
         let touching = kite::Touching::new(ground_contacts, obstacle_contacts);
         self.kites.for_each_mut(|id, kite| {
-            let crash = kite.measure(id, elements, time, &mean_wind, &touching);
+            let crash = kite.measure(id, elements, time, &mean_wind, &wind_at, &touching);
             crashes.extend(crash);
         });
         &self.events
@@ -944,8 +946,12 @@ impl Simulation {
     pub(crate) fn measure_kites(&mut self) {
         let mean_wind = self.wind.spec.mean();
         let (elements, time) = (&self.elements, self.time);
+        let mean = self.wind.mean_part();
+        let sample = mean.mean_sample();
+        let wind_at = |p: &crate::Vector3| mean.at(&sample, p, time);
         self.kites.for_each_mut(|id, kite| {
-            kite.measure(id, elements, time, &mean_wind, &kite::Touching::default());
+            let touching = kite::Touching::default();
+            kite.measure(id, elements, time, &mean_wind, &wind_at, &touching);
         });
     }
 
