@@ -159,3 +159,45 @@ fn a_figure_eight_pilot_flies_loops_across_the_window() {
     fly(&mut app, 0.1);
     assert_eq!(app.world().get::<KiteSteering>(kite).unwrap().input, input);
 }
+
+/// `KiteSteering::depower` reaches the engine: the power kite's depower
+/// cable is let out by its stroke, the sample says so, and the kite pulls
+/// less than its twin at depower 0.
+#[test]
+fn the_depower_input_lets_the_bridle_out_and_the_kite_pulls_less() {
+    let design = airtens::physics::design::KiteDesign::load(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/assets/kites/power.kite.ron"
+    ))
+    .expect("power loads");
+    let tension_after = |depower: f64| {
+        let mut app = airtens_harness::headless_app(1.0 / 64.0, 1);
+        app.insert_resource(Wind::steady(6.0).with_seed(1));
+        let kite = app
+            .world_mut()
+            .spawn_kite_design(&design, DVec3::ZERO, DVec3::X)
+            .expect("builds");
+        app.world_mut()
+            .get_mut::<KiteSteering>(kite)
+            .unwrap()
+            .depower = depower;
+        for _ in 0..30 * 64 {
+            app.update();
+        }
+        let k = app.world().get::<Kite>(kite).unwrap().clone();
+        assert_eq!(k.depower.len(), 1);
+        let leg = k.depower[0];
+        let rest = app.world().get::<Cable>(leg.cable).unwrap().rest_length;
+        let expected = leg.rest_length + leg.gain * depower * k.depower_stroke;
+        assert!((rest - expected).abs() < 1e-9, "{rest} against {expected}");
+        let s = app.world().get::<KiteSample>(kite).unwrap();
+        assert_eq!(s.depower_input, depower);
+        assert_eq!(s.state, FlightState::Flying);
+        s.tether_tension
+    };
+    let (powered, depowered) = (tension_after(0.0), tension_after(1.0));
+    assert!(
+        depowered < 0.6 * powered,
+        "{depowered} N against {powered} N"
+    );
+}

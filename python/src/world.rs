@@ -20,13 +20,14 @@ use pyo3::types::PyDict;
 
 /// The scalar fields of a kite's sample, by name: what `World.sample`
 /// holds beside its vectors and what `World.observe` stacks.
-pub const SAMPLE_FIELDS: [&str; 20] = [
+pub const SAMPLE_FIELDS: [&str; 21] = [
     "time",
     "elevation",
     "steering_angle",
     "tether_tension",
     "oscillation",
     "steering_input",
+    "depower_input",
     "x",
     "y",
     "z",
@@ -59,6 +60,7 @@ fn field(s: &KiteSample, name: &str, tether: Option<&airtens_physics::sim::Tethe
         "tether_tension" => s.tether_tension,
         "oscillation" => s.oscillation,
         "steering_input" => s.steering_input,
+        "depower_input" => s.depower_input,
         "x" => s.centre_of_mass.x,
         "y" => s.centre_of_mass.y,
         "z" => s.centre_of_mass.z,
@@ -397,6 +399,27 @@ impl World {
             )));
         }
         self.sim.kite_mut(id).expect("live").input = input.clamp(-1.0, 1.0);
+        Ok(())
+    }
+
+    /// Sets a kite's depower input, in `[0, 1]` (clamped): 0 flies its
+    /// design's trim, 1 lets its depower cables out by their stroke. A
+    /// design without a depower actuator is refused.
+    fn set_depower(&mut self, kite: usize, depower: f64) -> PyResult<()> {
+        let id = self.kite(kite)?;
+        if !depower.is_finite() {
+            return Err(value_error(format!(
+                "depower input must be finite, not {depower}"
+            )));
+        }
+        let k = self.sim.kite_mut(id).expect("live");
+        if k.parts().depower.is_empty() {
+            return Err(value_error(format!(
+                "kite {kite} ('{}') has no depower actuator",
+                k.parts().name
+            )));
+        }
+        k.depower = depower.clamp(0.0, 1.0);
         Ok(())
     }
 

@@ -122,6 +122,27 @@ def test_reeling_out_lengthens_the_tether():
     assert w.tether_length(k) > before + 0.5
 
 
+def test_depower_lets_the_power_kite_pull_less_and_a_kite_without_it_is_refused():
+    from pathlib import Path
+
+    power = airtens.Design.load(
+        str(Path(__file__).parents[2] / "assets" / "kites" / "power.kite.ron")
+    )
+    tensions = []
+    for depower in (0.0, 1.0):
+        w = airtens.World(wind=6.0)
+        k = w.add_kite(power)
+        w.set_depower(k, depower)
+        w.step(30 * 64)
+        s = w.sample(k)
+        assert s["depower_input"] == depower
+        tensions.append(s["tether_tension"])
+    assert tensions[1] < 0.6 * tensions[0]
+    w, k = flown(0.1)
+    with pytest.raises(ValueError, match="no depower actuator"):
+        w.set_depower(k, 1.0)
+
+
 def test_a_batch_steps_in_one_call_and_observes_as_one_array():
     w = airtens.World()
     for i in range(8):

@@ -145,7 +145,7 @@ pub fn many_kites_app(
         let kite = world
             .spawn_kite_design(&design, anchor, DVec3::X)
             .expect("the design builds");
-        world.entity_mut(kite).insert(KiteSteering { input: 1.0 });
+        world.entity_mut(kite).insert(KiteSteering::new(1.0));
     }
     app
 }

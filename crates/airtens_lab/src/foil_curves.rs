@@ -8,40 +8,64 @@ use airtens_physics::forces::foil::{FoilModel, flat_plate_stall_angle};
 /// The aspect ratios drawn.
 pub const ASPECTS: [f64; 3] = [0.5, 1.0, 2.0];
 
-/// Where each sail of the lab's kite flies on the curves: its name, angle
-/// of attack (degrees) and aspect ratio, averaged over the last 10 of
-/// `seconds` of steady flight (neutral steering).
-pub fn operating_points(lab: &Lab, seconds: f64) -> Vec<(String, f64, f64)> {
+/// Where a kite's sails fly on the curves, averaged over the last 10 s of a
+/// steady flight.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct OperatingPoints {
+    /// Each sail's name, angle of attack (degrees) and aspect ratio.
+    pub sails: Vec<(String, f64, f64)>,
+    /// The length of the sails' lifts summed (each across the wind it
+    /// felt), N.
+    pub lift: f64,
+    /// The length of their drags summed (each along it), N.
+    pub drag: f64,
+}
+
+/// Where each sail of the lab's kite flies on the curves, averaged over the
+/// last 10 of `seconds` of steady flight (neutral steering) at `depower`.
+pub fn operating_points(lab: &Lab, seconds: f64, depower: f64) -> OperatingPoints {
     use bevy::prelude::*;
-    use bevy_airtens::Foil;
+    use bevy_airtens::{Foil, KiteSteering};
     let f = lab.flight(
         lab.design.size,
         crate::experiments::WindCase::Steady,
         seconds,
     );
-    let (mut app, _) = f.app();
+    let (mut app, kite) = f.app();
+    if let Some(mut steering) = app.world_mut().get_mut::<KiteSteering>(kite) {
+        steering.depower = depower;
+    }
     let tick = f.tick;
     let ticks = (seconds / tick).ceil() as usize;
     let from = ticks.saturating_sub((10.0 / tick) as usize);
-    let mut sums: Vec<(String, f64, f64)> = Vec::new();
+    let mut points = OperatingPoints::default();
     for i in 0..ticks {
+        let (mut lift, mut drag) = (Vec3::ZERO.as_dvec3(), Vec3::ZERO.as_dvec3());
         app.update();
         if i < from {
             continue;
         }
         let mut q = app.world_mut().query::<(&Name, &Foil)>();
         for (k, (name, foil)) in q.iter(app.world()).enumerate() {
-            if sums.len() <= k {
-                sums.push((name.to_string(), 0.0, 0.0));
+            if points.sails.len() <= k {
+                points.sails.push((name.to_string(), 0.0, 0.0));
             }
-            sums[k].1 += foil.state.alpha.to_degrees();
-            sums[k].2 += foil.state.aspect;
+            points.sails[k].1 += foil.state.alpha.to_degrees();
+            points.sails[k].2 += foil.state.aspect;
+            lift += foil.state.lift;
+            drag += foil.state.drag;
         }
+        points.lift += lift.length();
+        points.drag += drag.length();
     }
     let n = (ticks - from).max(1) as f64;
-    sums.into_iter()
-        .map(|(name, a, r)| (name, a / n, r / n))
-        .collect()
+    for s in &mut points.sails {
+        s.1 /= n;
+        s.2 /= n;
+    }
+    points.lift /= n;
+    points.drag /= n;
+    points
 }
 
 /// Writes `foils.csv` and `foils.png`: `C_L` and `C_D` of the report's

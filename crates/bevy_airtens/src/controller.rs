@@ -23,11 +23,15 @@
 
 use crate::clock::SimulationClock;
 use crate::convert::to_core;
-use crate::kite::KiteSteering;
+use crate::kite::{Kite, KiteSteering};
 use crate::telemetry::KiteSample;
+use crate::tether::Tether;
+use crate::winch::TetherWinch;
 use crate::wind::Wind;
 use airtens_physics::control::guidance::{FigureEight, FigureEightGuidance};
 use airtens_physics::control::pid::AngleHold;
+use airtens_physics::control::pumping::{PumpingCycle, PumpingInput, PumpingPlan};
+use airtens_physics::structure::winch::WinchMachine;
 use bevy::prelude::*;
 
 /// Where controllers run: in the physics' schedule, before
@@ -146,5 +150,75 @@ pub(crate) fn fly_figure_eights(
             continue;
         }
         steering.input = pilot.0.input(&sample.tether, &sample.velocity, &wind, dt);
+    }
+}
+
+/// Flies pumping cycles ([`airtens_physics::control::pumping`]): reel-out in
+/// figure-eights with the winch holding the line at a force, depowered
+/// reel-in, and again. It writes its kite's steering and depower inputs and
+/// sets the [`TetherWinch`] on the kite's tether (inserting one of its
+/// machine if the tether has none). `0.phase()` and `0.cycles()` say where
+/// it is and what each finished cycle delivered.
+#[derive(Component, Reflect, Clone, Debug, PartialEq)]
+#[reflect(opaque)]
+#[reflect(Component, Debug, PartialEq, Clone)]
+pub struct PumpingPilot {
+    /// The cycle.
+    pub cycle: PumpingCycle,
+    /// The winch it puts on a tether that has none.
+    pub machine: WinchMachine,
+}
+
+impl PumpingPilot {
+    /// Flies `plan` on a winch of `machine`, or says what is wrong with the
+    /// plan.
+    pub fn new(plan: PumpingPlan, machine: WinchMachine) -> Result<Self, String> {
+        Ok(PumpingPilot {
+            cycle: PumpingCycle::new(plan)?,
+            machine,
+        })
+    }
+}
+
+/// Each pumping pilot writes its kite's inputs and its winch's torque from
+/// the last sample and the winch's state, over the simulated time since the
+/// last tick.
+pub(crate) fn fly_pumping_cycles(
+    mut commands: Commands,
+    clock: Res<SimulationClock>,
+    wind: Res<Wind>,
+    mut last: Local<Option<f64>>,
+    mut kites: Query<(&mut PumpingPilot, &Kite, &KiteSample, &mut KiteSteering)>,
+    mut tethers: Query<(&Tether, Option<&mut TetherWinch>)>,
+) {
+    let Some(dt) = since_last_tick(&clock, &mut last) else {
+        return;
+    };
+    let wind = to_core(wind.direction);
+    for (mut pilot, kite, sample, mut steering) in &mut kites {
+        let Ok((tether, winch)) = tethers.get_mut(kite.tether) else {
+            continue;
+        };
+        let Some(mut winch) = winch else {
+            commands
+                .entity(kite.tether)
+                .insert(TetherWinch::new(pilot.machine));
+            continue;
+        };
+        if sample.time <= 0.0 {
+            continue;
+        }
+        let input = PumpingInput {
+            tether: sample.tether,
+            velocity: sample.velocity,
+            wind,
+            length: tether.rest_length,
+            force: winch.0.force,
+            energy: winch.0.energy,
+        };
+        let command = pilot.cycle.update(&input, dt);
+        steering.input = command.steering;
+        steering.depower = command.depower;
+        winch.hold_force(command.winch_force);
     }
 }

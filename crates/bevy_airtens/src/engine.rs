@@ -18,6 +18,7 @@ use crate::registry::{Changes, Kind, Registry};
 use crate::rod::Rod;
 use crate::telemetry::KiteFlight;
 use crate::tether::{GroundAnchor, Tether};
+use crate::winch::TetherWinch;
 use crate::wind::Wind;
 use airtens_physics::analysis::{KiteStability, StabilityError, TrimOptions};
 use airtens_physics::forces::spring::SpringParams;
@@ -805,6 +806,18 @@ impl PhysicsEngine {
             .find(|t| t.0 == kite.tether)
             .map(|t| t.1)
             .ok_or(kite.tether)?;
+        let driven = |cables: &[crate::kite::SteeredCable]| {
+            cables
+                .iter()
+                .map(|s| {
+                    Ok::<_, Entity>(SteeredCable {
+                        cable: cable(s.cable)?,
+                        gain: s.gain,
+                        rest_length: s.rest_length,
+                    })
+                })
+                .collect::<Result<Vec<_>, _>>()
+        };
         Ok(KiteParts {
             name: kite.design.clone(),
             size: kite.size,
@@ -832,18 +845,10 @@ impl PhysicsEngine {
                 .map(|&f| m.foil.get(&f).copied().ok_or(f))
                 .collect::<Result<_, _>>()?,
             tether,
-            steering: kite
-                .steering
-                .iter()
-                .map(|s| {
-                    Ok::<_, Entity>(SteeredCable {
-                        cable: cable(s.cable)?,
-                        gain: s.gain,
-                        rest_length: s.rest_length,
-                    })
-                })
-                .collect::<Result<_, _>>()?,
+            steering: driven(&kite.steering)?,
             stroke: kite.stroke,
+            depower: driven(&kite.depower)?,
+            depower_stroke: kite.depower_stroke,
             limits: kite.limits.clone(),
         })
     }
@@ -933,7 +938,8 @@ pub(crate) fn sync_in(
     rods: Query<(Entity, &Rod), Changed<Rod>>,
     cables: ChangedCables,
     foils: Query<(Entity, Ref<Foil>), Changed<Foil>>,
-    tethers: Query<Ref<Tether>>,
+    tethers: Query<(Ref<Tether>, Option<Ref<TetherWinch>>)>,
+    mut unwinched: RemovedComponents<TetherWinch>,
     anchors: Query<Ref<GroundAnchor>>,
     kites: Query<(&KiteSteering, &KiteFlight)>,
     obstacles: ChangedObstacles,
@@ -1005,8 +1011,9 @@ pub(crate) fn sync_in(
             r.model = f.model;
         }
     }
+    let unwinched: Vec<Entity> = unwinched.read().collect();
     for &(e, id, anchor) in &maps.tethers {
-        let (Ok(t), Some(r)) = (tethers.get(e), sim.tether_mut(id)) else {
+        let (Ok((t, winch)), Some(r)) = (tethers.get(e), sim.tether_mut(id)) else {
             continue;
         };
         if by_game(t.last_changed()) {
@@ -1014,6 +1021,20 @@ pub(crate) fn sync_in(
             r.drag = line_drag(&t);
             r.reel_rate = t.reel_rate;
             r.reel = reel(&t);
+        }
+        match winch {
+            // New: taken whole. Changed by the game: its set point and
+            // machine (the drum's state is the engine's).
+            Some(w) if w.is_added() || r.winch.is_none() => r.winch = Some(w.0),
+            Some(w) if by_game(w.last_changed()) => {
+                if let Some(running) = &mut r.winch {
+                    running.torque = w.0.torque;
+                    running.machine = w.0.machine;
+                }
+            }
+            Some(_) => {}
+            None if unwinched.contains(&e) => r.winch = None,
+            None => {}
         }
         if let Ok(a) = anchors.get(anchor)
             && by_game(a.last_changed())
@@ -1025,6 +1046,7 @@ pub(crate) fn sync_in(
     for &(e, id) in &maps.kites {
         if let (Ok((steering, state)), Some(k)) = (kites.get(e), sim.kite_mut(id)) {
             k.input = steering.input;
+            k.depower = steering.depower;
             k.state = **state;
         }
     }

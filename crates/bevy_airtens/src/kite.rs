@@ -52,13 +52,17 @@ pub struct Kite {
     pub steering: Vec<SteeredCable>,
     /// Change of rest length at full input and gain 1, m.
     pub stroke: f64,
+    /// The cables the depower actuator drives (none without one).
+    pub depower: Vec<SteeredCable>,
+    /// Change of rest length at full depower and gain 1, m.
+    pub depower_stroke: f64,
     /// What the rods (in `rods`' order) and the cables (in `cables`' order)
     /// can take, from the design.
     #[reflect(ignore)]
     pub limits: MemberLimits,
 }
 
-/// A cable the steering actuator drives.
+/// A cable the steering or the depower actuator drives.
 #[derive(Reflect, Clone, Copy, Debug, PartialEq)]
 pub struct SteeredCable {
     /// The cable.
@@ -69,8 +73,9 @@ pub struct SteeredCable {
     pub rest_length: f64,
 }
 
-/// The steering input of a kite, in `[-1, 1]` (clamped). Positive moves the
-/// kite to the right as seen from the anchor facing downwind. Set it before
+/// The steering input of a kite, in `[-1, 1]` (clamped), and its depower
+/// input, in `[0, 1]`. Positive steering moves the kite to the right as seen
+/// from the anchor facing downwind. Set them before
 /// the physics runs (in `Update`, or before [`crate::AirtensSystems::Prepare`]);
 /// the actuator's motor ramps the cables at its limited speed.
 #[derive(Component, Reflect, Clone, Copy, Debug, Default, PartialEq)]
@@ -78,6 +83,10 @@ pub struct SteeredCable {
 pub struct KiteSteering {
     /// Steering input in `[-1, 1]`.
     pub input: f64,
+    /// Depower input in `[0, 1]` (clamped): 0 flies the design's trim, 1
+    /// lets the depower cables out by their stroke. Nothing for a kite
+    /// without a depower actuator.
+    pub depower: f64,
 }
 
 impl KiteSteering {
@@ -85,10 +94,11 @@ impl KiteSteering {
     pub fn new(input: impl Into<f64>) -> Self {
         KiteSteering {
             input: input.into(),
+            depower: 0.0,
         }
     }
 
-    /// Sets the input (`f32` or `f64`), as from a game's axis.
+    /// Sets the steering input (`f32` or `f64`), as from a game's axis.
     pub fn set(&mut self, input: impl Into<f64>) {
         self.input = input.into();
     }

@@ -60,6 +60,7 @@ mod spawn;
 mod step;
 mod telemetry;
 mod tether;
+mod winch;
 mod wind;
 mod writeback;
 
@@ -67,7 +68,7 @@ pub use asset::{KiteAssetPlugin, KiteDesignAsset, KiteDesignLoader, KiteSpawnFai
 pub use attachment::Attachment;
 pub use cable::{Cable, CableActuator, CableHandle};
 pub use clock::SimulationClock;
-pub use controller::{ControlSystems, FigureEightPilot, SteeringAngleHold};
+pub use controller::{ControlSystems, FigureEightPilot, PumpingPilot, SteeringAngleHold};
 #[cfg(feature = "keyboard")]
 pub use controls::{KeyBindings, KeyboardSteered, KiteKeyboardPlugin, held_steering};
 pub use diagnostics::{
@@ -95,6 +96,7 @@ pub use telemetry::{
     MemberMargin,
 };
 pub use tether::{AnchorFollows, AnchorPull, GroundAnchor, Tether};
+pub use winch::TetherWinch;
 pub use wind::Wind;
 
 /// Re-export of the physics core.
@@ -126,6 +128,8 @@ fn register_types(app: &mut bevy::prelude::App) {
         .register_type::<KiteSample>()
         .register_type::<SteeringAngleHold>()
         .register_type::<FigureEightPilot>()
+        .register_type::<PumpingPilot>()
+        .register_type::<TetherWinch>()
         .register_type::<KiteTelemetry>()
         .register_type::<PhysicsSettings>()
         .register_type::<StepMode>()
@@ -144,14 +148,15 @@ pub mod prelude {
         ForceContext, ForceLaw, GroundAnchor, GroundContact, Integrator, Kite, KiteAssetPlugin,
         KiteCrashed, KiteDesignAsset, KiteFlight, KiteSample, KiteSpawnFailed, KiteSteering,
         KiteTelemetry, MarginKind, MemberMargin, Obstacle, ObstacleContact, ObstacleShape,
-        ObstacleShapes, Particle, PhysicsEngine, PhysicsSettings, Rod, RodContact, SimulationClock,
-        SimulationError, SpawnKite, SteeringAngleHold, StepLimit, StepMode, StepRule, Structure,
-        StructureFrozen, SyncParticle, SyncTransform, Tether, Wind, spawn_blueprint, spawn_kite,
-        spawn_kite_design,
+        ObstacleShapes, Particle, PhysicsEngine, PhysicsSettings, PumpingPilot, Rod, RodContact,
+        SimulationClock, SimulationError, SpawnKite, SteeringAngleHold, StepLimit, StepMode,
+        StepRule, Structure, StructureFrozen, SyncParticle, SyncTransform, Tether, TetherWinch,
+        Wind, spawn_blueprint, spawn_kite, spawn_kite_design,
     };
     #[cfg(feature = "keyboard")]
     pub use crate::{KeyBindings, KeyboardSteered, KiteKeyboardPlugin};
     pub use airtens_physics::control::guidance::{FigureEight, WindowPoint};
+    pub use airtens_physics::control::pumping::{PumpingPhase, PumpingPlan};
     pub use airtens_physics::design::{DesignError, KiteBlueprint, KiteDesign, KitePose};
     pub use airtens_physics::forces::foil::FoilModel;
     pub use airtens_physics::structure::blueprint::{
@@ -159,6 +164,7 @@ pub mod prelude {
         TetherEntry,
     };
     pub use airtens_physics::structure::rod::{RodPlacement, RodSpec};
+    pub use airtens_physics::structure::winch::{Winch, WinchMachine};
     pub use airtens_physics::wind::{Intensity, Shear, TurbulenceSpec, WindModel};
     pub use bevy::math::DVec3;
 }

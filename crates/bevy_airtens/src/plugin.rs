@@ -113,6 +113,7 @@ impl Plugin for AirtensPlugin {
             (
                 crate::controller::hold_steering_angles,
                 crate::controller::fly_figure_eights,
+                crate::controller::fly_pumping_cycles,
             )
                 .chain()
                 .in_set(crate::controller::ControlSystems),

@@ -270,6 +270,8 @@ pub struct KiteSampleReflect {
     pub oscillation: f64,
     /// Steering input in force, in `[-1, 1]`.
     pub steering_input: f64,
+    /// Depower input in force, in `[0, 1]`.
+    pub depower_input: f64,
     /// Every cable's tension, N.
     pub cable_tensions: Vec<f64>,
     /// The kite's windward normal.

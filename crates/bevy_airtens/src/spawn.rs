@@ -318,6 +318,16 @@ fn kite_component(parts: &KiteParts, ids: &BlueprintIds, spawned: &SpawnedParts)
         .iter()
         .position(|&t| t == parts.tether)
         .expect("a part");
+    let driven = |cables: &[airtens_physics::sim::SteeredCable]| -> Vec<SteeredCable> {
+        cables
+            .iter()
+            .map(|s| SteeredCable {
+                cable: cable(s.cable),
+                gain: s.gain,
+                rest_length: s.rest_length,
+            })
+            .collect()
+    };
     Kite {
         design: parts.name.clone(),
         size: parts.size,
@@ -340,16 +350,10 @@ fn kite_component(parts: &KiteParts, ids: &BlueprintIds, spawned: &SpawnedParts)
             .collect(),
         tether: spawned.tethers[tether],
         anchor: spawned.anchors[tether],
-        steering: parts
-            .steering
-            .iter()
-            .map(|s| SteeredCable {
-                cable: cable(s.cable),
-                gain: s.gain,
-                rest_length: s.rest_length,
-            })
-            .collect(),
+        steering: driven(&parts.steering),
         stroke: parts.stroke,
+        depower: driven(&parts.depower),
+        depower_stroke: parts.depower_stroke,
         limits: parts.limits.clone(),
     }
 }

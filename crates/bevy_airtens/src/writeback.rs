@@ -12,6 +12,7 @@ use crate::placement::{FollowsEngine, FrameCache, Parents, Placed};
 use crate::rod::Rod;
 use crate::telemetry::{KiteCrashed, KiteFlight, KiteSample, KiteTelemetry};
 use crate::tether::{AnchorPull, GroundAnchor, Tether};
+use crate::winch::TetherWinch;
 use crate::wind::Wind;
 use airtens_physics::sim::{ElementId, ErrorKind, Simulation};
 use bevy::math::DVec3;
@@ -42,7 +43,7 @@ pub(crate) fn write_back(
     mut particles: ParamSet<(StatedParticles, PlacedParticles)>,
     mut cables: Query<(&CableHandle, &mut Cable, Option<&mut CableActuator>)>,
     mut foils: Query<(&FoilHandle, &mut Foil)>,
-    mut tethers: Query<&mut Tether>,
+    mut tethers: Query<(&mut Tether, Option<&mut TetherWinch>)>,
     mut anchors: Query<
         (
             &GroundAnchor,
@@ -117,9 +118,12 @@ pub(crate) fn write_back(
         *pull = AnchorPull::default();
     }
     for &(e, id, anchor) in &maps.tethers {
-        let (Ok(mut tether), Some(r)) = (tethers.get_mut(e), sim.tether(id)) else {
+        let (Ok((mut tether, winch)), Some(r)) = (tethers.get_mut(e), sim.tether(id)) else {
             continue;
         };
+        if let (Some(mut w), Some(running)) = (winch, r.winch) {
+            w.0 = running;
+        }
         tether.rest_length = r.spring.rest_length;
         tether.tension = r.tension;
         tether.length = r.length;

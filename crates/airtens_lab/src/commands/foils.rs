@@ -38,13 +38,27 @@ impl Foils {
     pub fn run(&self) -> Result<(), String> {
         let lab = &self.lab()?;
         airtens_lab::foil_curves::foil_curves(lab)?;
-        println!(
-            "| sail of the {} m kite, steady {} m/s, 60 s | angle of attack (deg) | aspect ratio |",
-            lab.design.size, lab.wind_speed
-        );
-        println!("|---|---|---|");
-        for (name, alpha, aspect) in airtens_lab::foil_curves::operating_points(lab, 60.0) {
-            println!("| {name} | {alpha:.1} | {aspect:.2} |");
+        let depowers: &[f64] = if lab.design.depower.is_some() {
+            &[0.0, 1.0]
+        } else {
+            &[0.0]
+        };
+        for &depower in depowers {
+            let points = airtens_lab::foil_curves::operating_points(lab, 60.0, depower);
+            println!(
+                "| sail of the {} m kite, steady {} m/s, 60 s, depower {depower} | angle of attack (deg) | aspect ratio |",
+                lab.design.size, lab.wind_speed
+            );
+            println!("|---|---|---|");
+            for (name, alpha, aspect) in &points.sails {
+                println!("| {name} | {alpha:.1} | {aspect:.2} |");
+            }
+            println!(
+                "the sails at depower {depower}: lift {:.2} N, drag {:.2} N, lift over drag {:.2}\n",
+                points.lift,
+                points.drag,
+                points.lift / points.drag
+            );
         }
         super::wrote(lab, &["foils.csv", "foils.png"]);
         Ok(())

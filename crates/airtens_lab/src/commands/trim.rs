@@ -41,10 +41,19 @@ impl Trim {
             modes,
             below_hz,
             input,
+            depower,
         } = self.args.clone();
+        if depower != 0.0 && lab.design.depower.is_none() {
+            return Err(format!(
+                "{}--depower: design '{}' has no depower actuator",
+                airtens_lab::sweep::USAGE,
+                lab.design.name
+            ));
+        }
         let (mut sim, id) = airtens_lab::envelope::kite_sim(lab, lab.design.size, lab.wind_speed)?;
         if let Some(k) = sim.kite_mut(id) {
             k.input = input;
+            k.depower = depower;
         }
         let start = std::time::Instant::now();
         let s = sim
@@ -71,7 +80,29 @@ impl Trim {
             },
             start.elapsed().as_secs_f64() * 1e3
         );
-        print_aero(&sim, id);
+        print_aero(&sim, id, depower);
+        if lab.design.depower.is_some() {
+            // The other end of the depower's range, trimmed on its own.
+            let other = if depower < 1.0 { 1.0 } else { 0.0 };
+            let (mut sim, id) =
+                airtens_lab::envelope::kite_sim(lab, lab.design.size, lab.wind_speed)?;
+            if let Some(k) = sim.kite_mut(id) {
+                k.input = input;
+                k.depower = other;
+            }
+            match sim.trim(&airtens_physics::analysis::TrimOptions::default()) {
+                Ok(_) => {
+                    let s = sim.kite(id).and_then(|k| k.sample());
+                    println!(
+                        "at depower {other}: elevation {:.2} deg, tether tension {:.2} N",
+                        s.map_or(f64::NAN, |s| s.elevation),
+                        s.map_or(f64::NAN, |s| s.tether_tension)
+                    );
+                    print_aero(&sim, id, other);
+                }
+                Err(e) => println!("at depower {other}: no trim ({e})"),
+            }
+        }
         println!(
             "| mode | frequency (Hz) | damping ratio | growth (1/s) | lateral | elevation | radial | roll | pitch | yaw | deformation |"
         );
@@ -104,13 +135,17 @@ impl Trim {
 
 /// The kite's lift, drag and lift-to-drag ratio at the trim, and each sail's
 /// angle of attack and coefficients.
-fn print_aero(sim: &airtens_physics::sim::Simulation, id: airtens_physics::sim::KiteId) {
+fn print_aero(
+    sim: &airtens_physics::sim::Simulation,
+    id: airtens_physics::sim::KiteId,
+    depower: f64,
+) {
     let Some(aero) = sim.kite_aero_in_mean_wind(id) else {
         return;
     };
     let rho = sim.settings().air_density;
     println!(
-        "sails at the trim: lift {:.2} N, drag {:.2} N, lift-to-drag ratio {:.2} \
+        "sails at the trim, depower {depower}: lift {:.2} N, drag {:.2} N, lift-to-drag ratio {:.2} \
          (C_L {:.3}, C_D {:.3} on {:.2} m^2), mean angle of attack {:.2} deg",
         aero.lift,
         aero.drag,
@@ -150,4 +185,8 @@ pub struct TrimArgs {
     /// angle the kite holds).
     #[arg(long, default_value_t = 0.0, allow_negative_numbers = true, value_parser = within(-1.0, 1.0, ""))]
     pub input: f64,
+    /// Depower input held, in [0, 1], for a design with a depower actuator
+    /// (the other end of its range is trimmed too, for its sails).
+    #[arg(long, default_value_t = 0.0, value_parser = within(0.0, 1.0, ""))]
+    pub depower: f64,
 }

@@ -4,8 +4,11 @@
 //!   steering-angle hold built on it;
 //! - [`guidance`]: where a kite is on the wind window, a figure-eight path
 //!   and the course controller that follows it;
-//! - [`eight_score`]: how well a flown track follows a figure-eight.
+//! - [`eight_score`]: how well a flown track follows a figure-eight;
+//! - [`pumping`]: the pumping cycle of airborne wind energy (reel-out in
+//!   figure-eights, depowered reel-in) and its winch set points.
 
 pub mod eight_score;
 pub mod guidance;
 pub mod pid;
+pub mod pumping;

@@ -14,8 +14,9 @@ use crate::structure::blueprint::{
 use crate::structure::motor::MotorLimits;
 use crate::structure::rod::{RodPlacement, RodSpec};
 
-/// How the steering input drives the cables.
-#[derive(Clone, Debug, PartialEq)]
+/// How an actuator's input (the steering's or the depower's) drives its
+/// cables.
+#[derive(Clone, Debug, PartialEq, Default)]
 pub struct SteeringPlan {
     /// Driven cables: index into the blueprint's cables, gain, and rest length at zero input.
     pub cables: Vec<(usize, f64, f64)>,
@@ -39,6 +40,9 @@ pub struct KiteBlueprint {
     pub blueprint: Blueprint,
     /// The steering actuator.
     pub steering: SteeringPlan,
+    /// The depower actuator (no cables when the design has none; its
+    /// input is in `[0, 1]`).
+    pub depower: SteeringPlan,
     /// Index of the spine among the blueprint's rods.
     pub spine: usize,
     /// Index of the spar among the blueprint's rods.
@@ -105,7 +109,12 @@ impl KiteDesign {
             .build()
             .map_err(|e| build_error(self, e))?;
         self.spread_sail_mass(&mut blueprint)?;
-        let steering = self.steering_plan(&mut blueprint)?;
+        let s = &self.steering;
+        let steering = actuator_plan("steering", s.stroke, s.max_speed, &s.cables, &mut blueprint)?;
+        let depower = match &self.depower {
+            Some(d) => actuator_plan("depower", d.stroke, d.max_speed, &d.cables, &mut blueprint)?,
+            None => SteeringPlan::default(),
+        };
         let limits = self.member_limits(&blueprint);
         let rod_index = |name: &str| {
             blueprint
@@ -118,6 +127,7 @@ impl KiteDesign {
             spine: rod_index(&self.spine),
             spar: rod_index(&self.spar),
             steering,
+            depower,
             size: self.size,
             wind_ramp: self.launch.wind_ramp,
             limits,
@@ -219,42 +229,6 @@ impl KiteDesign {
             },
         });
         b
-    }
-
-    /// The steered cables with their gains and rest lengths; each one's
-    /// actuator limited to the stroke (an error when the stroke would
-    /// shorten a cable to nothing).
-    fn steering_plan(&self, blueprint: &mut Blueprint) -> Result<SteeringPlan, DesignError> {
-        let mut plan = SteeringPlan {
-            cables: vec![],
-            stroke: self.steering.stroke,
-        };
-        for (name, gain) in &self.steering.cables {
-            let index = blueprint
-                .cables
-                .iter()
-                .position(|(c, _, _)| &c.name == name)
-                .expect("checked");
-            let (entry, _, params) = &mut blueprint.cables[index];
-            let reach = gain.abs() * self.steering.stroke;
-            if reach >= params.rest_length {
-                return Err(DesignError::in_field(
-                    "steering",
-                    "stroke",
-                    format!(
-                        "a stroke of {reach} m would shorten cable '{name}' (rest {:.4} m) to nothing",
-                        params.rest_length
-                    ),
-                ));
-            }
-            entry.actuator = Some(MotorLimits {
-                max_speed: self.steering.max_speed,
-                min_length: params.rest_length - reach,
-                max_length: params.rest_length + reach,
-            });
-            plan.cables.push((index, *gain, params.rest_length));
-        }
-        Ok(plan)
     }
 
     /// What each rod (a tube) and cable (with a breaking strength) can take.
@@ -369,4 +343,46 @@ fn build_error(design: &KiteDesign, e: BuildError) -> DesignError {
         field: None,
         message: e.to_string(),
     }
+}
+
+/// An actuator's (`section`'s) cables with their gains and rest lengths,
+/// each one's motor limited to the stroke (an error when the stroke would
+/// shorten a cable to nothing).
+fn actuator_plan(
+    section: &str,
+    stroke: f64,
+    max_speed: f64,
+    cables: &[(String, f64)],
+    blueprint: &mut Blueprint,
+) -> Result<SteeringPlan, DesignError> {
+    let mut plan = SteeringPlan {
+        cables: vec![],
+        stroke,
+    };
+    for (name, gain) in cables {
+        let index = blueprint
+            .cables
+            .iter()
+            .position(|(c, _, _)| &c.name == name)
+            .expect("checked");
+        let (entry, _, params) = &mut blueprint.cables[index];
+        let reach = gain.abs() * stroke;
+        if reach >= params.rest_length {
+            return Err(DesignError::in_field(
+                section,
+                "stroke",
+                format!(
+                    "a stroke of {reach} m would shorten cable '{name}' (rest {:.4} m) to nothing",
+                    params.rest_length
+                ),
+            ));
+        }
+        entry.actuator = Some(MotorLimits {
+            max_speed,
+            min_length: params.rest_length - reach,
+            max_length: params.rest_length + reach,
+        });
+        plan.cables.push((index, *gain, params.rest_length));
+    }
+    Ok(plan)
 }

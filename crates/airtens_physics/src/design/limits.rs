@@ -212,22 +212,25 @@ impl KiteDesign {
             "m/s",
         )?;
         let s = &self.steering;
-        within("steering", "stroke", s.stroke, (0.0, MAX_LENGTH), "m")?;
-        within(
-            "steering",
-            "max_speed",
-            s.max_speed,
-            (0.0, MAX_SPEED),
-            "m/s",
-        )?;
-        for (name, gain) in &s.cables {
-            within(
-                "steering",
-                "cables",
-                *gain,
-                (-MAX_FACTOR, MAX_FACTOR),
-                &format!("(gain of '{name}')"),
-            )?;
+        let depower = self
+            .depower
+            .as_ref()
+            .map(|d| (d.stroke, d.max_speed, &d.cables));
+        for (section, (stroke, max_speed, cables)) in
+            std::iter::once(("steering", (s.stroke, s.max_speed, &s.cables)))
+                .chain(depower.map(|d| ("depower", d)))
+        {
+            within(section, "stroke", stroke, (0.0, MAX_LENGTH), "m")?;
+            within(section, "max_speed", max_speed, (0.0, MAX_SPEED), "m/s")?;
+            for (name, gain) in cables {
+                within(
+                    section,
+                    "cables",
+                    *gain,
+                    (-MAX_FACTOR, MAX_FACTOR),
+                    &format!("(gain of '{name}')"),
+                )?;
+            }
         }
         let l = &self.launch;
         for (field, v) in [

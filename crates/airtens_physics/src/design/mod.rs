@@ -89,6 +89,9 @@ pub struct KiteDesign {
     pub tether: TetherDesign,
     /// Which cables the steering actuator drives.
     pub steering: SteeringDesign,
+    /// Which cables the depower actuator drives, if the kite has one.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub depower: Option<DepowerDesign>,
     /// The attitude the kite is launched in.
     pub launch: LaunchDesign,
 }
@@ -250,6 +253,23 @@ pub struct SteeringDesign {
     /// Motor speed, m/s.
     pub max_speed: f64,
     /// Driven cables and their gains (sign: which way each cable moves for `u > 0`).
+    pub cables: Vec<(String, f64)>,
+}
+
+/// The depower actuator: a depower input `d` in `[0, 1]` sets each driven
+/// cable's target rest length to `rest + gain * d * stroke`, reached at
+/// `max_speed` (a bridle leg let out, say, so the sails meet the wind at a
+/// smaller angle). A cable is driven by the steering or by the depower,
+/// not by both.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DepowerDesign {
+    /// Change of rest length at full depower and gain 1, m.
+    pub stroke: f64,
+    /// Motor speed, m/s.
+    pub max_speed: f64,
+    /// Driven cables and their gains (sign: which way each cable moves as
+    /// `d` grows).
     pub cables: Vec<(String, f64)>,
 }
 

@@ -218,15 +218,32 @@ impl KiteDesign {
                 ),
             ));
         }
-        let s = &self.steering;
-        for (name, _) in &s.cables {
-            if !self.cables.iter().any(|c| &c.name == name) {
-                return Err(DesignError::in_field(
-                    "steering",
-                    "cables",
-                    format!("the actuator drives a cable '{name}' that the design does not have"),
-                ));
+        let depower = self.depower.as_ref().map_or(&[][..], |d| &d.cables[..]);
+        for (section, cables) in [
+            ("steering", &self.steering.cables[..]),
+            ("depower", depower),
+        ] {
+            for (name, _) in cables {
+                if !self.cables.iter().any(|c| &c.name == name) {
+                    return Err(DesignError::in_field(
+                        section,
+                        "cables",
+                        format!(
+                            "the actuator drives a cable '{name}' that the design does not have"
+                        ),
+                    ));
+                }
             }
+        }
+        if let Some((name, _)) = depower
+            .iter()
+            .find(|(n, _)| self.steering.cables.iter().any(|(s, _)| s == n))
+        {
+            return Err(DesignError::in_field(
+                "depower",
+                "cables",
+                format!("cable '{name}' is driven by the steering already; one actuator per cable"),
+            ));
         }
         Ok(())
     }

@@ -42,6 +42,10 @@ impl KiteDesign {
         }
         d.steering.stroke *= f;
         d.steering.max_speed *= f;
+        if let Some(depower) = &mut d.depower {
+            depower.stroke *= f;
+            depower.max_speed *= f;
+        }
         d
     }
 }

@@ -175,6 +175,10 @@ pub struct KiteParts {
     pub steering: Vec<SteeredCable>,
     /// Change of rest length at full input and gain 1, m.
     pub stroke: f64,
+    /// The cables the depower actuator drives (none without one).
+    pub depower: Vec<SteeredCable>,
+    /// Change of rest length at full depower and gain 1, m.
+    pub depower_stroke: f64,
     /// What its members can take, in the order of `rods` and `cables`.
     pub limits: MemberLimits,
 }
@@ -207,6 +211,8 @@ pub struct KiteSample {
     pub oscillation: f64,
     /// Steering input in force, in `[-1, 1]`.
     pub steering_input: f64,
+    /// Depower input in force, in `[0, 1]`.
+    pub depower_input: f64,
     /// Every cable's tension, N, in the order of [`KiteParts::cable_names`].
     pub cable_tensions: Vec<f64>,
     /// The kite's windward normal (unit, or zero if its rods are degenerate).
@@ -240,6 +246,7 @@ impl Clone for KiteSample {
             steering_angle,
             oscillation,
             steering_input,
+            depower_input,
             cable_tensions,
             normal,
             margins,
@@ -255,6 +262,7 @@ impl Clone for KiteSample {
         self.steering_angle = *steering_angle;
         self.oscillation = *oscillation;
         self.steering_input = *steering_input;
+        self.depower_input = *depower_input;
         self.cable_tensions.clone_from(cable_tensions);
         self.normal = *normal;
         self.margins.clone_from(margins);
@@ -318,6 +326,10 @@ pub struct Kite {
     /// Positive moves the kite to the right, seen from the anchor facing
     /// downwind. The motor ramps the cables at its limited speed.
     pub input: f64,
+    /// Depower input in `[0, 1]` (clamped; a non-finite input counts as 0):
+    /// 0 flies the kite at its design's trim, 1 lets its depower cables out
+    /// by their whole stroke. Nothing for a kite without a depower actuator.
+    pub depower: f64,
     /// Flight state (updated by every advance).
     pub state: FlightState,
     sample: Option<KiteSample>,
@@ -363,6 +375,7 @@ impl Kite {
         Kite {
             parts,
             input: 0.0,
+            depower: 0.0,
             state: FlightState::Flying,
             sample: None,
             user_data: 0,
@@ -380,17 +393,38 @@ impl Kite {
         self.sample.as_ref()
     }
 
-    /// Sets the driven cables' motor targets from the input.
+    /// Sets the driven cables' motor targets from the steering and depower
+    /// inputs.
     pub(crate) fn steer(&self, e: &mut Elements) {
-        let u = if self.input.is_finite() {
+        let (u, d) = (self.steering_input(), self.depower_input());
+        let parts = &self.parts;
+        for (cables, input, stroke) in [
+            (&parts.steering, u, parts.stroke),
+            (&parts.depower, d, parts.depower_stroke),
+        ] {
+            for c in cables {
+                if let Some(motor) = e.cables.get_mut(c.cable).and_then(|c| c.motor.as_mut()) {
+                    motor.target_length = c.rest_length + c.gain * input * stroke;
+                }
+            }
+        }
+    }
+
+    /// The steering input in force: clamped to `[-1, 1]`, 0 if not finite.
+    pub fn steering_input(&self) -> f64 {
+        if self.input.is_finite() {
             self.input.clamp(-1.0, 1.0)
         } else {
             0.0
-        };
-        for c in &self.parts.steering {
-            if let Some(motor) = e.cables.get_mut(c.cable).and_then(|c| c.motor.as_mut()) {
-                motor.target_length = c.rest_length + c.gain * u * self.parts.stroke;
-            }
+        }
+    }
+
+    /// The depower input in force: clamped to `[0, 1]`, 0 if not finite.
+    pub fn depower_input(&self) -> f64 {
+        if self.depower.is_finite() {
+            self.depower.clamp(0.0, 1.0)
+        } else {
+            0.0
         }
     }
 
@@ -463,7 +497,8 @@ impl Kite {
             elevation: elevation(&tether_vec),
             steering_angle: steering_angle(&tether_vec, mean_wind),
             oscillation: oscillation(&com, &anchor, mean_wind),
-            steering_input: self.input.clamp(-1.0, 1.0),
+            steering_input: self.steering_input(),
+            depower_input: self.depower_input(),
             cable_tensions: parts
                 .cables
                 .iter()
@@ -549,6 +584,7 @@ mod tests {
             steering_angle: -3.0,
             oscillation: 0.4,
             steering_input: 0.25,
+            depower_input: 0.5,
             cable_tensions: vec![1.0, 2.0],
             normal: Vector3::new(0.0, 0.6, 0.8),
             margins: vec![super::super::margins::Margin {

@@ -521,6 +521,16 @@ impl Simulation {
     /// entity for each).
     pub fn add_kite_with_ids(&mut self, kite: &KiteBlueprint) -> (KiteId, BlueprintIds) {
         let ids = self.add_blueprint(&kite.blueprint);
+        let driven = |plan: &crate::design::SteeringPlan| -> Vec<SteeredCable> {
+            plan.cables
+                .iter()
+                .map(|&(index, gain, rest_length)| SteeredCable {
+                    cable: ids.cables[index],
+                    gain,
+                    rest_length,
+                })
+                .collect()
+        };
         let parts = KiteParts {
             name: kite.blueprint.name.clone(),
             size: kite.size,
@@ -546,17 +556,10 @@ impl Simulation {
             cables: ids.cables.clone(),
             foils: ids.foils.clone(),
             tether: ids.tethers[0],
-            steering: kite
-                .steering
-                .cables
-                .iter()
-                .map(|&(index, gain, rest_length)| SteeredCable {
-                    cable: ids.cables[index],
-                    gain,
-                    rest_length,
-                })
-                .collect(),
+            steering: driven(&kite.steering),
             stroke: kite.steering.stroke,
+            depower: driven(&kite.depower),
+            depower_stroke: kite.depower.stroke,
             limits: kite.limits.clone(),
         };
         (self.add_kite_parts(parts), ids)
