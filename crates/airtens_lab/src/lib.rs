@@ -18,6 +18,7 @@ pub mod impact;
 pub mod line;
 pub mod parallel;
 pub mod plot;
+pub mod power;
 pub mod smallest;
 pub mod stats;
 pub mod summary;

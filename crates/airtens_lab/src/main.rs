@@ -13,6 +13,7 @@
 //! airtens_lab impact      # tensegrity against rigid into a wall, a pole, the ground
 //! airtens_lab track       # the steering-angle hold's step response
 //! airtens_lab track --figure-eight  # figure-eights on the wind window
+//! airtens_lab --design assets/kites/power.kite.ron power  # pumping cycles against Loyd
 //! airtens_lab sweep       # every combination of parameter ranges (shardable)
 //! airtens_lab merge       # sweep shards into the unsharded run's output
 //! airtens_lab smallest-stable  # the smallest size that flies, by bisection
@@ -70,6 +71,10 @@ enum Command {
     /// The steering-angle hold's step response against open-loop full
     /// input, in steady wind and gusts.
     Track(commands::track::Track),
+    /// Pumping cycles of a power kite at several wind speeds, in steady
+    /// wind and IEC turbulence: mean cycle power, reel speeds, peak force,
+    /// duty cycle and the ratio to Loyd's crosswind limit.
+    Power(commands::power::Power),
     /// Every combination of parameter ranges and seeds, one CSV row per
     /// run (sweep.csv, and sweep.png for two parameters), or one shard of
     /// it (--shard I/N, or a Slurm array's or an indexed Job's index).
@@ -147,6 +152,7 @@ fn run(cli: Cli) -> Result<(), String> {
         Command::Impact(c) => c.run(),
         Command::Line(c) => c.run(),
         Command::Track(c) => c.run(),
+        Command::Power(c) => c.run(),
         Command::Sweep(c) => c.run(),
         Command::SmallestStable(c) => c.run(),
         Command::Merge(c) => c.run(),

@@ -354,3 +354,53 @@ fn numbers_that_are_not_finite_or_out_of_range_are_refused_at_the_door() {
         "{stderr}"
     );
 }
+
+#[test]
+fn pumping_cycles_report_their_power_against_loyd() {
+    let dir = scratch("power");
+    let out = dir.to_str().unwrap();
+    let (code, stderr) = lab(&[
+        "--out",
+        out,
+        "--design",
+        "assets/kites/power.kite.ron",
+        "power",
+        "--speeds",
+        "8",
+        "--winds",
+        "steady",
+        "--minutes",
+        "5",
+    ]);
+    assert_eq!(code, 0, "{stderr}");
+    let md = std::fs::read_to_string(dir.join("power.md")).unwrap();
+    let last = md.lines().last().unwrap();
+    // `mean power at 8 m/s: <W> W (<ratio> of Loyd)`
+    let rest = last.strip_prefix("mean power at 8 m/s: ").expect(last);
+    let (watts, rest) = rest.split_once(" W (").expect(last);
+    let ratio = rest.strip_suffix(" of Loyd)").expect(last);
+    let (watts, ratio): (f64, f64) = (watts.parse().unwrap(), ratio.parse().unwrap());
+    assert!(watts > 50.0 && ratio > 0.05 && ratio < 1.0, "{last}");
+    let row = md
+        .lines()
+        .find(|l| l.starts_with("| 8 | steady wind | 1 |"))
+        .expect("a row");
+    let cells: Vec<&str> = row.split('|').map(str::trim).collect();
+    assert!(cells[4].parse::<u32>().unwrap() >= 2, "cycles: {row}");
+    assert_eq!(cells[14], "no", "{row}");
+    for f in [
+        "power.csv",
+        "power_cycle.csv",
+        "power.png",
+        "power_cycle.png",
+    ] {
+        assert!(dir.join(f).exists(), "{f}");
+    }
+    let cycle = std::fs::read_to_string(dir.join("power_cycle.csv")).unwrap();
+    for phase in ["reel-out", "to reel-in", "reel-in", "to reel-out"] {
+        assert!(cycle.contains(&format!(",{phase},")), "{phase}");
+    }
+    let (code, stderr) = lab(&["--out", out, "power", "--speeds", "0"]);
+    assert_eq!(code, 2, "{stderr}");
+    assert!(stderr.contains("--speeds"), "{stderr}");
+}

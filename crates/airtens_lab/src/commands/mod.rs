@@ -11,6 +11,7 @@ pub mod impact;
 pub mod line;
 pub mod merge;
 pub mod options;
+pub mod power;
 pub mod reproduce;
 pub mod smallest;
 pub mod stability;

@@ -388,6 +388,35 @@ impl KiteGroups {
     }
 }
 
+impl KiteGroups {
+    /// The lab of a command that flies in IEC turbulence too: the kite
+    /// groups with the `foil` model, the `step`, the `wind`, its `gusts`
+    /// (when it takes them) and the turbulence and its grid.
+    pub fn turbulent_lab(
+        &self,
+        foil: &FoilOption,
+        step: &StepOptions,
+        wind: Option<&WindOptions>,
+        gusts: Option<&GustOptions>,
+        turbulence: (&TurbulenceOptions, &TurbulenceGridOptions),
+    ) -> Result<Lab, String> {
+        LabOptions {
+            kite: Some(&self.kite),
+            foil: Some(foil),
+            step: Some(step),
+            seed: Some(&self.seed),
+            threads: Some(&self.threads),
+            wind,
+            gusts,
+            turbulence: Some(turbulence.0),
+            grid: Some(turbulence.1),
+            output: Some(&self.output),
+            ..LabOptions::default()
+        }
+        .lab()
+    }
+}
+
 /// What a lab is made of: the groups a command takes (`None`: the group's
 /// defaults, for a command that does not take it).
 #[derive(Default)]

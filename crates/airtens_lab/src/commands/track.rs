@@ -31,20 +31,13 @@ pub struct Track {
 impl Track {
     /// Runs the command.
     pub fn run(&self) -> Result<(), String> {
-        let lab = &LabOptions {
-            kite: Some(&self.groups.kite),
-            foil: Some(&self.foil),
-            step: Some(&self.step),
-            seed: Some(&self.groups.seed),
-            threads: Some(&self.groups.threads),
-            wind: Some(&self.wind),
-            gusts: Some(&self.gusts),
-            turbulence: Some(&self.turbulence),
-            grid: Some(&self.grid),
-            output: Some(&self.groups.output),
-            ..LabOptions::default()
-        }
-        .lab()?;
+        let lab = &self.groups.turbulent_lab(
+            &self.foil,
+            &self.step,
+            Some(&self.wind),
+            Some(&self.gusts),
+            (&self.turbulence, &self.grid),
+        )?;
         let a = &self.args;
         let TrackArgs {
             target,
