@@ -61,13 +61,16 @@ fn the_pilot_pumps_the_power_kite_and_the_line_delivers_energy() {
         "{phases:?}"
     );
     // Reeled between the plan's lengths (and a little past them while the
-    // switch takes effect).
+    // switch takes effect; powering up, the drum takes in the line the kite
+    // leaves slack until it pulls `reel_in_force` again).
     assert!(
-        shortest > plan.short - 5.0 && shortest < plan.short + 1.0,
+        shortest > plan.short - 25.0 && shortest < plan.short + 1.0,
         "{shortest}"
     );
+    // Reel-out ends on a climbing leg of the eight, at most OVERRUN long.
     assert!(
-        longest > plan.long && longest < plan.long + 10.0,
+        longest > plan.long
+            && longest < plan.long * airtens::physics::control::pumping::OVERRUN + 5.0,
         "{longest}"
     );
     let pilot = app.world().get::<PumpingPilot>(kite).unwrap();

@@ -6,10 +6,12 @@
 //! area and its trimmed lift and drag coefficients at that wind.
 //!
 //! The plan is [`PumpingPlan::power_kite`]'s, its forces scaled with the
-//! square of the wind speed from its 6 m/s (the kite's pull grows so). The
-//! first cycle starts from the kite's launch at the top of the window, so
-//! the means are taken over the cycles after it (over it alone when it is
-//! the only one).
+//! square of the wind speed from its 6 m/s (the kite's pull grows so), the
+//! reel-out force held at [`RATED_FORCE`] above 12 m/s. The pilot takes
+//! over 5 s after the launch (before the wind can carry an unsteered kite
+//! to the window's edge), so the first cycle starts from the top of the
+//! window and the means are taken over the cycles after it (over it alone
+//! when it is the only one).
 
 use crate::experiments::{Lab, WindCase, failure};
 use crate::plot::{Panel, Series, line_charts};
@@ -19,8 +21,11 @@ use bevy::prelude::*;
 use bevy_airtens::prelude::*;
 use std::fmt::Write as _;
 
-/// When the pilot takes over, s (the kite has climbed and settled).
-pub const JOIN_AT: f64 = 20.0;
+/// When the pilot takes over, s after the launch.
+pub const JOIN_AT: f64 = 5.0;
+/// The line's rated force, N: the reel-out force grows with the wind's
+/// square up to it (at 12 m/s), then holds, and the kite reels out faster.
+pub const RATED_FORCE: f64 = 1000.0;
 /// The wind the plan's forces are given at, m/s.
 pub const PLAN_WIND: f64 = 6.0;
 /// The winch every run uses: a 0.1 m drum.
@@ -58,8 +63,9 @@ pub struct PowerRun {
     /// The finished cycles.
     pub cycles: Vec<CycleRecord>,
     /// Every tick after the pilot took over: time, phase, force at the
-    /// drum, reel speed, power, energy, line length.
-    pub series: Vec<(f64, PumpingPhase, [f64; 5])>,
+    /// drum, reel speed, power, energy, line length, the kite's elevation
+    /// and azimuth (its steering angle), degrees.
+    pub series: Vec<(f64, PumpingPhase, [f64; 7])>,
     /// The smallest member margin of the run.
     pub smallest_margin: f64,
     /// When it crashed, if it did.
@@ -103,6 +109,16 @@ impl PowerRun {
         ]
     }
 
+    /// The phase the pilot was in when the kite crashed, if it did.
+    pub fn crash_phase(&self) -> Option<PumpingPhase> {
+        let t = self.crashed_at?;
+        self.series
+            .iter()
+            .take_while(|(time, _, _)| *time <= t + 1e-9)
+            .last()
+            .map(|(_, phase, _)| *phase)
+    }
+
     /// The mean of `f` over the counted cycles (NaN with none).
     fn mean(&self, f: impl Fn(&CycleRecord) -> f64) -> f64 {
         let c = self.counted();
@@ -110,12 +126,13 @@ impl PowerRun {
     }
 }
 
-/// The plan at wind `speed`: the forces scaled with its square.
+/// The plan at wind `speed`: the forces scaled with its square from the
+/// plan's 6 m/s, the reel-out force at most [`RATED_FORCE`].
 pub fn plan_at(speed: f64) -> PumpingPlan {
     let base = PumpingPlan::power_kite();
     let f = (speed / PLAN_WIND).powi(2);
     PumpingPlan {
-        reel_out_force: base.reel_out_force * f,
+        reel_out_force: (base.reel_out_force * f).min(RATED_FORCE),
         reel_in_force: base.reel_in_force * f,
         ..base
     }
@@ -172,7 +189,15 @@ fn fly(lab: &Lab, speed: f64, wind: WindCase, seed: u64, plan: &PowerPlan) -> Po
                 series.push((
                     s.time,
                     pilot.cycle.phase(),
-                    [w.force, w.reel_speed(), w.power, w.energy, length],
+                    [
+                        w.force,
+                        w.reel_speed(),
+                        w.power,
+                        w.energy,
+                        length,
+                        s.elevation,
+                        s.steering_angle,
+                    ],
                 ));
             }
             if pilot.cycle.cycles().len() != cycles.len() {
@@ -254,14 +279,14 @@ type LoydAt<'a> = dyn Fn(f64) -> Option<Loyd> + 'a;
 
 fn write_runs_csv(lab: &Lab, runs: &[PowerRun], loyd_at: &LoydAt) -> Result<(), String> {
     let mut csv = String::from(
-        "wind_m_s,wind,seed,cycles,mean_power_w,reel_out_speed_m_s,reel_in_speed_m_s,peak_force_n,duty_cycle,smallest_margin,loyd_w,ratio_to_loyd,crashed_at_s\n",
+        "wind_m_s,wind,seed,cycles,mean_power_w,reel_out_speed_m_s,reel_in_speed_m_s,peak_force_n,duty_cycle,smallest_margin,loyd_w,ratio_to_loyd,crashed_at_s,crashed_in\n",
     );
     for r in runs {
         let loyd = loyd_at(r.speed).map_or(f64::NAN, |l| l.0);
         let m = r.measures();
         let _ = writeln!(
             csv,
-            "{},{},{},{},{},{},{},{},{},{},{},{},{}",
+            "{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
             r.speed,
             r.wind.column(),
             r.seed,
@@ -275,24 +300,19 @@ fn write_runs_csv(lab: &Lab, runs: &[PowerRun], loyd_at: &LoydAt) -> Result<(), 
             loyd,
             r.mean_power() / loyd,
             r.crashed_at.map_or(String::new(), |t| t.to_string()),
+            r.crash_phase().map_or("", PumpingPhase::name),
         );
     }
     std::fs::write(lab.out.join("power.csv"), csv).map_err(|e| e.to_string())?;
     let Some(r) = shown_cycle_run(runs) else {
         return Ok(());
     };
-    let mut csv = String::from("time_s,phase,force_n,reel_speed_m_s,power_w,energy_j,length_m\n");
+    let mut csv = String::from(
+        "time_s,phase,force_n,reel_speed_m_s,power_w,energy_j,length_m,elevation_deg,azimuth_deg\n",
+    );
     for (t, phase, v) in cycle_series(r) {
-        let _ = writeln!(
-            csv,
-            "{t},{},{},{},{},{},{}",
-            phase.name(),
-            v[0],
-            v[1],
-            v[2],
-            v[3],
-            v[4]
-        );
+        let values: Vec<String> = v.iter().map(f64::to_string).collect();
+        let _ = writeln!(csv, "{t},{},{}", phase.name(), values.join(","));
     }
     std::fs::write(lab.out.join("power_cycle.csv"), csv).map_err(|e| e.to_string())
 }
@@ -306,7 +326,7 @@ fn shown_cycle_run(runs: &[PowerRun]) -> Option<&PowerRun> {
 }
 
 /// The ticks of `r`'s counted first cycle.
-fn cycle_series(r: &PowerRun) -> Vec<(f64, PumpingPhase, [f64; 5])> {
+fn cycle_series(r: &PowerRun) -> Vec<(f64, PumpingPhase, [f64; 7])> {
     let Some(c) = r.counted().first() else {
         return Vec::new();
     };
@@ -323,7 +343,8 @@ fn table(lab: &Lab, plan: &PowerPlan, runs: &[PowerRun], loyd_at: &LoydAt) -> St
     let mut md = format!(
         "Pumping cycles of {} on a {} m drum: figure-eights at {:.0} deg, {:.0} wide and {:.0} \
          high, reeled out from {:.0} to {:.0} m holding {:.0} N and in holding {:.0} N at \
-         {PLAN_WIND} m/s (the forces scaled with the square of the wind), {:.0} s from {JOIN_AT} s. \
+         {PLAN_WIND} m/s (the forces scaled with the square of the wind, the reel-out force at \
+         most {RATED_FORCE} N), {:.0} s from {JOIN_AT} s. \
          Means over the cycles after the first (which starts from the launch); Loyd's limit \
          (2/27) rho A v^3 C_L (C_L/C_D)^2 for the sails' area and the trim's C_L and C_D at \
          each wind.\n\n",
@@ -370,7 +391,11 @@ fn table(lab: &Lab, plan: &PowerPlan, runs: &[PowerRun], loyd_at: &LoydAt) -> St
             c_d,
             loyd,
             r.mean_power() / loyd,
-            r.crashed_at.map_or("no".into(), |t| format!("at {t:.1} s")),
+            r.crashed_at.map_or("no".into(), |t| format!(
+                "at {t:.1} s ({})",
+                r.crash_phase()
+                    .map_or("before the pilot", PumpingPhase::name)
+            )),
         );
     }
     let at8 = runs
@@ -484,6 +509,7 @@ fn plot_cycle(lab: &Lab, runs: &[PowerRun]) -> Result<(), String> {
             panel("reel speed", "m/s", 1),
             panel("power", "W", 2),
             panel("energy", "J", 3),
+            panel("elevation", "deg", 5),
             phase,
         ],
     )

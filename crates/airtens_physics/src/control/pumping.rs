@@ -9,10 +9,10 @@
 //!
 //! | phase | steering | depower | winch force set point | ends when |
 //! |---|---|---|---|---|
-//! | [`PumpingPhase::ReelOut`] | the figure-eight guidance (by course) | 0 | `reel_out_force`, at most the line's | the line is `long` |
-//! | [`PumpingPhase::ToReelIn`] | neutral | 1 | `reel_in_force`, at least the line's | the elevation reaches `park_elevation`, or `transition_in_limit` s passed |
-//! | [`PumpingPhase::ReelIn`] | neutral | 1 | `reel_in_force`, at least the line's | the line is `short` |
-//! | [`PumpingPhase::ToReelOut`] | the figure-eight guidance, joined afresh | 0 | `reel_out_force`, at most the line's | `transition_out` s passed |
+//! | [`PumpingPhase::ReelOut`] | the figure-eight guidance (by course) | 0 | `reel_out_force`, at most the line's | the line is `long` and the kite climbs (its course within 90 degrees of up), or the line is `long` + 10% |
+//! | [`PumpingPhase::ToReelIn`] | for the park ([`ParkSteering`]) | 1 | between `reel_in_force` and `reel_out_force`, the line's if it is between | the elevation reaches `park_elevation`, or `transition_in_limit` s passed |
+//! | [`PumpingPhase::ReelIn`] | for the park | 1 | `reel_in_force`, the line's up to `reel_out_force` | the line is `short` |
+//! | [`PumpingPhase::ToReelOut`] | the figure-eight guidance, joined afresh | 0 | between `reel_in_force` and `reel_out_force`, the line's if it is between | `transition_out` s passed |
 //!
 //! The winch is torque controlled: its motor's torque is the set point
 //! times the drum's radius, so the drum pays the line out while the line
@@ -20,17 +20,31 @@
 //! reel speed settles where the tension meets the set point. Powered, the
 //! set point is never above the line's force (its last measure), so the
 //! drum does not reel in a kite that pulls less than `reel_out_force`; it
-//! holds it (friction stalls it). Depowered, it is never below, so the drum
-//! does not pay out a kite that still pulls harder than `reel_in_force`. Neutral
-//! steering parks a kite whose depowered trim is stable where that trim is
-//! (the power kite's: 60 degrees straight downwind in 6 m/s).
+//! holds it (friction stalls it). Depowered, it is never below the line's
+//! force up to `reel_out_force`, so the drum does not pay out a kite that
+//! still pulls harder than `reel_in_force`, unless it pulls harder than
+//! `reel_out_force`: that is the line's force limit in every phase (a kite
+//! depowered at the end of a fast crosswind pass still pulls hard for a
+//! few seconds; the drum gives line rather than let the force spike).
+//! Powering up again, the drum also takes line in while the kite pulls
+//! less than `reel_in_force`: a kite reeled in high in the window may have
+//! overflown its line, and a slack line would let it fall.
+//!
+//! Depowered, the kite is steered up the window toward the park's azimuth
+//! (0, straight downwind; [`ParkSteering`]), always turning back up through
+//! its own side, never on through a dive; a kite whose depowered trim is
+//! stable there climbs to it and hangs (the power kite's is: 60 degrees
+//! straight downwind in 6 m/s). Reel-out ends only on a
+//! climbing leg of the eight, so the kite leaves it heading up, not in a
+//! dive toward the ground.
 //!
 //! A cycle runs from the start of one reel-out to the start of the next;
 //! [`PumpingCycle::cycles`] records each finished one: its duration, the
 //! energy the line delivered at the drum, the times and mean speeds of its
 //! reel-out and reel-in, and its peak force.
 
-use super::guidance::{FigureEight, FigureEightGuidance, WindowPoint};
+use super::guidance::{FigureEight, FigureEightGuidance, WindowPoint, course};
+use super::park::ParkSteering;
 use crate::Vector3;
 
 /// Where a pumping cycle is.
@@ -65,7 +79,8 @@ impl PumpingPhase {
 pub struct PumpingPlan {
     /// The figure-eight flown powered.
     pub eight: FigureEight,
-    /// The line's force the winch holds while reeling out, N.
+    /// The line's force the winch holds while reeling out, N; the line's
+    /// force limit in every phase (the drum pays out above it).
     pub reel_out_force: f64,
     /// The line's force the winch holds while reeling in (less than the
     /// depowered kite's pull at rest reels it in), N.
@@ -106,8 +121,18 @@ impl PumpingPlan {
         }
     }
 
+    /// Where the depowered kite is steered: straight downwind at
+    /// `park_elevation`.
+    pub fn park(&self) -> WindowPoint {
+        WindowPoint {
+            azimuth: 0.0,
+            elevation: self.park_elevation,
+        }
+    }
+
     /// Checks the plan, naming the field: a path that is not flyable,
-    /// forces that are not positive and finite, lengths that cross, a park
+    /// forces that are not positive and finite or that cross, lengths that
+    /// cross, a park
     /// outside the window, times that are not positive.
     pub fn check(&self) -> Result<(), String> {
         self.eight.check()?;
@@ -125,6 +150,12 @@ impl PumpingPlan {
                 ));
             }
         }
+        if self.reel_in_force >= self.reel_out_force {
+            return Err(format!(
+                "pumping plan forces cross: reel_in_force ({} N) must be less than reel_out_force ({} N)",
+                self.reel_in_force, self.reel_out_force
+            ));
+        }
         if self.short >= self.long {
             return Err(format!(
                 "pumping plan lengths cross: short ({} m) must be less than long ({} m)",
@@ -140,6 +171,9 @@ impl PumpingPlan {
         Ok(())
     }
 }
+
+/// Reel-out ends at `long` times this even if the kite is not climbing.
+pub const OVERRUN: f64 = 1.1;
 
 /// What the cycle measures of its kite each call.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -218,6 +252,7 @@ impl CycleRecord {
 pub struct PumpingCycle {
     plan: PumpingPlan,
     guidance: FigureEightGuidance,
+    park: ParkSteering,
     phase: PumpingPhase,
     time: f64,
     since: f64,
@@ -234,6 +269,7 @@ impl PumpingCycle {
         Ok(PumpingCycle {
             plan,
             guidance: FigureEightGuidance::turning(plan.eight),
+            park: ParkSteering::new(plan.park().azimuth),
             phase: PumpingPhase::ReelOut,
             time: 0.0,
             since: 0.0,
@@ -294,6 +330,11 @@ impl PumpingCycle {
             self.account(m, dt);
             self.switch(m);
         }
+        self.command(m, dt)
+    }
+
+    /// The phase's set points.
+    fn command(&mut self, m: &PumpingInput, dt: f64) -> PumpingCommand {
         let p = &self.plan;
         let line = if m.force.is_finite() && m.force >= 0.0 {
             m.force
@@ -309,11 +350,16 @@ impl PumpingCycle {
                     0.0
                 }
             }
-            PumpingPhase::ToReelIn | PumpingPhase::ReelIn => 0.0,
+            PumpingPhase::ToReelIn | PumpingPhase::ReelIn => {
+                self.park.input(&m.tether, &m.velocity, &m.wind, dt)
+            }
         };
         let (depower, winch_force) = match self.phase {
-            PumpingPhase::ReelOut | PumpingPhase::ToReelOut => (0.0, p.reel_out_force.min(line)),
-            PumpingPhase::ToReelIn | PumpingPhase::ReelIn => (1.0, p.reel_in_force.max(line)),
+            PumpingPhase::ReelOut => (0.0, p.reel_out_force.min(line)),
+            PumpingPhase::ToReelOut => (0.0, line.clamp(p.reel_in_force, p.reel_out_force)),
+            PumpingPhase::ToReelIn | PumpingPhase::ReelIn => {
+                (1.0, line.clamp(p.reel_in_force, p.reel_out_force))
+            }
         };
         PumpingCommand {
             steering,
@@ -348,8 +394,13 @@ impl PumpingCycle {
     fn switch(&mut self, m: &PumpingInput) {
         let p = self.plan;
         let elevation = crate::telemetry::elevation(&m.tether);
+        let climbing = course(&m.tether, &m.velocity, &m.wind, 1.0).abs() <= 90.0;
         let next = match self.phase {
-            PumpingPhase::ReelOut if m.length >= p.long => Some(PumpingPhase::ToReelIn),
+            PumpingPhase::ReelOut
+                if m.length >= p.long && climbing || m.length >= p.long * OVERRUN =>
+            {
+                Some(PumpingPhase::ToReelIn)
+            }
             PumpingPhase::ToReelIn
                 if elevation >= p.park_elevation || self.since >= p.transition_in_limit =>
             {
@@ -373,6 +424,9 @@ impl PumpingCycle {
         if next == PumpingPhase::ToReelOut {
             // Join the eight afresh from wherever the reel-in left the kite.
             self.guidance.reset();
+        }
+        if next == PumpingPhase::ToReelIn {
+            self.park.reset();
         }
         if next == PumpingPhase::ReelOut
             && let Some(mut c) = self.current.take()
@@ -443,11 +497,12 @@ mod tests {
             t += dt;
             let command = cycle.update(&input(length, force, energy, elevation), dt);
             let expected = match cycle.phase() {
-                PumpingPhase::ReelOut | PumpingPhase::ToReelOut => {
-                    (0.0, plan.reel_out_force.min(force))
+                PumpingPhase::ReelOut => (0.0, plan.reel_out_force.min(force)),
+                PumpingPhase::ToReelOut => {
+                    (0.0, force.clamp(plan.reel_in_force, plan.reel_out_force))
                 }
                 PumpingPhase::ToReelIn | PumpingPhase::ReelIn => {
-                    (1.0, plan.reel_in_force.max(force))
+                    (1.0, force.clamp(plan.reel_in_force, plan.reel_out_force))
                 }
             };
             assert_eq!((command.depower, command.winch_force), expected);
@@ -477,6 +532,53 @@ mod tests {
         let mean = cycle.mean_power().unwrap();
         assert!((mean - 1600.0 / 45.0).abs() < 1.0, "{mean}");
         assert!(cycle.cycles().len() >= 4);
+    }
+
+    /// Reel-out ends at `long` only on a climbing leg: a kite diving there
+    /// reels on until it climbs, or until `long` times [`OVERRUN`].
+    #[test]
+    fn reel_out_ends_climbing_or_at_the_overrun() {
+        let plan = PumpingPlan::power_kite();
+        let diving = |length: f64| PumpingInput {
+            velocity: Vector3::new(0.0, -10.0, 0.0),
+            ..input(length, 300.0, 0.0, 30.0)
+        };
+        let mut cycle = PumpingCycle::new(plan).unwrap();
+        cycle.update(&diving(plan.long + 1.0), 0.1);
+        assert_eq!(cycle.phase(), PumpingPhase::ReelOut);
+        cycle.update(&input(plan.long + 2.0, 300.0, 0.0, 30.0), 0.1);
+        assert_eq!(cycle.phase(), PumpingPhase::ToReelIn);
+        let mut cycle = PumpingCycle::new(plan).unwrap();
+        cycle.update(&diving(plan.long * OVERRUN - 0.5), 0.1);
+        assert_eq!(cycle.phase(), PumpingPhase::ReelOut);
+        cycle.update(&diving(plan.long * OVERRUN), 0.1);
+        assert_eq!(cycle.phase(), PumpingPhase::ToReelIn);
+    }
+
+    /// `reel_out_force` limits the line in every phase: depowered, a kite
+    /// that pulls harder is given line at that force; powering up, a kite
+    /// that pulls less than `reel_in_force` is taken in at that force.
+    #[test]
+    fn the_set_points_keep_the_line_between_the_two_forces() {
+        let plan = PumpingPlan::power_kite();
+        let mut cycle = PumpingCycle::new(plan).unwrap();
+        // To reel-in: at the end of the reel-out, climbing.
+        cycle.update(&input(plan.long, 800.0, 0.0, 30.0), 0.1);
+        assert_eq!(cycle.phase(), PumpingPhase::ToReelIn);
+        let c = cycle.update(&input(plan.long, 800.0, 0.0, 30.0), 0.1);
+        assert_eq!(c.winch_force, plan.reel_out_force);
+        let c = cycle.update(&input(plan.long, 120.0, 0.0, 30.0), 0.1);
+        assert_eq!(c.winch_force, 120.0);
+        let c = cycle.update(&input(plan.long, 10.0, 0.0, 30.0), 0.1);
+        assert_eq!(c.winch_force, plan.reel_in_force);
+        // To reel-out: after the reel-in.
+        cycle.update(&input(plan.long, 10.0, 0.0, 60.0), 0.1);
+        cycle.update(&input(plan.short, 10.0, 0.0, 60.0), 0.1);
+        assert_eq!(cycle.phase(), PumpingPhase::ToReelOut);
+        let c = cycle.update(&input(plan.short, 0.0, 0.0, 60.0), 0.1);
+        assert_eq!((c.depower, c.winch_force), (0.0, plan.reel_in_force));
+        let c = cycle.update(&input(plan.short, 900.0, 0.0, 60.0), 0.1);
+        assert_eq!(c.winch_force, plan.reel_out_force);
     }
 
     /// The transition to reel-in gives up waiting for the park after its
