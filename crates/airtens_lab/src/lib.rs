@@ -19,6 +19,7 @@ pub mod line;
 pub mod parallel;
 pub mod plot;
 pub mod power;
+pub mod pumping_cost;
 pub mod smallest;
 pub mod stats;
 pub mod summary;

@@ -53,6 +53,9 @@ impl Bench {
         if b.changes {
             return changes_bench(lab, b);
         }
+        if b.pumping {
+            return pumping_bench(lab, b);
+        }
         let plan = BenchPlan {
             design: lab.design.clone(),
             resolutions: b.resolutions.clone(),
@@ -213,6 +216,16 @@ pub struct BenchArgs {
     /// heap <a> -> <half way> -> <b> MiB`.
     #[arg(long)]
     pub churn: bool,
+    /// Only the pumping table: the design (give `--design
+    /// assets/kites/power.kite.ron`) through the plugin at its chosen step on
+    /// one core, plain, under the figure-eight pilot and under the pumping
+    /// pilot on a winch, `--pumping-seconds` per run over whole cycles; the
+    /// last line is `pumping: <ratio> of a plain flight's cost per step`.
+    #[arg(long)]
+    pub pumping: bool,
+    /// Simulated seconds per timing run of the pumping table.
+    #[arg(long, default_value_t = 120.0, value_parser = above(0.0, 1e7, "s"))]
+    pub pumping_seconds: f64,
     /// Kites flying in the churn soak.
     #[arg(long, default_value_t = 100, value_parser = count(1usize, 1_000_000))]
     pub churn_kites: usize,
@@ -229,6 +242,38 @@ pub struct BenchArgs {
     /// settles slowly: 90 s puts the steady wind's within 0.1% of its end).
     #[arg(long, default_value_t = 90.0, value_parser = above(0.0, 1e7, "s"))]
     pub world_turn_seconds: f64,
+}
+
+/// `bench --pumping`: the pumping cycle's cost per step against a plain
+/// flight, written to `pumping.md`; fails when a flight went unhealthy.
+fn pumping_bench(lab: &Lab, b: &BenchArgs) -> Result<(), String> {
+    use airtens_lab::pumping_cost::*;
+    let repeats = b.repeats.max(1);
+    eprintln!(
+        "pumping: {} in steady {} m/s, {repeats} runs of {} s each after 30 s",
+        lab.design.name, lab.wind_speed, b.pumping_seconds
+    );
+    let (rows, step, cycles) = pumping_cost(lab, 30.0, b.pumping_seconds, repeats);
+    let mut md = format!(
+        "Pumping's cost ({} in steady {} m/s, through the plugin at its chosen step ({step}), \
+         Bevy's 64 Hz tick, one core; medians of {repeats} runs of {} s after 30 s of flight, the \
+         flights taking turns; the ratios are the medians of each run's against the plain run \
+         timed beside it; the pumping flight finished {cycles} cycles):\n\n",
+        lab.design.name, lab.wind_speed, b.pumping_seconds,
+    );
+    md += &pumping_cost_markdown(&rows);
+    std::fs::write(lab.out.join("pumping.md"), &md).map_err(|e| e.to_string())?;
+    print!("{md}");
+    let failed: Vec<&str> = rows
+        .iter()
+        .filter(|r| !r.healthy)
+        .map(|r| r.case.name())
+        .collect();
+    if failed.is_empty() {
+        Ok(())
+    } else {
+        Err(format!("these flights failed: {}", failed.join(", ")))
+    }
 }
 
 /// `bench --world`: the game's world table, written to `world.md`; fails
