@@ -2,9 +2,11 @@
 //!
 //! Left/Right or A/D steer, Up/Down reel, Space pause, `.` step, `[` `]`
 //! speed, R reset, 1-4 sizes, N noise, C camera, G debug layer, W wind field, M the
-//! least-damped mode animated at the trim; the panel
-//! has the same controls, the wind model, shear and foil model, and live plots. `--screenshot PATH --frames N`
-//! saves a picture and exits.
+//! least-damped mode animated at the trim, P pumping cycles on a winch (on and off);
+//! the panel has the same controls, the wind model, shear and foil model, the
+//! pumping cycle's phase, reel speed, force, power and energy, and live plots.
+//! `--pumping` flies the power kite's pumping cycles from the start (`--design`
+//! another kite). `--screenshot PATH --frames N` saves a picture and exits.
 //!
 //! ```text
 //! cargo run --example kite
@@ -52,7 +54,7 @@ fn main() {
             kite: None,
         })
         .add_systems(Startup, setup)
-        .add_systems(Update, (carry_out_actions, toggle_views));
+        .add_systems(Update, (carry_out_actions, toggle_views, toggle_pumping));
     support::apply_options(&mut app, &options);
     app.run();
 }
@@ -92,7 +94,8 @@ fn carry_out_actions(
             ExampleAction::ToggleDebug
             | ExampleAction::ToggleCamera
             | ExampleAction::ToggleWindField
-            | ExampleAction::ToggleMode => continue,
+            | ExampleAction::ToggleMode
+            | ExampleAction::TogglePumping => continue,
         }
         if let Some(old) = flight.kite.take() {
             commands.entity(old).despawn();
@@ -122,6 +125,28 @@ fn toggle_views(
             ExampleAction::ToggleWindField => render.wind_field = !render.wind_field,
             ExampleAction::ToggleMode => viewer.toggle(flight.kite),
             ExampleAction::Reset | ExampleAction::Size(_) | ExampleAction::ToggleNoise => {}
+            ExampleAction::TogglePumping => {}
         }
+    }
+}
+
+/// The pumping key: pumping cycles on the shown kite, or back to manual.
+fn toggle_pumping(
+    mut commands: Commands,
+    mut actions: MessageReader<ExampleAction>,
+    panel: Res<KitePanel>,
+    flight: Res<Flight>,
+    kites: Query<(&Kite, Has<PumpingPilot>)>,
+    tethers: Query<&Tether>,
+) {
+    for action in actions.read() {
+        if *action != ExampleAction::TogglePumping {
+            continue;
+        }
+        let Some(entity) = flight.kite else { continue };
+        let Ok((kite, pumping)) = kites.get(entity) else {
+            continue;
+        };
+        support::toggle_pumping(&mut commands, &panel, entity, kite, &tethers, pumping);
     }
 }

@@ -250,7 +250,10 @@ fn carry_out_actions(
             ExampleAction::ToggleNoise => wind.toggle_uniform_noise(panel.noise_half_range),
             ExampleAction::ToggleWindField => render.wind_field = !render.wind_field,
             ExampleAction::ToggleDebug => toggle_debug_layer(&mut gizmos),
-            ExampleAction::Size(_) | ExampleAction::ToggleCamera | ExampleAction::ToggleMode => {}
+            ExampleAction::Size(_)
+            | ExampleAction::ToggleCamera
+            | ExampleAction::ToggleMode
+            | ExampleAction::TogglePumping => {}
         }
     }
 }

@@ -112,7 +112,8 @@ fn carry_out_actions(
             support::ExampleAction::Size(_)
             | support::ExampleAction::ToggleDebug
             | support::ExampleAction::ToggleWindField
-            | support::ExampleAction::ToggleMode => {}
+            | support::ExampleAction::ToggleMode
+            | support::ExampleAction::TogglePumping => {}
         }
     }
 }

@@ -34,13 +34,20 @@ pub const ALLROUND_DESIGN: &str = concat!(
     "/assets/kites/allround.kite.ron"
 );
 
-/// The design `--design` names (`allround`, `reference` or a file), or
-/// `default` when it is not given; exits with the error if it does not load.
+/// The power design (flies across the wind; its pumping cycles are the
+/// lab's `power` study).
+pub const POWER_DESIGN: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/assets/kites/power.kite.ron");
+
+/// The design `--design` names (`allround`, `reference`, `power` or a
+/// file), or `default` when it is not given (`power` with `--pumping`);
+/// exits with the error if it does not load.
 pub fn chosen_design(options: &Options, default: &str) -> KiteDesign {
-    let name = options.design.as_deref().unwrap_or(default);
+    let fallback = if options.pumping { "power" } else { default };
+    let name = options.design.as_deref().unwrap_or(fallback);
     let path = match name {
         "allround" => ALLROUND_DESIGN,
         "reference" => REFERENCE_DESIGN,
+        "power" => POWER_DESIGN,
         file => file,
     };
     KiteDesign::load(path).unwrap_or_else(|e| {
@@ -100,6 +107,8 @@ pub enum ExampleAction {
     ToggleWindField,
     /// The least-damped mode animated at the trim, or back to the flight (M).
     ToggleMode,
+    /// Pumping cycles on a winch, or back to manual steering (P).
+    TogglePumping,
 }
 
 /// The example-level keys as [`ExampleAction`]s (by default R, 1-4, N, C,
@@ -124,6 +133,7 @@ impl Default for ExampleKeysPlugin {
                 (KeyG, ExampleAction::ToggleDebug),
                 (KeyW, ExampleAction::ToggleWindField),
                 (KeyM, ExampleAction::ToggleMode),
+                (KeyP, ExampleAction::TogglePumping),
             ],
         }
     }
@@ -292,13 +302,16 @@ pub struct Options {
     pub figure_eight: bool,
     /// A given physics step, s, instead of the chosen one.
     pub dt: Option<f64>,
+    /// Fly pumping cycles from the start (the panel's "pumping"; the power
+    /// kite unless `--design` says otherwise).
+    pub pumping: bool,
 }
 
 impl Options {
     /// Reads `--screenshot PATH`, `--frames N`, `--speed X`, `--steer U`,
     /// `--wind steady|noise|gusts|turbulence`, `--shear EXPONENT`, `--wind-field`,
     /// `--design allround|reference|FILE`, `--show-mode FRAME`, `--hold DEGREES`,
-    /// `--figure-eight`, `--dt SECONDS`.
+    /// `--figure-eight`, `--dt SECONDS`, `--pumping`.
     pub fn from_args() -> Options {
         let mut options = Options {
             frames: 60,
@@ -339,6 +352,7 @@ impl Options {
                 "--show-mode" => options.show_mode = Some(parse(&arg, &value())),
                 "--hold" => options.hold = Some(parse(&arg, &value())),
                 "--figure-eight" => options.figure_eight = true,
+                "--pumping" => options.pumping = true,
                 "--dt" => {
                     let dt: f64 = parse(&arg, &value());
                     if !(dt > 0.0 && dt.is_finite()) {
@@ -351,8 +365,8 @@ impl Options {
                     eprintln!(
                         "unknown option {other}; options: --screenshot PATH --frames N --speed X \
                          --steer U --wind steady|noise|gusts|turbulence --shear EXPONENT --wind-field \
-                         --design allround|reference|FILE --show-mode FRAME --hold DEGREES \
-                         --figure-eight --dt SECONDS"
+                         --design allround|reference|power|FILE --show-mode FRAME --hold DEGREES \
+                         --figure-eight --dt SECONDS --pumping"
                     );
                     std::process::exit(2)
                 }
@@ -411,6 +425,13 @@ pub fn apply_options(app: &mut App, options: &Options) {
         }
         app.add_systems(Update, fly_figure_eight);
     }
+    if options.pumping {
+        if options.hold.is_some() || options.figure_eight {
+            eprintln!("--pumping steers the kite itself: leave out --hold and --figure-eight");
+            std::process::exit(2);
+        }
+        app.add_systems(Update, fly_pumping_cycles);
+    }
     if let Some(frame) = options.show_mode {
         app.insert_resource(ShowModeAt { frame, seen: 0 })
             .add_systems(Update, show_mode_at);
@@ -457,6 +478,53 @@ fn fly_figure_eight(
         commands
             .entity(kite)
             .insert(FigureEightPilot::turning(path));
+    }
+}
+
+/// Puts the panel's pumping pilot on each new kite, its plan moved to the
+/// kite's line.
+fn fly_pumping_cycles(
+    mut commands: Commands,
+    panel: Option<Res<bevy_airtens_render::KitePanel>>,
+    kites: Query<(Entity, &Kite), Added<Kite>>,
+    tethers: Query<&Tether>,
+) {
+    let panel = panel.map(|p| p.clone()).unwrap_or_default();
+    for (entity, kite) in &kites {
+        toggle_pumping(&mut commands, &panel, entity, kite, &tethers, false);
+    }
+}
+
+/// Starts pumping cycles on `kite` (the panel's plan from its line as it
+/// is, the panel's winch), or, if `pumping` (it flies them now), stops
+/// them: the winch comes off and the depower goes back to 0.
+pub fn toggle_pumping(
+    commands: &mut Commands,
+    panel: &bevy_airtens_render::KitePanel,
+    entity: Entity,
+    kite: &Kite,
+    tethers: &Query<&Tether>,
+    pumping: bool,
+) {
+    if pumping {
+        commands
+            .entity(entity)
+            .remove::<PumpingPilot>()
+            .entry::<KiteSteering>()
+            .and_modify(|mut steering| steering.depower = 0.0);
+        commands.entity(kite.tether).remove::<TetherWinch>();
+        return;
+    }
+    let line = tethers.get(kite.tether).map(|t| t.rest_length);
+    let plan = line.map_or(panel.pumping, |l| panel.pumping.starting_at(l));
+    match PumpingPilot::new(plan, panel.winch) {
+        Ok(pilot) => {
+            commands
+                .entity(entity)
+                .remove::<(SteeringAngleHold, FigureEightPilot)>()
+                .insert(pilot);
+        }
+        Err(e) => eprintln!("pumping: {e}"),
     }
 }
 

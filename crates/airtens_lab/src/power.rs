@@ -29,14 +29,7 @@ pub const RATED_FORCE: f64 = 1000.0;
 /// The wind the plan's forces are given at, m/s.
 pub const PLAN_WIND: f64 = 6.0;
 /// The winch every run uses: a 0.1 m drum.
-pub const MACHINE: WinchMachine = WinchMachine {
-    radius: 0.1,
-    inertia: 0.05,
-    coulomb_friction: 0.5,
-    viscous_friction: 0.05,
-    max_torque: 2000.0,
-    max_speed: 100.0,
-};
+pub const MACHINE: WinchMachine = WinchMachine::POWER_KITE;
 
 /// What the study flies.
 #[derive(Clone, Debug, PartialEq)]

@@ -8,14 +8,16 @@ use crate::plugin::RenderSettings;
 use crate::tension::tension_colour;
 use bevy::prelude::*;
 use bevy_airtens::airtens_physics::control::guidance::FigureEight;
+use bevy_airtens::airtens_physics::control::pumping::PumpingPlan;
 use bevy_airtens::airtens_physics::forces::foil::FoilModel;
+use bevy_airtens::airtens_physics::structure::winch::WinchMachine;
 use bevy_airtens::airtens_physics::wind::{
     Intensity, Shear, TurbulenceGrid, TurbulenceSpec, WindModel,
 };
 use bevy_airtens::{
     AnchorPull, FigureEightPilot, FlightState, Foil, KeyBindings, KeyboardSteered, Kite,
-    KiteFlight, KiteSample, KiteSteering, MarginKind, PhysicsSettings, SPEED_RANGE,
-    SimulationClock, SteeringAngleHold, Tether, Wind,
+    KiteFlight, KiteSample, KiteSteering, MarginKind, PhysicsSettings, PumpingPilot, SPEED_RANGE,
+    SimulationClock, SteeringAngleHold, Tether, TetherWinch, Wind,
 };
 use bevy_egui::input::EguiWantsInput;
 use bevy_egui::{EguiContexts, EguiPrimaryContextPass, egui};
@@ -110,6 +112,13 @@ pub struct KitePanel {
     /// [`bevy_airtens::FigureEightPilot::turning`]); its sliders change it.
     #[reflect(ignore)]
     pub figure_eight: FigureEight,
+    /// The cycle the panel's "pumping" switch flies, moved to start from
+    /// the kite's line as it is then ([`PumpingPlan::starting_at`]).
+    #[reflect(ignore)]
+    pub pumping: PumpingPlan,
+    /// The winch the "pumping" switch puts on the kite's tether.
+    #[reflect(ignore)]
+    pub winch: WinchMachine,
     last_sim_time: f64,
     window_wall: f64,
     window_sim: f64,
@@ -125,6 +134,8 @@ enum Steering {
     Hold,
     /// A [`FigureEightPilot`].
     FigureEight,
+    /// A [`PumpingPilot`].
+    Pumping,
 }
 
 impl Default for KitePanel {
@@ -150,6 +161,8 @@ impl Default for KitePanel {
             real_time_factor: 0.0,
             hold_tuning: (20.0, 2.0, 2.0),
             figure_eight: FigureEight::default(),
+            pumping: PumpingPlan::power_kite(),
+            winch: WinchMachine::POWER_KITE,
             last_sim_time: 0.0,
             window_wall: 0.0,
             window_sim: 0.0,
@@ -383,8 +396,17 @@ type PanelKites<'w, 's> = Query<
         Option<&'static KiteSample>,
         Option<&'static mut SteeringAngleHold>,
         Option<&'static mut FigureEightPilot>,
+        Option<&'static PumpingPilot>,
     ),
 >;
+
+/// The lines the panel reads: tethers, the pull on their anchors and their
+/// winches.
+type PanelLines<'w, 's> = (
+    Query<'w, 's, &'static Tether>,
+    Query<'w, 's, &'static AnchorPull>,
+    Query<'w, 's, &'static TetherWinch>,
+);
 
 /// The keys the plugin's bindings give steering and pausing, for labels.
 struct PanelKeys {
@@ -418,7 +440,7 @@ fn draw_panel(
     mut kites: PanelKites,
     mut requests: MessageWriter<PanelRequest>,
     mut viewer: Option<ResMut<crate::ModeViewer>>,
-    lines: (Query<&Tether>, Query<&AnchorPull>),
+    lines: PanelLines,
 ) -> Result {
     let Ok(ctx) = contexts.ctx_mut() else {
         return Ok(());
@@ -645,22 +667,27 @@ fn kite_section(
     entity: Entity,
     keys: &PanelKeys,
     requests: &mut MessageWriter<PanelRequest>,
-    (tethers, pulls): &(Query<&Tether>, Query<&AnchorPull>),
+    (tethers, pulls, winches): &PanelLines,
 ) {
-    let Ok((_, kite, mut steering, state, _, sample, hold, pilot)) = kites.get_mut(entity) else {
+    let Ok((_, kite, mut steering, state, _, sample, hold, pilot, pumping)) = kites.get_mut(entity)
+    else {
         return;
     };
     ui.label(format!("kite {} ({:.1} m)", kite.design, kite.size));
     let angle = sample.map_or(0.0, |s| s.steering_angle);
+    let line = tethers.get(kite.tether).ok().map(|t| t.rest_length);
     steering_mode(
         ui,
         commands,
         panel,
-        entity,
-        (hold.is_some(), pilot.is_some()),
+        (entity, kite.tether, line),
+        (hold.is_some(), pilot.is_some(), pumping.is_some()),
         angle,
         &mut steering,
     );
+    if let Some(pumping) = pumping {
+        pumping_section(ui, pumping, winches.get(kite.tether).ok(), line);
+    }
     if let Some(mut pilot) = pilot {
         let mut path = pilot.0.path;
         let centre = &mut path.centre.elevation;
@@ -729,21 +756,25 @@ fn kite_section(
     }
 }
 
-/// Manual steering, the angle hold or the figure-eight: the choice, and
-/// the components it adds or removes. `(held, piloted)` is what the kite
-/// has now; `angle` its steering angle, the hold's first target.
+/// Manual steering, the angle hold, the figure-eight or pumping cycles:
+/// the choice, and the components it adds or removes. `(kite, tether,
+/// line)` are the kite, its tether and the tether's length; `(held,
+/// piloted, pumping)` is what the kite has now; `angle` its steering angle,
+/// the hold's first target. Leaving pumping takes the winch off the tether
+/// and the depower back to 0.
 fn steering_mode(
     ui: &mut egui::Ui,
     commands: &mut Commands,
     panel: &KitePanel,
-    entity: Entity,
-    (held, piloted): (bool, bool),
+    (entity, tether, line): (Entity, Entity, Option<f64>),
+    (held, piloted, pumping): (bool, bool, bool),
     angle: f64,
     steering: &mut KiteSteering,
 ) {
-    let mode = match (held, piloted) {
-        (true, _) => Steering::Hold,
-        (_, true) => Steering::FigureEight,
+    let mode = match (held, piloted, pumping) {
+        (_, _, true) => Steering::Pumping,
+        (true, _, _) => Steering::Hold,
+        (_, true, _) => Steering::FigureEight,
         _ => Steering::Manual,
     };
     let mut wanted = mode;
@@ -751,12 +782,17 @@ fn steering_mode(
         ui.radio_value(&mut wanted, Steering::Manual, "manual");
         ui.radio_value(&mut wanted, Steering::Hold, "hold angle");
         ui.radio_value(&mut wanted, Steering::FigureEight, "figure-eight");
+        ui.radio_value(&mut wanted, Steering::Pumping, "pumping");
     });
     if wanted == mode {
         return;
     }
+    if mode == Steering::Pumping {
+        commands.entity(tether).remove::<TetherWinch>();
+        steering.depower = 0.0;
+    }
     let mut kite_commands = commands.entity(entity);
-    kite_commands.remove::<(SteeringAngleHold, FigureEightPilot)>();
+    kite_commands.remove::<(SteeringAngleHold, FigureEightPilot, PumpingPilot)>();
     match wanted {
         Steering::Hold => {
             let (authority, delay, lag) = panel.hold_tuning;
@@ -770,8 +806,55 @@ fn steering_mode(
         Steering::FigureEight => {
             kite_commands.insert(FigureEightPilot::turning(panel.figure_eight));
         }
+        Steering::Pumping => {
+            let plan = line.map_or(panel.pumping, |l| panel.pumping.starting_at(l));
+            match PumpingPilot::new(plan, panel.winch) {
+                Ok(pilot) => {
+                    kite_commands.insert(pilot);
+                }
+                Err(e) => warn!("the panel's pumping plan: {e}"),
+            }
+        }
         Steering::Manual => steering.input = 0.0,
     }
+}
+
+/// The pumping cycle: its phase, the line and the winch (reel speed, the
+/// force at the drum, power and energy) and its finished cycles.
+fn pumping_section(
+    ui: &mut egui::Ui,
+    pilot: &PumpingPilot,
+    winch: Option<&TetherWinch>,
+    line: Option<f64>,
+) {
+    let cycle = &pilot.cycle;
+    ui.label(format!(
+        "pumping: {} for {:.0} s, line {:.1} m ({:.0} to {:.0} m)",
+        cycle.phase().name(),
+        cycle.in_phase(),
+        line.unwrap_or(f64::NAN),
+        cycle.plan().short,
+        cycle.plan().long
+    ));
+    if let Some(w) = winch {
+        let w = &w.0;
+        ui.label(format!(
+            "reel {:+.2} m/s, force at the drum {:.0} N, power {:+.0} W, energy {:.1} kJ",
+            w.reel_speed(),
+            w.force,
+            w.power,
+            w.energy / 1e3
+        ));
+    }
+    match (cycle.cycles().last(), cycle.mean_power()) {
+        (Some(last), Some(mean)) => ui.label(format!(
+            "{} cycles, mean {mean:.0} W; the last {:.0} s, {:.1} kJ",
+            cycle.cycles().len(),
+            last.duration,
+            last.energy / 1e3
+        )),
+        _ => ui.label("no cycle finished yet"),
+    };
 }
 
 /// The kite's flight state in its colour.

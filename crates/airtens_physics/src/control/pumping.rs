@@ -121,6 +121,17 @@ impl PumpingPlan {
         }
     }
 
+    /// The plan moved to start reeling out from a line of `length` m: `short`
+    /// is `length` and `long` as far beyond it as before (for a kite whose
+    /// line is not the power kite's 300 m).
+    pub fn starting_at(self, length: f64) -> Self {
+        PumpingPlan {
+            short: length,
+            long: length + (self.long - self.short),
+            ..self
+        }
+    }
+
     /// Where the depowered kite is steered: straight downwind at
     /// `park_elevation`.
     pub fn park(&self) -> WindowPoint {
@@ -174,6 +185,13 @@ impl PumpingPlan {
 
 /// Reel-out ends at `long` times this even if the kite is not climbing.
 pub const OVERRUN: f64 = 1.1;
+
+impl Default for PumpingPlan {
+    /// [`PumpingPlan::power_kite`].
+    fn default() -> Self {
+        PumpingPlan::power_kite()
+    }
+}
 
 /// What the cycle measures of its kite each call.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -643,6 +661,13 @@ mod tests {
             let e = PumpingCycle::new(plan).unwrap_err();
             assert!(e.contains(says), "{e}");
         }
+    }
+
+    #[test]
+    fn a_plan_moved_to_another_line_keeps_its_stroke() {
+        let plan = PumpingPlan::power_kite().starting_at(40.0);
+        assert_eq!((plan.short, plan.long), (40.0, 140.0));
+        assert!(plan.check().is_ok());
     }
 
     /// Non-finite measures and a bad `dt` move nothing on.

@@ -30,7 +30,26 @@ pub struct WinchMachine {
     pub max_speed: f64,
 }
 
+impl Default for WinchMachine {
+    /// [`WinchMachine::POWER_KITE`].
+    fn default() -> Self {
+        WinchMachine::POWER_KITE
+    }
+}
+
 impl WinchMachine {
+    /// The lab's and the panel's ground station for the power kite: a 0.1 m
+    /// drum of 0.05 kg m^2, 0.5 N m of Coulomb and 0.05 N m s of viscous
+    /// friction, 2000 N m and 100 rad/s (10 m/s of line) at most.
+    pub const POWER_KITE: WinchMachine = WinchMachine {
+        radius: 0.1,
+        inertia: 0.05,
+        coulomb_friction: 0.5,
+        viscous_friction: 0.05,
+        max_torque: 2000.0,
+        max_speed: 100.0,
+    };
+
     /// Why the machine is not physical, naming the field (`None`: it is).
     pub fn problem(&self) -> Option<String> {
         let positive = [
