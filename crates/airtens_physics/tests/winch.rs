@@ -125,3 +125,23 @@ fn a_winch_with_a_bad_machine_is_taken_off_naming_the_field_and_the_line_holds()
     assert!(t.winch.is_none());
     assert_eq!(t.spring.rest_length, before);
 }
+
+/// A kite that goes non-finite is frozen, and its winch stops with it: the
+/// line neither pays out nor reels in, whatever the frozen state's tension.
+#[test]
+fn the_winch_of_a_frozen_kite_stops_and_the_line_holds() {
+    let (mut sim, id, tether) = flying();
+    let tension = sim.tether(tether).unwrap().tension;
+    // Holding back a tenth of the line's torque: it would pay out fast.
+    on_winch(&mut sim, tether, 0.1 * tension * MACHINE.radius);
+    sim.advance(16);
+    let p = sim.kite(id).unwrap().parts().particles[0];
+    sim.particle_mut(p).unwrap().velocity.x = f64::NAN;
+    sim.advance(1);
+    let held = sim.tether(tether).unwrap().spring.rest_length;
+    sim.advance(2 * 64);
+    let t = sim.tether(tether).unwrap();
+    assert_eq!(t.spring.rest_length, held);
+    assert_eq!(t.winch.unwrap().speed, 0.0);
+    assert!(sim.particle(p).unwrap().frozen);
+}

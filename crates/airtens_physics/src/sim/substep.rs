@@ -266,7 +266,8 @@ impl Buffers {
 
     /// Motors move cable rest lengths toward their targets; tethers reel
     /// (at their rate, or as their winch's drum turns under the line's
-    /// tension of the last substep; at a length limit the drum stops).
+    /// tension of the last substep; at a length limit the drum stops; a
+    /// tether to a frozen structure neither reels nor turns its drum).
     fn drive_actuators(&mut self) {
         let dt = self.dt;
         for c in &mut self.cables {
@@ -275,6 +276,14 @@ impl Buffers {
             }
         }
         for t in &mut self.tethers {
+            // A line to a frozen structure holds still: its tension is that
+            // of a state that went wrong, and its drum stops.
+            if self.group_frozen[self.group[t.end.i]] {
+                if let Some(w) = &mut t.winch {
+                    w.speed = 0.0;
+                }
+                continue;
+            }
             let rate = match &mut t.winch {
                 Some(w) => w.step(t.tension, dt),
                 None => t.reel_rate.clamp(-t.limits.max_speed, t.limits.max_speed),
