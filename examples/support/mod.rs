@@ -507,17 +507,11 @@ pub fn toggle_pumping(
     pumping: bool,
 ) {
     if pumping {
-        commands
-            .entity(entity)
-            .remove::<PumpingPilot>()
-            .entry::<KiteSteering>()
-            .and_modify(|mut steering| steering.depower = 0.0);
-        commands.entity(kite.tether).remove::<TetherWinch>();
+        bevy_airtens_render::stop_pumping(commands, entity, kite.tether);
         return;
     }
-    let line = tethers.get(kite.tether).map(|t| t.rest_length);
-    let plan = line.map_or(panel.pumping, |l| panel.pumping.starting_at(l));
-    match PumpingPilot::new(plan, panel.winch) {
+    let line = tethers.get(kite.tether).ok().map(|t| t.rest_length);
+    match panel.pumping_pilot(line) {
         Ok(pilot) => {
             commands
                 .entity(entity)

@@ -114,6 +114,17 @@ pub fn pumping_cost(
         }
     }
     let median = |v: Vec<f64>| crate::bench::median(v);
+    // The median over runs of `part`, and of its ratio to the plain run's.
+    let of = |k: usize, part: fn(&TickCost) -> f64| median(runs[k].iter().map(part).collect());
+    let against_plain = |k: usize, part: fn(&TickCost) -> f64| {
+        median(
+            runs[k]
+                .iter()
+                .zip(&runs[0])
+                .map(|(c, p)| part(c) / part(p))
+                .collect(),
+        )
+    };
     let rows = apps
         .iter_mut()
         .zip(cases)
@@ -126,25 +137,13 @@ pub fn pumping_cost(
             PumpingCostRow {
                 case,
                 cost: TickCost {
-                    plugin: median(runs[k].iter().map(|c| c.plugin).collect()),
-                    engine: median(runs[k].iter().map(|c| c.engine).collect()),
-                    frame: median(runs[k].iter().map(|c| c.frame).collect()),
+                    plugin: of(k, |c| c.plugin),
+                    engine: of(k, |c| c.engine),
+                    frame: of(k, |c| c.frame),
                     obstacle_contacts: 0,
                 },
-                ratio: median(
-                    runs[k]
-                        .iter()
-                        .zip(&runs[0])
-                        .map(|(c, p)| c.plugin / p.plugin)
-                        .collect(),
-                ),
-                frame_ratio: median(
-                    runs[k]
-                        .iter()
-                        .zip(&runs[0])
-                        .map(|(c, p)| c.frame / p.frame)
-                        .collect(),
-                ),
+                ratio: against_plain(k, |c| c.plugin),
+                frame_ratio: against_plain(k, |c| c.frame),
                 healthy: flying && healthy(app),
             }
         })

@@ -48,7 +48,7 @@ pub use interpolate::InterpolatedPosition;
 pub use margins::{MemberWarning, MemberWarnings, NEAR_FAILURE};
 pub use mode_viewer::{ModeViewer, ShownMode, toggle_mode_viewer};
 #[cfg(feature = "panel")]
-pub use panel::{KitePanel, KitePanelPlugin, PanelRequest, PanelWind, PlotSample};
+pub use panel::{KitePanel, KitePanelPlugin, PanelRequest, PanelWind, PlotSample, stop_pumping};
 pub use plugin::{
     AirtensGizmos, AirtensRenderPlugin, AirtensRenderSystems, PhysicsDebugGizmos, RenderAssets,
     RenderSettings,

@@ -203,6 +203,15 @@ impl KitePanel {
         }
     }
 
+    /// The pumping pilot the panel's "pumping" switch puts on a kite whose
+    /// line is `line` m long: [`KitePanel::pumping`] moved to start there
+    /// (as it is without a line), on [`KitePanel::winch`]; or what is wrong
+    /// with the plan.
+    pub fn pumping_pilot(&self, line: Option<f64>) -> Result<PumpingPilot, String> {
+        let plan = line.map_or(self.pumping, |l| self.pumping.starting_at(l));
+        PumpingPilot::new(plan, self.winch)
+    }
+
     /// One series of the plot, as (time, value) points.
     pub fn series(&self, value: impl Fn(&PlotSample) -> f64) -> Vec<[f64; 2]> {
         self.samples.iter().map(|s| [s.time, value(s)]).collect()
@@ -788,8 +797,7 @@ fn steering_mode(
         return;
     }
     if mode == Steering::Pumping {
-        commands.entity(tether).remove::<TetherWinch>();
-        steering.depower = 0.0;
+        stop_pumping(commands, entity, tether);
     }
     let mut kite_commands = commands.entity(entity);
     kite_commands.remove::<(SteeringAngleHold, FigureEightPilot, PumpingPilot)>();
@@ -806,17 +814,26 @@ fn steering_mode(
         Steering::FigureEight => {
             kite_commands.insert(FigureEightPilot::turning(panel.figure_eight));
         }
-        Steering::Pumping => {
-            let plan = line.map_or(panel.pumping, |l| panel.pumping.starting_at(l));
-            match PumpingPilot::new(plan, panel.winch) {
-                Ok(pilot) => {
-                    kite_commands.insert(pilot);
-                }
-                Err(e) => warn!("the panel's pumping plan: {e}"),
+        Steering::Pumping => match panel.pumping_pilot(line) {
+            Ok(pilot) => {
+                kite_commands.insert(pilot);
             }
-        }
+            Err(e) => warn!("the panel's pumping plan: {e}"),
+        },
         Steering::Manual => steering.input = 0.0,
     }
+}
+
+/// Stops `kite`'s pumping cycles: the pilot and its `tether`'s winch come
+/// off (the tether goes back to its reel rate) and the depower goes back
+/// to 0.
+pub fn stop_pumping(commands: &mut Commands, kite: Entity, tether: Entity) {
+    commands
+        .entity(kite)
+        .remove::<PumpingPilot>()
+        .entry::<KiteSteering>()
+        .and_modify(|mut steering| steering.depower = 0.0);
+    commands.entity(tether).remove::<TetherWinch>();
 }
 
 /// The pumping cycle: its phase, the line and the winch (reel speed, the

@@ -12,7 +12,7 @@
 //! through a dive. Its elevation is left to the kite: a depowered kite
 //! whose trim is stable there climbs to the edge of the window and hangs.
 
-use super::guidance::{WindowPoint, course};
+use super::guidance::{WindowPoint, course, wrap_degrees};
 use super::pid::Pid;
 use crate::Vector3;
 
@@ -73,7 +73,7 @@ impl ParkSteering {
         // The course is unwrapped for its rate across +-180; the error is
         // taken on the course in (-180, 180], so it turns through up.
         let unwrapped = match self.course {
-            Some((last, unwrapped)) => unwrapped + super::guidance::wrap_degrees(chi - last),
+            Some((last, unwrapped)) => unwrapped + wrap_degrees(chi - last),
             None => chi,
         };
         self.course = Some((chi, unwrapped));

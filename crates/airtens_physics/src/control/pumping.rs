@@ -132,15 +132,6 @@ impl PumpingPlan {
         }
     }
 
-    /// Where the depowered kite is steered: straight downwind at
-    /// `park_elevation`.
-    pub fn park(&self) -> WindowPoint {
-        WindowPoint {
-            azimuth: 0.0,
-            elevation: self.park_elevation,
-        }
-    }
-
     /// Checks the plan, naming the field: a path that is not flyable,
     /// forces that are not positive and finite or that cross, lengths that
     /// cross, a park
@@ -287,7 +278,8 @@ impl PumpingCycle {
         Ok(PumpingCycle {
             plan,
             guidance: FigureEightGuidance::turning(plan.eight),
-            park: ParkSteering::new(plan.park().azimuth),
+            // The park is straight downwind.
+            park: ParkSteering::new(0.0),
             phase: PumpingPhase::ReelOut,
             time: 0.0,
             since: 0.0,
@@ -412,10 +404,11 @@ impl PumpingCycle {
     fn switch(&mut self, m: &PumpingInput) {
         let p = self.plan;
         let elevation = crate::telemetry::elevation(&m.tether);
-        let climbing = course(&m.tether, &m.velocity, &m.wind, 1.0).abs() <= 90.0;
+        // Its course, taken only at the end of a reel-out.
+        let climbing = || course(&m.tether, &m.velocity, &m.wind, 1.0).abs() <= 90.0;
         let next = match self.phase {
             PumpingPhase::ReelOut
-                if m.length >= p.long && climbing || m.length >= p.long * OVERRUN =>
+                if m.length >= p.long && climbing() || m.length >= p.long * OVERRUN =>
             {
                 Some(PumpingPhase::ToReelIn)
             }
