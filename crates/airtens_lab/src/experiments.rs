@@ -95,10 +95,14 @@ pub fn step_words(dt: Option<f64>) -> String {
 /// A failed flight's message (it froze, or went non-finite), if it failed.
 pub fn failure(what: &str, record: &FlightRecord) -> Option<String> {
     let (time, message) = record.errors.first()?;
-    Some(format!(
+    let mut said = format!(
         "{what}: the flight failed at t = {time:.2} s ({} error(s)): {message}",
         record.errors.len()
-    ))
+    );
+    if let Some((last_time, last)) = record.errors.last().filter(|_| record.errors.len() > 1) {
+        said.push_str(&format!("; the last, at t = {last_time:.2} s: {last}"));
+    }
+    Some(said)
 }
 
 /// The one launch of the bare engine's studies: `design` built at its

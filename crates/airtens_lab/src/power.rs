@@ -63,15 +63,21 @@ pub struct PowerRun {
     pub smallest_margin: f64,
     /// When it crashed, if it did.
     pub crashed_at: Option<f64>,
+    /// When the engine froze the kite (its state went non-finite), if it
+    /// did: the run's figures are then not taken.
+    pub frozen_at: Option<f64>,
     /// Why it failed, if it did.
     pub failure: Option<String>,
 }
 
 impl PowerRun {
     /// The cycles the means are taken over: all but the first, or the
-    /// first alone.
+    /// first alone; none of a run the engine froze (its last cycles may
+    /// hold the blow-up's numbers).
     pub fn counted(&self) -> &[CycleRecord] {
-        if self.cycles.len() > 1 {
+        if self.frozen_at.is_some() {
+            &[]
+        } else if self.cycles.len() > 1 {
             &self.cycles[1..]
         } else {
             &self.cycles
@@ -104,7 +110,25 @@ impl PowerRun {
 
     /// The phase the pilot was in when the kite crashed, if it did.
     pub fn crash_phase(&self) -> Option<PumpingPhase> {
-        let t = self.crashed_at?;
+        self.phase_at(self.crashed_at?)
+    }
+
+    /// What the crashed column says: `no`, when it crashed or froze, and
+    /// in which phase.
+    pub fn outcome(&self) -> String {
+        let phase = |t| {
+            self.phase_at(t)
+                .map_or("before the pilot", PumpingPhase::name)
+        };
+        match (self.crashed_at, self.frozen_at) {
+            (_, Some(t)) => format!("froze at {t:.1} s ({}), not counted", phase(t)),
+            (Some(t), None) => format!("at {t:.1} s ({})", phase(t)),
+            (None, None) => "no".into(),
+        }
+    }
+
+    /// The pilot's phase at time `t`.
+    fn phase_at(&self, t: f64) -> Option<PumpingPhase> {
         self.series
             .iter()
             .take_while(|(time, _, _)| *time <= t + 1e-9)
@@ -161,6 +185,7 @@ fn fly(lab: &Lab, speed: f64, wind: WindCase, seed: u64, plan: &PowerPlan) -> Po
     let mut joined = false;
     let mut series = Vec::new();
     let mut cycles = Vec::new();
+    let mut frozen_at = None;
     let record = flight.run_piloted(
         |world, kite, t| {
             if !joined && t >= JOIN_AT {
@@ -196,6 +221,10 @@ fn fly(lab: &Lab, speed: f64, wind: WindCase, seed: u64, plan: &PowerPlan) -> Po
             if pilot.cycle.cycles().len() != cycles.len() {
                 cycles = pilot.cycle.cycles().to_vec();
             }
+            if let FlightState::Frozen { at } = s.state {
+                frozen_at.get_or_insert(at);
+                return false;
+            }
             !matches!(s.state, FlightState::Crashed { .. })
         },
         |_| {},
@@ -211,6 +240,7 @@ fn fly(lab: &Lab, speed: f64, wind: WindCase, seed: u64, plan: &PowerPlan) -> Po
             .as_ref()
             .map_or(f64::INFINITY, |m| m.margin()),
         crashed_at: record.crashed_at,
+        frozen_at,
         failure: failure(
             &format!(
                 "the pumping cycle at {speed} m/s in {} (seed {seed})",
@@ -272,14 +302,14 @@ type LoydAt<'a> = dyn Fn(f64) -> Option<Loyd> + 'a;
 
 fn write_runs_csv(lab: &Lab, runs: &[PowerRun], loyd_at: &LoydAt) -> Result<(), String> {
     let mut csv = String::from(
-        "wind_m_s,wind,seed,cycles,mean_power_w,reel_out_speed_m_s,reel_in_speed_m_s,peak_force_n,duty_cycle,smallest_margin,loyd_w,ratio_to_loyd,crashed_at_s,crashed_in\n",
+        "wind_m_s,wind,seed,cycles,mean_power_w,reel_out_speed_m_s,reel_in_speed_m_s,peak_force_n,duty_cycle,smallest_margin,loyd_w,ratio_to_loyd,crashed_at_s,crashed_in,froze_at_s\n",
     );
     for r in runs {
         let loyd = loyd_at(r.speed).map_or(f64::NAN, |l| l.0);
         let m = r.measures();
         let _ = writeln!(
             csv,
-            "{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
+            "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
             r.speed,
             r.wind.column(),
             r.seed,
@@ -294,6 +324,7 @@ fn write_runs_csv(lab: &Lab, runs: &[PowerRun], loyd_at: &LoydAt) -> Result<(), 
             r.mean_power() / loyd,
             r.crashed_at.map_or(String::new(), |t| t.to_string()),
             r.crash_phase().map_or("", PumpingPhase::name),
+            r.frozen_at.map_or(String::new(), |t| t.to_string()),
         );
     }
     std::fs::write(lab.out.join("power.csv"), csv).map_err(|e| e.to_string())?;
@@ -384,11 +415,7 @@ fn table(lab: &Lab, plan: &PowerPlan, runs: &[PowerRun], loyd_at: &LoydAt) -> St
             c_d,
             loyd,
             r.mean_power() / loyd,
-            r.crashed_at.map_or("no".into(), |t| format!(
-                "at {t:.1} s ({})",
-                r.crash_phase()
-                    .map_or("before the pilot", PumpingPhase::name)
-            )),
+            r.outcome(),
         );
     }
     let at8 = runs
@@ -506,4 +533,52 @@ fn plot_cycle(lab: &Lab, runs: &[PowerRun]) -> Result<(), String> {
             phase,
         ],
     )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn run(cycles: usize, crashed_at: Option<f64>, frozen_at: Option<f64>) -> PowerRun {
+        let cycle = |k: usize| CycleRecord {
+            start: 100.0 * k as f64,
+            duration: 100.0,
+            energy: 1000.0 * (k + 1) as f64,
+            peak_force: 200.0,
+            ..CycleRecord::default()
+        };
+        PowerRun {
+            speed: 8.0,
+            wind: WindCase::Steady,
+            seed: 1,
+            cycles: (0..cycles).map(cycle).collect(),
+            series: vec![
+                (0.0, PumpingPhase::ReelOut, [0.0; 7]),
+                (150.0, PumpingPhase::ReelIn, [0.0; 7]),
+            ],
+            smallest_margin: f64::INFINITY,
+            crashed_at,
+            frozen_at,
+            failure: None,
+        }
+    }
+
+    #[test]
+    fn a_run_counts_its_cycles_after_the_first_unless_the_engine_froze_it() {
+        // Cycles of 2 and 3 kJ over 100 s each, the first left out: 25 W.
+        let flown = run(3, None, None);
+        assert_eq!(flown.counted().len(), 2);
+        assert!((flown.mean_power() - 25.0).abs() < 1e-12);
+        assert_eq!(flown.outcome(), "no");
+        // A crash keeps the cycles before it and names its phase.
+        let crashed = run(3, Some(160.0), None);
+        assert_eq!(crashed.counted().len(), 2);
+        assert_eq!(crashed.outcome(), "at 160.0 s (reel-in)");
+        // A frozen run's cycles may hold the blow-up's energy: none count,
+        // and every figure is not a number rather than a wrong one.
+        let frozen = run(3, None, Some(160.0));
+        assert!(frozen.counted().is_empty());
+        assert!(frozen.measures().iter().all(|m| m.is_nan()));
+        assert_eq!(frozen.outcome(), "froze at 160.0 s (reel-in), not counted");
+    }
 }

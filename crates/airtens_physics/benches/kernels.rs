@@ -1,8 +1,10 @@
 //! Criterion benches of the physics kernels: the implicit rod step (with and
 //! without refactorising), the block band factorisation and solve, a foil's
-//! aerodynamics, and the explicit rod forces. `cargo bench -p airtens_physics`.
+//! aerodynamics, the explicit rod forces, and the figure-eight guidance's
+//! tick. `cargo bench -p airtens_physics --features internals`.
 
 use airtens_physics::Vector3;
+use airtens_physics::control::guidance::{FigureEight, FigureEightGuidance, WindowPoint};
 use airtens_physics::forces::bending::{BendingLaw, TorsionScaling};
 use airtens_physics::forces::foil::foil_aero;
 use airtens_physics::forces::rod_forces::{add_bending_forces, add_segment_forces};
@@ -88,5 +90,43 @@ fn foil(c: &mut Criterion) {
     });
 }
 
-criterion_group!(benches, implicit_rod_step, explicit_rod_forces, foil);
+/// One tick of the course-following guidance for a kite flying round a
+/// 50-by-16-degree eight at 30 degrees on a 300 m line, 64 ticks a second
+/// (the power kite's reel-out).
+fn figure_eight_guidance(c: &mut Criterion) {
+    let path = FigureEight {
+        centre: WindowPoint {
+            azimuth: 0.0,
+            elevation: 30.0,
+        },
+        width: 50.0,
+        height: 16.0,
+    };
+    let (wind, dt) = (Vector3::x(), 1.0 / 64.0);
+    // The kite's tether and velocity at the path's parameter s, going
+    // round once in 40 s.
+    let at = |s: f64| {
+        let (p, q) = (path.point(s), path.point(s + 1e-3));
+        let tether = |w: WindowPoint| 300.0 * w.unit();
+        let v = (tether(q) - tether(p)) / 1e-3 * (std::f64::consts::TAU / 40.0);
+        (tether(p), v)
+    };
+    let mut guidance = FigureEightGuidance::turning(path);
+    let mut s = 0.0;
+    c.bench_function("figure-eight guidance tick", |b| {
+        b.iter(|| {
+            s += std::f64::consts::TAU / 40.0 * dt;
+            let (tether, v) = at(s);
+            black_box(guidance.input(black_box(&tether), &v, &wind, dt))
+        })
+    });
+}
+
+criterion_group!(
+    benches,
+    implicit_rod_step,
+    explicit_rod_forces,
+    foil,
+    figure_eight_guidance
+);
 criterion_main!(benches);

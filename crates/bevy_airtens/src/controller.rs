@@ -102,7 +102,7 @@ pub(crate) fn hold_steering_angles(
 /// `0.loops()` for its progress. One controller per kite: on a kite that
 /// also has a [`SteeringAngleHold`], the pilot runs after it and its input
 /// is the one that counts.
-#[derive(Component, Reflect, Clone, Copy, Debug, PartialEq)]
+#[derive(Component, Reflect, Clone, Debug, PartialEq)]
 #[reflect(opaque)]
 #[reflect(Component, Debug, PartialEq, Clone)]
 pub struct FigureEightPilot(pub FigureEightGuidance);

@@ -28,6 +28,11 @@ use crate::Vector3;
 use crate::control::pid::{AngleHold, Pid};
 use crate::telemetry::{elevation, steering_angle};
 use std::f64::consts::{PI, TAU};
+use std::sync::Arc;
+
+/// Points per loop of the grid the nearest-point search looks at: the
+/// path's parameter at whole multiples of 2 pi / 400 (0.9 degrees of it).
+pub const GRID_POINTS: usize = 400;
 
 /// A point of the wind window, degrees.
 #[derive(Clone, Copy, Debug, PartialEq, Default)]
@@ -56,6 +61,14 @@ impl WindowPoint {
         let h =
             ((e2 - e1) / 2.0).sin().powi(2) + e1.cos() * e2.cos() * ((a2 - a1) / 2.0).sin().powi(2);
         (2.0 * h.clamp(0.0, 1.0).sqrt().asin()).to_degrees()
+    }
+
+    /// The unit vector toward this point in the window's own frame (x
+    /// straight downwind, y up, z to the right): the dot product of two
+    /// points' vectors is the cosine of their distance.
+    pub fn unit(&self) -> Vector3 {
+        let (a, e) = (self.azimuth.to_radians(), self.elevation.to_radians());
+        Vector3::new(e.cos() * a.cos(), e.sin(), e.cos() * a.sin())
     }
 
     /// The direction from here to `other`, as a course (degrees clockwise
@@ -89,14 +102,62 @@ impl WindowPoint {
 /// added speed is 0.17 m/s, so a fast kite has nearly its velocity's.
 pub fn course(tether: &Vector3, velocity: &Vector3, wind: &Vector3, rest_speed: f64) -> f64 {
     let (right, up) = WindowPoint::of_tether(tether, wind).axes(wind);
-    let (across, along) = (velocity.dot(&right), velocity.dot(&up));
-    let speed = across.hypot(along);
+    course_along(&right, &up, velocity, rest_speed)
+}
+
+/// [`course`] from the window's axes at the kite.
+fn course_along(right: &Vector3, up: &Vector3, velocity: &Vector3, rest_speed: f64) -> f64 {
+    let (across, along) = (velocity.dot(right), velocity.dot(up));
+    let speed = (across * across + along * along).sqrt();
     let lift = if rest_speed > 0.0 {
         rest_speed * rest_speed / (rest_speed + speed)
     } else {
         0.0
     };
     across.atan2(along + lift).to_degrees()
+}
+
+/// Where a tether points on the window, worked out once a tick from its
+/// direction without trigonometry: what the guidance needs of it.
+struct OnWindow {
+    /// Its point (azimuth and elevation).
+    point: WindowPoint,
+    /// Its unit vector in the window's frame (see [`WindowPoint::unit`]).
+    unit: Vector3,
+    /// The unit vector toward higher azimuth, in the world.
+    right: Vector3,
+    /// The unit vector toward higher elevation, in the world.
+    up: Vector3,
+}
+
+impl OnWindow {
+    fn of_tether(tether: &Vector3, wind: &Vector3) -> Self {
+        let point = WindowPoint::of_tether(tether, wind);
+        let downwind = Vector3::new(wind.x, 0.0, wind.z)
+            .try_normalize(1e-12)
+            .unwrap_or(Vector3::x());
+        let across = downwind.cross(&Vector3::y());
+        let t = tether / tether.norm();
+        let (out, side) = (t.dot(&downwind), t.dot(&across));
+        let level = (out * out + side * side).sqrt();
+        if level.is_nan() || level <= 1e-9 {
+            // Straight overhead (or no tether): the angles' axes.
+            let (right, up) = point.axes(wind);
+            return OnWindow {
+                point,
+                unit: point.unit(),
+                right,
+                up,
+            };
+        }
+        let horizontal = (downwind * out + across * side) / level;
+        OnWindow {
+            point,
+            unit: Vector3::new(out, t.y, side),
+            right: horizontal.cross(&Vector3::y()),
+            up: Vector3::y() * level - horizontal * t.y,
+        }
+    }
 }
 
 /// The speed of a kite at `tether` moving at `velocity` across the window
@@ -201,22 +262,30 @@ impl FigureEight {
         }
     }
 
-    /// The parameter of the path's point nearest `p`, searched from
-    /// `from - 0.1 pi` to `from + 0.4 pi`: near the crossing this keeps to
-    /// the branch the search started on. (The guidance keeps its progress
-    /// from going back, and from going on faster than the kite moves.)
+    /// The parameter of the path's grid point ([`GRID_POINTS`] a loop)
+    /// nearest `p`, among those from `from - 0.1 pi` to `from + 0.4 pi`:
+    /// near the crossing this keeps to the branch the search started on.
+    /// (The guidance keeps its progress from going back, and from going on
+    /// faster than the kite moves.) [`PathGrid::nearest`] gives the same
+    /// answer from points worked out once.
     pub fn nearest(&self, p: &WindowPoint, from: f64) -> f64 {
-        const STEPS: usize = 100;
-        let (lo, hi) = (from - 0.1 * PI, from + 0.4 * PI);
-        let candidates = (0..=STEPS).map(|i| lo + (hi - lo) * i as f64 / STEPS as f64);
-        self.nearest_of(p, candidates, from)
+        nearest_on_grid(&p.unit(), from, |j| self.grid_unit(j))
+    }
+
+    /// The unit vector of grid point `j` (of [`GRID_POINTS`]).
+    fn grid_unit(&self, j: usize) -> Vector3 {
+        self.point(TAU * j as f64 / GRID_POINTS as f64).unit()
     }
 
     /// How fast the path's point moves with its parameter at `s`, degrees
     /// per radian.
     pub fn rate(&self, s: f64) -> f64 {
-        let h = 1e-4;
-        self.point(s - h).distance(&self.point(s + h)) / (2.0 * h)
+        // On the sphere a step moves sqrt(de^2 + (cos e da)^2).
+        let elevation = self.centre.elevation - self.height / 2.0 * (2.0 * s).sin();
+        let azimuth_rate = -self.width / 2.0 * s.cos();
+        let elevation_rate = -self.height * (2.0 * s).cos();
+        let across = azimuth_rate * elevation.to_radians().cos();
+        (across * across + elevation_rate * elevation_rate).sqrt()
     }
 
     /// The parameter in `[0, 2 pi)` of the nearest point of the whole path
@@ -248,6 +317,109 @@ impl FigureEight {
     }
 }
 
+/// The search window's grid indices from `from`: the first (a whole
+/// number of spacings, perhaps negative or past a loop) and how many.
+fn grid_window(from: f64) -> (i64, usize) {
+    let spacing = TAU / GRID_POINTS as f64;
+    let first = ((from - 0.1 * PI) / spacing).ceil() as i64;
+    let last = ((from + 0.4 * PI) / spacing).floor() as i64;
+    (first, (last - first + 1).max(0) as usize)
+}
+
+/// The cosine of the angle between unit vectors `p` and `u`, in the one
+/// order of operations both searches use.
+fn cosine(p: &Vector3, u: &Vector3) -> f64 {
+    p.x * u.x + p.y * u.y + p.z * u.z
+}
+
+/// The grid point nearest the unit vector `p` (the largest cosine, the
+/// first of equals) among those from `from - 0.1 pi` to `from + 0.4 pi`,
+/// `unit(j)` giving grid point `j`'s vector; `from` if none is a number.
+fn nearest_on_grid(p: &Vector3, from: f64, unit: impl Fn(usize) -> Vector3) -> f64 {
+    if !from.is_finite() {
+        return from;
+    }
+    let (first, count) = grid_window(from);
+    let mut best: (Option<i64>, f64) = (None, f64::NEG_INFINITY);
+    for (k, j) in (first..).take(count).enumerate() {
+        let c = cosine(p, &unit(j.rem_euclid(GRID_POINTS as i64) as usize));
+        if c > best.1 {
+            best = (Some(first + k as i64), c);
+        }
+    }
+    best.0.map_or(from, |j| j as f64 * TAU / GRID_POINTS as f64)
+}
+
+/// A figure-eight with its grid points' unit vectors worked out once, so
+/// that the nearest-point search the guidance makes every tick is a few
+/// hundred multiplications and no trigonometry.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PathGrid {
+    path: FigureEight,
+    /// The points' x components, then their y, then their z (so that a
+    /// run of points is three runs of numbers, for the vector unit).
+    columns: Arc<[f64]>,
+}
+
+impl PathGrid {
+    /// The grid of `path`.
+    pub fn new(path: FigureEight) -> Self {
+        let units: Vec<Vector3> = (0..GRID_POINTS).map(|j| path.grid_unit(j)).collect();
+        let columns = (0..3)
+            .flat_map(|axis| units.iter().map(move |u| u[axis]))
+            .collect();
+        PathGrid { path, columns }
+    }
+
+    /// The path the grid was made for.
+    pub fn path(&self) -> &FigureEight {
+        &self.path
+    }
+
+    /// [`FigureEight::nearest`] of the grid's path, bit for bit.
+    pub fn nearest(&self, p: &WindowPoint, from: f64) -> f64 {
+        self.nearest_unit(&p.unit(), from)
+    }
+
+    /// [`Self::nearest`] to the point of unit vector `unit` (see
+    /// [`WindowPoint::unit`]): the window's cosines in one or two runs of
+    /// the columns (it may wrap past the loop's end), then the first
+    /// largest.
+    fn nearest_unit(&self, unit: &Vector3, from: f64) -> f64 {
+        const MOST: usize = 128;
+        if !from.is_finite() {
+            return from;
+        }
+        let (first, count) = grid_window(from);
+        let count = count.min(MOST);
+        let n = GRID_POINTS;
+        let (x, rest) = self.columns.split_at(n);
+        let (y, z) = rest.split_at(n);
+        let start = first.rem_euclid(n as i64) as usize;
+        let mut cosines = [f64::NEG_INFINITY; MOST];
+        let head = count.min(n - start);
+        for (runs, (from_index, length)) in [(0, (start, head)), (head, (0, count - head))] {
+            let out = &mut cosines[runs..runs + length];
+            let (x, y, z) = (
+                &x[from_index..from_index + length],
+                &y[from_index..from_index + length],
+                &z[from_index..from_index + length],
+            );
+            for (((c, x), y), z) in out.iter_mut().zip(x).zip(y).zip(z) {
+                *c = cosine(unit, &Vector3::new(*x, *y, *z));
+            }
+        }
+        let cosines = &cosines[..count];
+        let largest = cosines.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+        match cosines.iter().position(|&c| c == largest) {
+            Some(k) if largest > f64::NEG_INFINITY => {
+                (first + k as i64) as f64 * TAU / GRID_POINTS as f64
+            }
+            _ => from,
+        }
+    }
+}
+
 /// How the guidance turns its target into a steering input.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Follower {
@@ -276,9 +448,9 @@ pub enum Follower {
 
 /// Flies a kite along a [`FigureEight`]: nearest point, a look-ahead
 /// target, and a [`Follower`] that steers for it (see the module docs).
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct FigureEightGuidance {
-    /// The path.
+    /// The path (a new one may be set between calls).
     pub path: FigureEight,
     /// How far ahead of the nearest point the kite aims, in loops.
     pub look_ahead: f64,
@@ -288,6 +460,7 @@ pub struct FigureEightGuidance {
     joined: f64,
     course: Option<(f64, f64)>,
     target: WindowPoint,
+    grid: PathGrid,
 }
 
 impl FigureEightGuidance {
@@ -329,6 +502,7 @@ impl FigureEightGuidance {
             joined: 0.0,
             course: None,
             target: path.point(0.0),
+            grid: PathGrid::new(path),
         }
     }
 
@@ -350,12 +524,13 @@ impl FigureEightGuidance {
     /// call. Non-finite measurements, or a `dt` that is not positive and
     /// finite, leave the state as it was.
     pub fn input(&mut self, tether: &Vector3, velocity: &Vector3, wind: &Vector3, dt: f64) -> f64 {
-        let here = WindowPoint::of_tether(tether, wind);
+        let on = OnWindow::of_tether(tether, wind);
+        let here = on.point;
         let rest_speed = match self.follower {
             Follower::Course { rest_speed, .. } => rest_speed,
             Follower::Azimuth { .. } => 0.0,
         };
-        let chi = course(tether, velocity, wind, rest_speed);
+        let chi = course_along(&on.right, &on.up, velocity, rest_speed);
         let good_dt = dt.is_finite() && dt > 0.0;
         if !(here.azimuth.is_finite() && here.elevation.is_finite() && chi.is_finite() && good_dt) {
             return match &mut self.follower {
@@ -377,7 +552,10 @@ impl FigureEightGuidance {
                 let speed = (3.0 * angular_speed(tether, velocity)).max(CREEP);
                 let rate = self.path.rate(self.progress).max(1e-6);
                 let most = self.progress + speed * dt / rate;
-                let nearest = self.path.nearest(&here, self.progress);
+                if self.grid.path() != &self.path {
+                    self.grid = PathGrid::new(self.path);
+                }
+                let nearest = self.grid.nearest_unit(&on.unit, self.progress);
                 nearest.min(most).max(self.progress)
             }
             Follower::Azimuth { period, .. } => self.progress + TAU * dt / period,
@@ -529,6 +707,59 @@ mod tests {
         assert!(bad(|e| e.width = 200.0).contains("azimuth"));
     }
 
+    #[test]
+    fn the_grids_nearest_point_is_the_windows_nearest_to_its_spacing() {
+        // Against a dense search of the same window by the haversine
+        // distance: the grid's point is never farther away than the
+        // distance one grid spacing moves along the path at the path's
+        // fastest (a grid point lies within a spacing of the dense one,
+        // inside the window), and the grid worked out once answers as the
+        // path does, bit for bit.
+        let p = eight();
+        let grid = PathGrid::new(p);
+        let spacing = TAU / GRID_POINTS as f64;
+        let mut checked = 0;
+        for i in 0..200 {
+            let from = -3.0 + 0.173 * i as f64;
+            let q = WindowPoint {
+                azimuth: -35.0 + (i * 37 % 70) as f64,
+                elevation: 28.0 + (i * 13 % 25) as f64,
+            };
+            let found = grid.nearest(&q, from);
+            assert_eq!(found.to_bits(), p.nearest(&q, from).to_bits());
+            assert!(found >= from - 0.1 * PI - 1e-12 && found <= from + 0.4 * PI + 1e-12);
+            let dense = (0..=5000)
+                .map(|k| from - 0.1 * PI + 0.5 * PI * k as f64 / 5000.0)
+                .map(|s| p.point(s).distance(&q))
+                .fold(f64::INFINITY, f64::min);
+            let fastest = (p.width / 2.0).hypot(p.height);
+            let slack = fastest * spacing + 1e-9;
+            let d = p.point(found).distance(&q);
+            assert!(d <= dense + slack, "{i}: {d} against {dense}");
+            checked += 1;
+        }
+        assert_eq!(checked, 200);
+        // A point that is not a number leaves the search where it started.
+        let nan = WindowPoint {
+            azimuth: f64::NAN,
+            elevation: 40.0,
+        };
+        assert_eq!(grid.nearest(&nan, 1.5), 1.5);
+    }
+
+    #[test]
+    fn the_paths_rate_is_its_points_distance_per_radian() {
+        // Against a central difference of the haversine distance.
+        let p = eight();
+        for s in [0.0, 0.4, PI / 2.0, 2.2, PI, 4.0, 5.5] {
+            let h = 1e-5;
+            let numeric = p.point(s - h).distance(&p.point(s + h)) / (2.0 * h);
+            assert!((p.rate(s) - numeric).abs() < 1e-6 * numeric, "{s}");
+        }
+        // At the left end it moves up at the height's pace only.
+        assert!((p.rate(PI / 2.0) - 20.0).abs() < 1e-9);
+    }
+
     /// A kite on the window that flies at `speed` degrees per second along
     /// its course and turns at `rate` degrees per second per unit input.
     fn fly_point_kite(guidance: &mut FigureEightGuidance, seconds: f64) -> (f64, f64) {
@@ -585,7 +816,7 @@ mod tests {
         g.reset();
         assert_eq!(g.loops(), 0.0);
         // Bad numbers change nothing.
-        let before = g;
+        let before = g.clone();
         let _ = g.input(
             &Vector3::new(f64::NAN, 1.0, 0.0),
             &Vector3::zeros(),
