@@ -1,12 +1,13 @@
 //! The engine's stable step: a foil's explicit aerodynamic damping against
 //! its mass, the explicit integrator's spring bound, what sets it, and when
-//! it is taken again.
+//! it is taken again; the ground's limit on a particle diving toward it.
 
 use airtens_physics::Vector3;
 use airtens_physics::forces::foil::foil_aero_with;
 use airtens_physics::forces::spring::SpringParams;
 use airtens_physics::sim::{
-    ESTIMATE_EVERY, Foil, FoilId, Integrator, Particle, Point, Settings, Simulation, StableLimit,
+    ESTIMATE_EVERY, Foil, FoilId, GROUND_REACH, GROUND_TRAVEL, Integrator, Particle, Point, Serial,
+    Settings, Simulation, StableLimit, StepRule,
 };
 use airtens_physics::wind::{WindSpec, WindState};
 
@@ -220,4 +221,53 @@ fn the_estimate_is_taken_again_every_quarter_second_and_after_a_change() {
     }
     sim.advance(steps);
     assert_eq!(sim.stable_step().limit, StableLimit::Nothing);
+}
+
+/// A free 1 kg ball of 5 cm radius at `height`, moving at `velocity`, in
+/// still air with no gravity, over the ground or not; the estimate after
+/// one step.
+fn ball(height: f64, velocity: Vector3, ground: bool) -> (Simulation, f64) {
+    let mut sim = Simulation::new(Settings {
+        dt: 1e-4,
+        gravity: Vector3::zeros(),
+        ground,
+        ..Default::default()
+    });
+    let mut p = Particle::new(1.0, Vector3::new(0.0, height, 0.0));
+    p.radius = 0.05;
+    p.velocity = velocity;
+    sim.add_particle(p);
+    sim.advance(1);
+    let step = sim.stable_dt();
+    (sim, step)
+}
+
+#[test]
+fn a_particle_diving_at_the_ground_limits_the_step_to_a_short_travel() {
+    // 30 m/s down from 5 m: it would reach the ground within the reach, so
+    // the step is the 5 cm of travel at its speed (its velocity did not
+    // change in a 0.1 ms step without gravity).
+    let (sim, step) = ball(5.0, Vector3::new(8.0, -30.0, 0.0), true);
+    assert!((step - GROUND_TRAVEL / 30.0).abs() < 1e-12, "{step}");
+    let id = sim.particles().next().unwrap().0;
+    assert_eq!(sim.stable_step().limit, StableLimit::GroundApproach(id));
+    // Beyond the reach at its speed, climbing, sliding along the ground,
+    // or with no ground: nothing limits a free ball.
+    let beyond = 0.05 + 30.0 * GROUND_REACH + 1.0;
+    for (height, velocity, ground) in [
+        (beyond, Vector3::new(0.0, -30.0, 0.0), true),
+        (5.0, Vector3::new(0.0, 30.0, 0.0), true),
+        (0.05, Vector3::new(12.0, 0.0, 0.0), true),
+        (5.0, Vector3::new(0.0, -30.0, 0.0), false),
+    ] {
+        let (sim, step) = ball(height, velocity, ground);
+        assert!(step.is_infinite(), "{height} {velocity:?} {ground}: {step}");
+        assert_eq!(sim.stable_step().limit, StableLimit::Nothing);
+    }
+    // The chosen step follows it: a 64 Hz tick taken in steps of at most
+    // 5 cm of the dive, so 10 of them for 30 m/s.
+    let (mut sim, _) = ball(5.0, Vector3::new(0.0, -30.0, 0.0), true);
+    let tick = 1.0 / 64.0;
+    let choice = sim.advance_by(tick, &StepRule::default(), &Serial);
+    assert_eq!(choice.substeps, (tick * 30.0 / GROUND_TRAVEL).ceil() as u32);
 }

@@ -71,7 +71,7 @@ pub use islands::{ISLAND_GAP, PARALLEL_MIN_WORK};
 pub use kite::{CRASH_HOLD, FlightState, Kite, KiteId, KiteParts, KiteSample, SteeredCable, Touch};
 pub use parallel::{Parallel, ScopedThreads, Serial};
 pub use settings::{Integrator, Settings};
-pub use stable_step::{ESTIMATE_EVERY, StableLimit, StableStep};
+pub use stable_step::{ESTIMATE_EVERY, GROUND_REACH, GROUND_TRAVEL, StableLimit, StableStep};
 pub use step_rule::{
     ACCURACY_CAP, EXPLICIT_FRACTION, HYSTERESIS, MAX_SUBSTEPS, STABLE_FRACTION, StepChoice,
     StepConditions, StepLimit, StepRule,
@@ -827,13 +827,13 @@ impl Simulation {
         let since = self.time - self.stable_at;
         let fresh_groups = self.fresh_groups.take();
         if self.stable_due || since >= ESTIMATE_EVERY || since.is_nan() {
-            self.stable = self.buffers.stable_step();
+            self.stable = self.buffers.stable_step(self.settings.ground);
             self.stable_at = self.time;
             self.stable_due = false;
         } else if let Some(g) = fresh_groups {
             // Structures appended since: the others' estimate stands.
             let fresh = self.buffers.take_groups_from(g);
-            self.stable = self.stable.min(fresh.stable_step());
+            self.stable = self.stable.min(fresh.stable_step(self.settings.ground));
             self.buffers.append(fresh);
         }
         self.buffers.store(&mut self.elements);

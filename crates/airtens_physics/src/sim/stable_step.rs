@@ -9,7 +9,17 @@
 //! damping `lambda` on the foil's mass `m` is stable for steps below
 //! `2 m / lambda`. The estimate is taken at the state the simulation is in;
 //! it falls as the airspeed rises.
+//!
+//! The ground adds a limit that is not one of stability: a particle diving
+//! toward it is put back on it after the step, and a step that lets it
+//! sink far below its neighbours kinks its rod and can blow the structure
+//! up (a kite flown into the ground at 30 m/s under a 400 N line did, at
+//! 15.6 ms). So a particle within [`GROUND_REACH`] seconds of the ground at
+//! its downward speed `w` limits the step to [`GROUND_TRAVEL`]` / w`: the
+//! plugin's chosen step takes more substeps through the impact and goes
+//! back to its step once the kite lies still or has climbed away.
 
+use super::ParticleId;
 use super::buffers::Buffers;
 use super::elements::FoilId;
 use super::settings::Integrator;
@@ -24,6 +34,15 @@ use crate::sim::solvers::implicit::Mat3;
 /// foils' damping changes with the flight, slowly next to a step.
 pub const ESTIMATE_EVERY: f64 = 0.25;
 
+/// How far a particle diving toward the ground may travel in one step, m
+/// ([`StableLimit::GroundApproach`]).
+pub const GROUND_TRAVEL: f64 = 0.05;
+
+/// How far ahead a particle's dive toward the ground is looked at, s: twice
+/// [`ESTIMATE_EVERY`], so that an estimate sees an impact coming before the
+/// step that makes it.
+pub const GROUND_REACH: f64 = 2.0 * ESTIMATE_EVERY;
+
 /// What sets the stable step.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub enum StableLimit {
@@ -34,6 +53,8 @@ pub enum StableLimit {
     Springs,
     /// A foil's aerodynamic damping that the step leaves explicit.
     Foil(FoilId),
+    /// A particle diving toward the ground (see the module's doc).
+    GroundApproach(ParticleId),
 }
 
 /// The engine's estimate of its longest stable step.
@@ -66,8 +87,9 @@ impl StableStep {
 const VELOCITY_STEP: f64 = 1e-2;
 
 impl Buffers {
-    /// The stable step at the current state (see the module's doc).
-    pub(crate) fn stable_step(&self) -> StableStep {
+    /// The stable step at the current state (see the module's doc), with
+    /// the ground's limit when there is a `ground`.
+    pub(crate) fn stable_step(&self, ground: bool) -> StableStep {
         let springs = match self.integrator {
             Integrator::SymplecticEuler => StableStep {
                 step: self.stability_limit(),
@@ -75,7 +97,31 @@ impl Buffers {
             },
             Integrator::ImplicitRods => StableStep::default(),
         };
-        self.foils_stable_step().min(springs)
+        let approach = if ground {
+            self.ground_approach_step()
+        } else {
+            StableStep::default()
+        };
+        self.foils_stable_step().min(springs).min(approach)
+    }
+
+    /// [`GROUND_TRAVEL`] over the downward speed of the fastest particle
+    /// that would reach the ground within [`GROUND_REACH`] seconds at it
+    /// (held particles left out).
+    fn ground_approach_step(&self) -> StableStep {
+        let mut best = StableStep::default();
+        for i in 0..self.position.len() {
+            let down = -self.velocity[i].y;
+            let gap = self.position[i].y - self.radius[i];
+            if self.pinned[i] || down.is_nan() || down <= 0.0 || gap > down * GROUND_REACH {
+                continue;
+            }
+            best = best.min(StableStep {
+                step: GROUND_TRAVEL / down,
+                limit: StableLimit::GroundApproach(self.ids[i]),
+            });
+        }
+        best
     }
 
     /// The shortest `2 m / lambda` of the foils: `lambda` the largest
