@@ -40,14 +40,18 @@ impl Default for WinchMachine {
 impl WinchMachine {
     /// The lab's and the panel's ground station for the power kite: a 0.1 m
     /// drum of 0.05 kg m^2, 0.5 N m of Coulomb and 0.05 N m s of viscous
-    /// friction, 2000 N m and 100 rad/s (10 m/s of line) at most.
+    /// friction, 2000 N m and 50 rad/s (5 m/s of line) at most. The top
+    /// speed is above the best reel-out (a third of the wind, 4.7 m/s in
+    /// 14 m/s) and keeps a gust from paying the line out faster: at 10 m/s
+    /// the kite lost its pull in the dives of strong gusts (`power` in IEC
+    /// turbulence, 8 seeds: 19 crashes against 13 at 5 m/s).
     pub const POWER_KITE: WinchMachine = WinchMachine {
         radius: 0.1,
         inertia: 0.05,
         coulomb_friction: 0.5,
         viscous_friction: 0.05,
         max_torque: 2000.0,
-        max_speed: 100.0,
+        max_speed: 50.0,
     };
 
     /// Why the machine is not physical, naming the field (`None`: it is).
