@@ -266,10 +266,10 @@ impl FigureEight {
     /// nearest `p`, among those from `from - 0.1 pi` to `from + 0.4 pi`:
     /// near the crossing this keeps to the branch the search started on.
     /// (The guidance keeps its progress from going back, and from going on
-    /// faster than the kite moves.) [`PathGrid::nearest`] gives the same
-    /// answer from points worked out once.
+    /// faster than the kite moves.) It works the grid out for this one
+    /// search; the guidance keeps a [`PathGrid`] and searches that.
     pub fn nearest(&self, p: &WindowPoint, from: f64) -> f64 {
-        nearest_on_grid(&p.unit(), from, |j| self.grid_unit(j))
+        PathGrid::new(*self).nearest(p, from)
     }
 
     /// The unit vector of grid point `j` (of [`GRID_POINTS`]).
@@ -326,28 +326,9 @@ fn grid_window(from: f64) -> (i64, usize) {
     (first, (last - first + 1).max(0) as usize)
 }
 
-/// The cosine of the angle between unit vectors `p` and `u`, in the one
-/// order of operations both searches use.
+/// The cosine of the angle between unit vectors `p` and `u`.
 fn cosine(p: &Vector3, u: &Vector3) -> f64 {
     p.x * u.x + p.y * u.y + p.z * u.z
-}
-
-/// The grid point nearest the unit vector `p` (the largest cosine, the
-/// first of equals) among those from `from - 0.1 pi` to `from + 0.4 pi`,
-/// `unit(j)` giving grid point `j`'s vector; `from` if none is a number.
-fn nearest_on_grid(p: &Vector3, from: f64, unit: impl Fn(usize) -> Vector3) -> f64 {
-    if !from.is_finite() {
-        return from;
-    }
-    let (first, count) = grid_window(from);
-    let mut best: (Option<i64>, f64) = (None, f64::NEG_INFINITY);
-    for (k, j) in (first..).take(count).enumerate() {
-        let c = cosine(p, &unit(j.rem_euclid(GRID_POINTS as i64) as usize));
-        if c > best.1 {
-            best = (Some(first + k as i64), c);
-        }
-    }
-    best.0.map_or(from, |j| j as f64 * TAU / GRID_POINTS as f64)
 }
 
 /// A figure-eight with its grid points' unit vectors worked out once, so
@@ -376,7 +357,7 @@ impl PathGrid {
         &self.path
     }
 
-    /// [`FigureEight::nearest`] of the grid's path, bit for bit.
+    /// [`FigureEight::nearest`] of the grid's path.
     pub fn nearest(&self, p: &WindowPoint, from: f64) -> f64 {
         self.nearest_unit(&p.unit(), from)
     }
