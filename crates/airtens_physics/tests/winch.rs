@@ -35,6 +35,32 @@ fn flying() -> (Simulation, KiteId, TetherId) {
     (sim, id, tether)
 }
 
+/// The reference kite on a line of ten segments whose points carry its
+/// mass and drag (the lab's `line` study's line: 2.5 g/m, 2 mm) after 5 s
+/// of flight at 64 Hz, and its tether.
+fn flying_on_a_chain() -> (Simulation, TetherId) {
+    let mut design = KiteDesign::load(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../assets/kites/reference.kite.ron"
+    ))
+    .unwrap();
+    design.tether.segments = 10;
+    design.tether.line_density = 2.5e-3;
+    design.tether.diameter = 2e-3;
+    design.tether.drag_coefficient = 1.0;
+    let anchor = Vector3::zeros();
+    let pose = KitePose::launch(&design, anchor, Vector3::x());
+    let mut sim = Simulation::new(Settings {
+        dt: 1.0 / 64.0,
+        ..Settings::default()
+    });
+    let id = sim.add_kite(&design.build(&pose, anchor).unwrap());
+    sim.advance(5 * 64);
+    let tether = sim.kite(id).unwrap().parts().tether;
+    assert_eq!(sim.tether(tether).unwrap().segments(), 10);
+    (sim, tether)
+}
+
 fn on_winch(sim: &mut Simulation, tether: TetherId, torque: f64) {
     let t = sim.tether_mut(tether).unwrap();
     t.reel.max_length = 60.0;
@@ -144,4 +170,58 @@ fn the_winch_of_a_frozen_kite_stops_and_the_line_holds() {
     assert_eq!(t.spring.rest_length, held);
     assert_eq!(t.winch.unwrap().speed, 0.0);
     assert!(sim.particle(p).unwrap().frozen);
+}
+
+#[test]
+fn a_segmented_line_follows_its_drum_out_and_in() {
+    /// The length along the chain's points less the paid-out length, and
+    /// the stretch the tension at its end makes on the whole line's spring.
+    fn stretch(sim: &Simulation, tether: TetherId) -> (f64, f64) {
+        let t = sim.tether(tether).unwrap();
+        (
+            t.length - t.spring.rest_length,
+            t.tension / t.spring.stiffness,
+        )
+    }
+    let (mut sim, tether) = flying_on_a_chain();
+    let follows = |sim: &Simulation, when: &str| {
+        let (along, elastic) = stretch(sim, tether);
+        assert!(
+            (along - elastic).abs() < 0.01 + 0.2 * elastic,
+            "{when}: the chain is {along} m longer than paid out, its tension stretches it {elastic} m"
+        );
+    };
+    let rest = sim.tether(tether).unwrap().spring.rest_length;
+    let tension = sim.tether(tether).unwrap().tension;
+    assert!(tension > 10.0, "{tension} N");
+    follows(&sim, "flying");
+    // Holding back half the line's torque pays it out: every segment's
+    // share grows with it, and the chain's length follows the drum.
+    on_winch(&mut sim, tether, 0.5 * tension * MACHINE.radius);
+    sim.advance(2 * 64);
+    let t = sim.tether(tether).unwrap();
+    let w = t.winch.unwrap();
+    assert!(
+        t.spring.rest_length - rest > 0.5,
+        "paid out {} m",
+        t.spring.rest_length - rest
+    );
+    follows(&sim, "paid out");
+    // The drum turns under the tension at the anchor's segment.
+    assert!(w.force > 0.0 && w.energy > 0.0, "{w:?}");
+    let balance = w.energy - w.motor_energy - w.friction_energy - w.kinetic_energy();
+    assert!(balance.abs() < 1e-6 * w.energy, "{balance}");
+    // A torque above the line's reels it back in, and the chain shortens
+    // with it.
+    let (out, pull) = (t.spring.rest_length, t.tension);
+    on_winch(&mut sim, tether, 2.0 * pull * MACHINE.radius);
+    sim.advance(64);
+    let t = sim.tether(tether).unwrap();
+    assert!(
+        out - t.spring.rest_length > 0.2,
+        "reeled in {} m",
+        out - t.spring.rest_length
+    );
+    follows(&sim, "reeled in");
+    assert!(t.winch.unwrap().energy < 0.0, "the motor did the work");
 }
