@@ -1,7 +1,8 @@
 //! Criterion benches of the physics kernels: the implicit rod step (with and
 //! without refactorising), the block band factorisation and solve, a foil's
-//! aerodynamics, the explicit rod forces, and the figure-eight guidance's
-//! tick. `cargo bench -p airtens_physics --features internals`.
+//! aerodynamics, the explicit rod forces, the figure-eight guidance's
+//! tick, and a turbulence lookup. `cargo bench -p airtens_physics --features
+//! internals`.
 
 use airtens_physics::Vector3;
 use airtens_physics::control::guidance::{FigureEight, FigureEightGuidance, WindowPoint};
@@ -122,11 +123,44 @@ fn figure_eight_guidance(c: &mut Criterion) {
     });
 }
 
+/// 64 lookups in a frozen turbulence field (a small grid of 128 by 32 by 32
+/// cells, 4 m apart), at points scattered along a line through it as a
+/// tether's would be.
+fn turbulence_lookup(c: &mut Criterion) {
+    use airtens_physics::wind::{TurbulenceField, TurbulenceGrid, TurbulenceSpec};
+    let spec = TurbulenceSpec {
+        grid: TurbulenceGrid {
+            cells: [128, 32, 32],
+            spacing: [4.0; 3],
+        },
+        ..TurbulenceSpec::default()
+    };
+    let field = TurbulenceField::generate(&spec).expect("a valid grid");
+    let points: Vec<[f64; 3]> = (0..64)
+        .map(|k| {
+            let s = f64::from(k) * 0.47;
+            [17.3 + 9.1 * s, -3.2 + 1.3 * s, 0.4 + 5.7 * s]
+        })
+        .collect();
+    let mut shift = 0.0;
+    c.bench_function("turbulence lookup x64", |b| {
+        b.iter(|| {
+            shift += 0.09;
+            let mut sum = 0.0;
+            for p in &points {
+                sum += field.sample(black_box(p[0] - shift), p[1], p[2])[0];
+            }
+            black_box(sum)
+        })
+    });
+}
+
 criterion_group!(
     benches,
     implicit_rod_step,
     explicit_rod_forces,
     foil,
-    figure_eight_guidance
+    figure_eight_guidance,
+    turbulence_lookup
 );
 criterion_main!(benches);

@@ -31,6 +31,8 @@ pub struct Air<'a> {
     /// Simulated time at the start of the step, s.
     pub time: f64,
     pub(crate) state: Option<&'a WindState>,
+    /// The turbulence's axes and scale in this step, worked out once.
+    pub(crate) frame: Option<super::TurbulenceFrame>,
 }
 
 impl Air<'_> {
@@ -44,6 +46,7 @@ impl Air<'_> {
             },
             time: 0.0,
             state: None,
+            frame: None,
         }
     }
 
@@ -61,7 +64,7 @@ impl Air<'_> {
     pub fn at(&self, position: &Vector3) -> Vector3 {
         match self.state {
             None => self.sample.velocity,
-            Some(state) => state.at(&self.sample, position, self.time),
+            Some(state) => state.at_in(&self.sample, self.frame.as_ref(), position, self.time),
         }
     }
 }

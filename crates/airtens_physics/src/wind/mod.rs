@@ -438,29 +438,65 @@ impl WindState {
             sample,
             time,
             state: (!self.is_uniform()).then_some(self),
+            frame: self.turbulence_frame(&sample),
         }
+    }
+
+    /// The turbulence's axes and scale in the step of `sample` (none
+    /// without turbulence).
+    fn turbulence_frame(&self, sample: &WindSample) -> Option<TurbulenceFrame> {
+        let (intensity, _) = self.turbulence.as_ref()?;
+        let along = unit_or_x(&self.spec.direction);
+        Some(TurbulenceFrame {
+            along,
+            across: along.cross(&Vector3::y()),
+            sigma: intensity.sigma_1(self.spec.speed) * sample.ramp,
+        })
     }
 
     /// The velocity at `position` (m) in the step of `sample` at simulated
     /// `time`, m/s.
     pub fn at(&self, sample: &WindSample, position: &Vector3, time: f64) -> Vector3 {
+        self.at_in(
+            sample,
+            self.turbulence_frame(sample).as_ref(),
+            position,
+            time,
+        )
+    }
+
+    /// [`Self::at`] with the step's turbulence frame worked out already
+    /// (the same arithmetic).
+    pub(crate) fn at_in(
+        &self,
+        sample: &WindSample,
+        frame: Option<&TurbulenceFrame>,
+        position: &Vector3,
+        time: f64,
+    ) -> Vector3 {
         if let Some(field) = &self.field {
             return field.velocity(position, time) * sample.ramp;
         }
         let mut w = sample.velocity;
-        if let Some((intensity, field)) = &self.turbulence {
-            let along = unit_or_x(&self.spec.direction);
-            let across = along.cross(&Vector3::y());
+        if let (Some((_, field)), Some(f)) = (&self.turbulence, frame) {
             let [u, v, up] = field.sample(
-                position.dot(&along) - sample.advected,
-                position.dot(&across),
+                position.dot(&f.along) - sample.advected,
+                position.dot(&f.across),
                 position.y,
             );
-            let sigma = intensity.sigma_1(self.spec.speed) * sample.ramp;
-            w += (along * u + across * v + Vector3::y() * up) * sigma;
+            w += (f.along * u + f.across * v + Vector3::y() * up) * f.sigma;
         }
         w * self.shear.factor(position.y)
     }
+}
+
+/// The frozen turbulence's frame in one step: the wind's direction, the
+/// horizontal direction across it, and `sigma_1` times the ramp, m/s.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct TurbulenceFrame {
+    along: Vector3,
+    across: Vector3,
+    sigma: f64,
 }
 
 /// One step's draw of the wind: the whole world's velocity (m/s, the wind

@@ -365,7 +365,7 @@ impl TurbulenceField {
         for k in 0..3 {
             let x = coords[k] / g.spacing[k];
             let f = fast_floor(x);
-            let low = (f as isize).rem_euclid(cells[k] as isize) as usize;
+            let low = wrap(f as isize, cells[k] as isize);
             let high = if low + 1 == cells[k] { 0 } else { low + 1 };
             index[k] = [low, high];
             let frac = x - f;
@@ -517,6 +517,21 @@ pub fn model_cross_wind_correlation(spec: &TurbulenceSpec, r: f64, k_max: f64) -
     num / den
 }
 
+/// `i.rem_euclid(n)` (the cell `i` wraps to on an axis of `n > 0` cells)
+/// without an integer division where it can: `i` itself when it is on the
+/// grid, a mask when `n` is a power of two (a division costs as much as the
+/// rest of a lookup).
+#[inline]
+fn wrap(i: isize, n: isize) -> usize {
+    if (0..n).contains(&i) {
+        i as usize
+    } else if n & (n - 1) == 0 {
+        (i & (n - 1)) as usize
+    } else {
+        i.rem_euclid(n) as usize
+    }
+}
+
 /// `x.floor()` without the library call (these targets have no rounding
 /// instruction by default): the same value for every `x` within 2^52 of
 /// zero, `floor` itself beyond.
@@ -538,7 +553,17 @@ fn fast_floor(x: f64) -> f64 {
 
 #[cfg(test)]
 mod tests {
-    use super::fast_floor;
+    use super::{fast_floor, wrap};
+
+    #[test]
+    fn a_cell_wraps_as_the_euclidean_remainder_does() {
+        for n in [1, 2, 3, 7, 32, 100, 128, 2048] {
+            let far = 5 * n + 3;
+            for i in (-far..=far).chain([isize::MIN, isize::MIN + 1, isize::MAX]) {
+                assert_eq!(wrap(i, n), i.rem_euclid(n) as usize, "cell {i} of {n}");
+            }
+        }
+    }
 
     #[test]
     fn the_fast_floor_is_the_floor() {
