@@ -250,6 +250,9 @@ pub(crate) struct Buffers {
     /// Scratch: the fraction of its step each rod, then each particle, goes
     /// back to.
     pub rollback_scratch: Vec<f64>,
+    /// Scratch: the particle of each rod, then each particle, that touched
+    /// the ground first in this step's impacts.
+    pub ground_first_scratch: Vec<usize>,
     /// Foils that felt a non-finite wind: the foil, where, what, and when.
     pub wind_failures: Vec<(FoilId, Vector3, Vector3, f64)>,
     /// Whether laying these arrays out refused an element (one that may

@@ -16,6 +16,12 @@ use crate::contact::obstacle::{deepest_on_segment, resolve_particle};
 /// Particles per chunk of the obstacles' broad phase.
 const CHUNK: usize = 8;
 
+/// The fastest dive into the ground that goes back to where it touched,
+/// m/s: faster than anything flies, a structure blowing apart, which is left
+/// to go non-finite and be frozen and reported (going back every step would
+/// hold its wreck finite and silent).
+const MAX_IMPACT_SPEED: f64 = 100.0;
+
 /// Most path samples per contact test (a node moving this many radii in a
 /// step is still caught).
 const MAX_PATH_SAMPLES: usize = 32;
@@ -29,8 +35,12 @@ fn first_touch(samples: usize, mut touches: impl FnMut(f64) -> bool) -> Option<f
 }
 
 impl Buffers {
-    /// Keeps every free particle above the ground.
+    /// Keeps every free particle above the ground: what sank through it
+    /// this step first goes back to where its path touched it (see
+    /// [`Self::roll_back_ground_impacts`]), then every overlap is pushed out
+    /// with restitution and friction.
     pub(crate) fn resolve_ground_contacts(&mut self, settings: &Settings, events: &mut Events) {
+        self.roll_back_ground_impacts();
         for i in 0..self.position.len() {
             if self.pinned[i] {
                 continue;
@@ -44,6 +54,62 @@ impl Buffers {
                 events.ground(self.ids[i], hit);
             }
         }
+    }
+
+    /// A particle whose centre went below the ground this step from above
+    /// its radius (an impact faster than a radius a step, slower than
+    /// [`MAX_IMPACT_SPEED`]) goes back along its
+    /// path (it came from `x - v dt`) to where it first touched, and its rod
+    /// with it, the rod's shape kept; the node that touched first is put on
+    /// the surface, where the ground's push then bounces it. Put back alone,
+    /// a node of a rod that dived into the ground would stand on the surface
+    /// above its sunken neighbours, and the kinked rod would release that as
+    /// a blow at a long step (a kite dropped without air at 15.6 ms blew
+    /// apart). A contact that began the step touching is resolved where it
+    /// is, so a kite resting or sliding on the ground keeps its motion.
+    fn roll_back_ground_impacts(&mut self) {
+        let (dt, n, rods) = (self.dt, self.position.len(), self.rods.len());
+        let unit = |i: usize| match self.rod_of[i] {
+            usize::MAX => rods + i,
+            r => r,
+        };
+        // Each rod's, then each particle's, fraction of the step and the
+        // particle that touched first.
+        let mut back = std::mem::take(&mut self.rollback_scratch);
+        back.clear();
+        back.resize(rods + n, 1.0);
+        let mut first = std::mem::take(&mut self.ground_first_scratch);
+        first.clear();
+        first.resize(rods + n, usize::MAX);
+        for i in 0..n {
+            let (y, r) = (self.position[i].y, self.radius[i]);
+            let down = -self.velocity[i].y;
+            let from = y + down * dt;
+            // (A NaN compares false: no impact.)
+            let came_in = y < 0.0 && from > r && down < MAX_IMPACT_SPEED;
+            if self.pinned[i] || !came_in {
+                continue;
+            }
+            let f = (from - r) / (from - y);
+            if f < back[unit(i)] {
+                back[unit(i)] = f;
+                first[unit(i)] = i;
+            }
+        }
+        if first.iter().any(|&i| i != usize::MAX) {
+            for i in 0..n {
+                let f = back[unit(i)];
+                if f < 1.0 && !self.pinned[i] {
+                    let from = self.position[i] - self.velocity[i] * dt;
+                    self.position[i] = from + (self.position[i] - from) * f;
+                }
+            }
+            for &i in first.iter().filter(|&&i| i != usize::MAX) {
+                self.position[i].y = self.radius[i];
+            }
+        }
+        self.rollback_scratch = back;
+        self.ground_first_scratch = first;
     }
 
     /// Keeps every free particle and every rod and line segment out of the
