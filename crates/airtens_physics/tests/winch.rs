@@ -16,15 +16,19 @@ const MACHINE: WinchMachine = WinchMachine {
     max_speed: 40.0,
 };
 
-/// The reference kite after 5 s of flight at 64 Hz, and its tether.
-fn flying() -> (Simulation, KiteId, TetherId) {
-    let design = KiteDesign::load(concat!(
+/// The reference design.
+fn reference() -> KiteDesign {
+    KiteDesign::load(concat!(
         env!("CARGO_MANIFEST_DIR"),
         "/../../assets/kites/reference.kite.ron"
     ))
-    .unwrap();
+    .unwrap()
+}
+
+/// `design` after 5 s of flight at 64 Hz, and its tether.
+fn flown(design: &KiteDesign) -> (Simulation, KiteId, TetherId) {
     let anchor = Vector3::zeros();
-    let pose = KitePose::launch(&design, anchor, Vector3::x());
+    let pose = KitePose::launch(design, anchor, Vector3::x());
     let mut sim = Simulation::new(Settings {
         dt: 1.0 / 64.0,
         ..Settings::default()
@@ -35,28 +39,21 @@ fn flying() -> (Simulation, KiteId, TetherId) {
     (sim, id, tether)
 }
 
+/// The reference kite after 5 s of flight at 64 Hz, and its tether.
+fn flying() -> (Simulation, KiteId, TetherId) {
+    flown(&reference())
+}
+
 /// The reference kite on a line of ten segments whose points carry its
 /// mass and drag (the lab's `line` study's line: 2.5 g/m, 2 mm) after 5 s
 /// of flight at 64 Hz, and its tether.
 fn flying_on_a_chain() -> (Simulation, TetherId) {
-    let mut design = KiteDesign::load(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../../assets/kites/reference.kite.ron"
-    ))
-    .unwrap();
+    let mut design = reference();
     design.tether.segments = 10;
     design.tether.line_density = 2.5e-3;
     design.tether.diameter = 2e-3;
     design.tether.drag_coefficient = 1.0;
-    let anchor = Vector3::zeros();
-    let pose = KitePose::launch(&design, anchor, Vector3::x());
-    let mut sim = Simulation::new(Settings {
-        dt: 1.0 / 64.0,
-        ..Settings::default()
-    });
-    let id = sim.add_kite(&design.build(&pose, anchor).unwrap());
-    sim.advance(5 * 64);
-    let tether = sim.kite(id).unwrap().parts().tether;
+    let (sim, _, tether) = flown(&design);
     assert_eq!(sim.tether(tether).unwrap().segments(), 10);
     (sim, tether)
 }

@@ -68,48 +68,75 @@ impl Buffers {
     /// apart). A contact that began the step touching is resolved where it
     /// is, so a kite resting or sliding on the ground keeps its motion.
     fn roll_back_ground_impacts(&mut self) {
-        let (dt, n, rods) = (self.dt, self.position.len(), self.rods.len());
-        let unit = |i: usize| match self.rod_of[i] {
-            usize::MAX => rods + i,
-            r => r,
-        };
+        let n = self.position.len();
+        // Most steps nothing dives in: one pass over the particles, nothing
+        // filled.
+        if !(0..n).any(|i| self.ground_impact(i).is_some()) {
+            return;
+        }
         // Each rod's, then each particle's, fraction of the step and the
         // particle that touched first.
+        let units = self.rods.len() + n;
         let mut back = std::mem::take(&mut self.rollback_scratch);
         back.clear();
-        back.resize(rods + n, 1.0);
+        back.resize(units, 1.0);
         let mut first = std::mem::take(&mut self.ground_first_scratch);
         first.clear();
-        first.resize(rods + n, usize::MAX);
+        first.resize(units, usize::MAX);
         for i in 0..n {
-            let (y, r) = (self.position[i].y, self.radius[i]);
-            let down = -self.velocity[i].y;
-            let from = y + down * dt;
-            // (A NaN compares false: no impact.)
-            let came_in = y < 0.0 && from > r && down < MAX_IMPACT_SPEED;
-            if self.pinned[i] || !came_in {
+            let Some(f) = self.ground_impact(i) else {
                 continue;
-            }
-            let f = (from - r) / (from - y);
-            if f < back[unit(i)] {
-                back[unit(i)] = f;
-                first[unit(i)] = i;
+            };
+            let unit = self.rollback_unit(i);
+            if f < back[unit] {
+                back[unit] = f;
+                first[unit] = i;
             }
         }
-        if first.iter().any(|&i| i != usize::MAX) {
-            for i in 0..n {
-                let f = back[unit(i)];
-                if f < 1.0 && !self.pinned[i] {
-                    let from = self.position[i] - self.velocity[i] * dt;
-                    self.position[i] = from + (self.position[i] - from) * f;
-                }
-            }
-            for &i in first.iter().filter(|&&i| i != usize::MAX) {
-                self.position[i].y = self.radius[i];
-            }
+        self.move_back(&back);
+        for &i in first.iter().filter(|&&i| i != usize::MAX) {
+            self.position[i].y = self.radius[i];
         }
         self.rollback_scratch = back;
         self.ground_first_scratch = first;
+    }
+
+    /// The fraction of its step at which free particle `i` touched the
+    /// ground, if its centre went below it this step from above its radius,
+    /// slower than [`MAX_IMPACT_SPEED`].
+    fn ground_impact(&self, i: usize) -> Option<f64> {
+        let (y, r) = (self.position[i].y, self.radius[i]);
+        let down = -self.velocity[i].y;
+        let from = y + down * self.dt;
+        // (A NaN compares false: no impact.)
+        let came_in = y < 0.0 && from > r && down < MAX_IMPACT_SPEED;
+        (came_in && !self.pinned[i]).then(|| (from - r) / (from - y))
+    }
+
+    /// What goes back with particle `i` (see [`Self::move_back`]): its
+    /// rod's index, or, past the rods, its own.
+    fn rollback_unit(&self, i: usize) -> usize {
+        match self.rod_of[i] {
+            usize::MAX => self.rods.len() + i,
+            r => r,
+        }
+    }
+
+    /// Every free particle moved back along its step's path (it came from
+    /// `x - v dt`) to the fraction `back` gives its [`Self::rollback_unit`]
+    /// (rods first, then particles; 1 leaves it where it is).
+    fn move_back(&mut self, back: &[f64]) {
+        if !back.iter().any(|&f| f < 1.0) {
+            return;
+        }
+        let dt = self.dt;
+        for i in 0..self.position.len() {
+            let f = back[self.rollback_unit(i)];
+            if f < 1.0 && !self.pinned[i] {
+                let from = self.position[i] - self.velocity[i] * dt;
+                self.position[i] = from + (self.position[i] - from) * f;
+            }
+        }
     }
 
     /// Keeps every free particle and every rod and line segment out of the
@@ -220,14 +247,10 @@ impl Buffers {
     ) {
         let (dt, n) = (self.dt, self.position.len());
         // Rods first in the list, then particles.
-        let rods = self.rods.len();
         let mut back = std::mem::take(&mut self.rollback_scratch);
         back.clear();
-        back.resize(rods + n, 1.0);
-        let unit = |i: usize| match self.rod_of[i] {
-            usize::MAX => rods + i,
-            r => r,
-        };
+        back.resize(self.rods.len() + n, 1.0);
+        let unit = |i: usize| self.rollback_unit(i);
         for o in reached.iter().map(|&k| &obstacles[k]) {
             chunks_met(o, chunks, near_chunks);
             for (c, _) in near_chunks.iter().enumerate().filter(|(_, hit)| **hit) {
@@ -258,15 +281,7 @@ impl Buffers {
                 }
             }
         }
-        if back.iter().any(|&f| f < 1.0) {
-            for i in 0..n {
-                let f = back[unit(i)];
-                if f < 1.0 && !self.pinned[i] {
-                    let from = self.position[i] - self.velocity[i] * dt;
-                    self.position[i] = from + (self.position[i] - from) * f;
-                }
-            }
-        }
+        self.move_back(&back);
         self.rollback_scratch = back;
     }
 
