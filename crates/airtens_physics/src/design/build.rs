@@ -318,13 +318,42 @@ impl KiteDesign {
     }
 }
 
-/// The chord that gives a rod of `length` the bow depth `sagitta`.
+/// Chords already solved for on this thread (a crowd builds the same rods
+/// thousands of times): `(length, sagitta)` as bits, and the chord.
+const REMEMBERED_CHORDS: usize = 16;
+thread_local! {
+    static CHORDS: std::cell::RefCell<Vec<((u64, u64), f64)>> =
+        const { std::cell::RefCell::new(Vec::new()) };
+}
+
+/// The chord that gives a rod of `length` the bow depth `sagitta` (solved
+/// once per thread for each pair, then remembered: the same bits).
 pub(crate) fn chord_for_sagitta(length: f64, sagitta: f64) -> f64 {
+    let key = (length.to_bits(), sagitta.to_bits());
+    if let Some(chord) = CHORDS.with_borrow(|c| c.iter().find(|(k, _)| *k == key).map(|e| e.1)) {
+        return chord;
+    }
+    let chord = solve_chord_for_sagitta(length, sagitta);
+    CHORDS.with_borrow_mut(|c| {
+        if c.len() == REMEMBERED_CHORDS {
+            c.remove(0);
+        }
+        c.push((key, chord));
+    });
+    chord
+}
+
+/// [`chord_for_sagitta`], solved.
+fn solve_chord_for_sagitta(length: f64, sagitta: f64) -> f64 {
     use crate::structure::parabola::Parabola;
-    // The depth falls monotonically as the chord grows to L: bisect.
+    // The depth falls monotonically as the chord grows to L: bisect, until
+    // the midpoint is one of the ends (no later halving could move them).
     let (mut lo, mut hi) = (1e-6 * length, length);
     for _ in 0..200 {
         let mid = 0.5 * (lo + hi);
+        if mid <= lo || mid >= hi {
+            break;
+        }
         if Parabola::bowed(length, mid).is_some_and(|p| p.b > sagitta) {
             lo = mid;
         } else {
@@ -385,4 +414,62 @@ fn actuator_plan(
         plan.cables.push((index, *gain, params.rest_length));
     }
     Ok(plan)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::structure::parabola::Parabola;
+
+    /// The bisection as it was: 200 halvings whatever happens.
+    fn two_hundred_halvings(length: f64, sagitta: f64) -> f64 {
+        let (mut lo, mut hi) = (1e-6 * length, length);
+        for _ in 0..200 {
+            let mid = 0.5 * (lo + hi);
+            if Parabola::bowed(length, mid).is_some_and(|p| p.b > sagitta) {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
+        }
+        0.5 * (lo + hi)
+    }
+
+    #[test]
+    fn the_chord_stops_halving_where_more_halvings_change_no_bit() {
+        for (length, sagitta) in [
+            (1.0, 0.05),
+            (2.3, 0.2),
+            (0.7, 0.3),
+            (5.0, 1e-4),
+            (1.0, 0.45),
+        ] {
+            let chord = solve_chord_for_sagitta(length, sagitta);
+            assert_eq!(
+                chord.to_bits(),
+                two_hundred_halvings(length, sagitta).to_bits()
+            );
+            let bow = Parabola::bowed(length, chord).unwrap();
+            assert!(
+                (bow.b - sagitta).abs() < 1e-12 * length,
+                "{length} {sagitta}"
+            );
+        }
+    }
+
+    #[test]
+    fn a_remembered_chord_is_the_solved_one() {
+        // More pairs than are remembered: the first ones are solved again.
+        let pairs: Vec<(f64, f64)> = (0..2 * REMEMBERED_CHORDS)
+            .map(|k| (1.0 + 0.1 * k as f64, 0.01 * (1 + k) as f64))
+            .collect();
+        for _ in 0..2 {
+            for &(length, sagitta) in &pairs {
+                assert_eq!(
+                    chord_for_sagitta(length, sagitta).to_bits(),
+                    solve_chord_for_sagitta(length, sagitta).to_bits()
+                );
+            }
+        }
+    }
 }

@@ -552,14 +552,17 @@ fn structures(
             join(points[0].i, p.i);
         }
     }
+    // Groups are numbered in the order their first particle comes.
     let mut roots: Vec<usize> = Vec::new();
+    let mut group_of_root = vec![usize::MAX; n];
     let group: Vec<usize> = (0..n)
         .map(|i| {
             let root = find(&mut parent, i);
-            roots.iter().position(|&r| r == root).unwrap_or_else(|| {
+            if group_of_root[root] == usize::MAX {
+                group_of_root[root] = roots.len();
                 roots.push(root);
-                roots.len() - 1
-            })
+            }
+            group_of_root[root]
         })
         .collect();
     (group, roots)

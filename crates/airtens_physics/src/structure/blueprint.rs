@@ -523,7 +523,12 @@ fn check_particle(p: &ParticleEntry) -> Result<(), BuildError> {
 }
 
 /// Where a point of an element is in the blueprint, or why it is nowhere.
-fn resolve(bp: &Blueprint, element: String, p: &PointRef) -> Result<BlueprintPoint, BuildError> {
+/// `element` names the element for an error (made only when there is one).
+fn resolve(
+    bp: &Blueprint,
+    element: impl Fn() -> String,
+    p: &PointRef,
+) -> Result<BlueprintPoint, BuildError> {
     match p {
         PointRef::Particle(name) => bp
             .particles
@@ -531,7 +536,7 @@ fn resolve(bp: &Blueprint, element: String, p: &PointRef) -> Result<BlueprintPoi
             .position(|q| &q.name == name)
             .map(BlueprintPoint::Particle)
             .ok_or_else(|| BuildError::UnknownPoint {
-                element,
+                element: element(),
                 point: p.clone(),
             }),
         PointRef::OnRod { rod, fraction } => {
@@ -540,12 +545,12 @@ fn resolve(bp: &Blueprint, element: String, p: &PointRef) -> Result<BlueprintPoi
                 .iter()
                 .position(|(r, _)| &r.name == rod)
                 .ok_or_else(|| BuildError::UnknownPoint {
-                    element: element.clone(),
+                    element: element(),
                     point: p.clone(),
                 })?;
             if !(0.0..=1.0).contains(fraction) {
                 return Err(BuildError::invalid(
-                    element,
+                    element(),
                     "rod fraction",
                     "in [0, 1]",
                     *fraction,
@@ -564,20 +569,20 @@ fn cable_of(
     bp: &Blueprint,
     c: &CableEntry,
 ) -> Result<(CableEntry, [BlueprintPoint; 2], SpringParams), BuildError> {
-    let label = format!("cable '{}'", c.name);
+    let label = || format!("cable '{}'", c.name);
     let ends = [
-        resolve(bp, format!("{label} end a"), &c.a)?,
-        resolve(bp, format!("{label} end b"), &c.b)?,
+        resolve(bp, || format!("{} end a", label()), &c.a)?,
+        resolve(bp, || format!("{} end b", label()), &c.b)?,
     ];
     if ends[0] == ends[1] {
         return Err(BuildError::RepeatedPoint {
-            element: label,
+            element: label(),
             point: c.a.clone(),
         });
     }
     if !(c.stiffness > 0.0 && c.stiffness.is_finite()) {
         return Err(BuildError::invalid(
-            label,
+            label(),
             "stiffness",
             "positive",
             c.stiffness,
@@ -585,7 +590,7 @@ fn cable_of(
     }
     if !(c.damping >= 0.0 && c.damping.is_finite()) {
         return Err(BuildError::invalid(
-            label,
+            label(),
             "damping",
             "zero or positive",
             c.damping,
@@ -597,7 +602,12 @@ fn cable_of(
         RestLength::OfBuiltLength(f) => f * built,
     };
     if !(rest > 0.0 && rest.is_finite()) {
-        return Err(BuildError::invalid(label, "rest length", "positive", rest));
+        return Err(BuildError::invalid(
+            label(),
+            "rest length",
+            "positive",
+            rest,
+        ));
     }
     if let Some(m) = &c.actuator
         && !(m.max_speed >= 0.0
@@ -605,7 +615,7 @@ fn cable_of(
             && m.min_length <= m.max_length
             && m.max_length.is_finite())
     {
-        return Err(BuildError::BadMotor { element: label });
+        return Err(BuildError::BadMotor { element: label() });
     }
     let params = SpringParams {
         rest_length: rest,
@@ -617,13 +627,13 @@ fn cable_of(
 
 /// A foil checked and its corners resolved.
 fn foil_of(bp: &Blueprint, f: &FoilEntry) -> Result<(FoilEntry, [BlueprintPoint; 3]), BuildError> {
-    let label = format!("foil '{}'", f.name);
+    let label = || format!("foil '{}'", f.name);
     let mut corners = [BlueprintPoint::Particle(0); 3];
     for (k, p) in f.corners.iter().enumerate() {
-        corners[k] = resolve(bp, format!("{label} corner {}", k + 1), p)?;
+        corners[k] = resolve(bp, || format!("{} corner {}", label(), k + 1), p)?;
         if corners[..k].contains(&corners[k]) {
             return Err(BuildError::RepeatedPoint {
-                element: label,
+                element: label(),
                 point: p.clone(),
             });
         }
@@ -644,7 +654,7 @@ fn foil_of(bp: &Blueprint, f: &FoilEntry) -> Result<(FoilEntry, [BlueprintPoint;
         && !m.iter().all(|&m| m > 0.0 && m.is_finite())
     {
         return Err(BuildError::invalid(
-            label,
+            label(),
             "split masses",
             "positive",
             m.iter().cloned().fold(f64::INFINITY, f64::min),
@@ -652,7 +662,7 @@ fn foil_of(bp: &Blueprint, f: &FoilEntry) -> Result<(FoilEntry, [BlueprintPoint;
     }
     if !(f.mass >= 0.0 && f.mass.is_finite()) {
         return Err(BuildError::invalid(
-            label,
+            label(),
             "mass",
             "zero or positive",
             f.mass,
@@ -664,7 +674,7 @@ fn foil_of(bp: &Blueprint, f: &FoilEntry) -> Result<(FoilEntry, [BlueprintPoint;
 /// A tether checked, its end resolved and its line's points added.
 fn add_tether(bp: &mut Blueprint, t: &TetherEntry) -> Result<(), BuildError> {
     let label = format!("tether '{}'", t.name);
-    let end = resolve(bp, format!("{label} end"), &t.end)?;
+    let end = resolve(bp, || format!("{label} end"), &t.end)?;
     if !(t.spring.stiffness > 0.0 && t.spring.stiffness.is_finite()) {
         return Err(BuildError::invalid(
             label,
