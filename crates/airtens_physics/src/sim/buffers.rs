@@ -239,6 +239,8 @@ pub(crate) struct Buffers {
     /// Scratch: rods sorted along the sweep axis, and the candidate pairs.
     pub rod_order: Vec<usize>,
     pub rod_pairs: Vec<(usize, usize)>,
+    /// Scratch: `(cell, rod)` for the rod pairs of a large world.
+    pub rod_cells: Vec<(u64, usize)>,
     /// Scratch: the rod and line segments checked against obstacles.
     pub segment_scratch: Vec<(usize, usize)>,
     /// Scratch: the boxes of runs of particles, and which of them an

@@ -488,37 +488,25 @@ impl Buffers {
                 largest(&self.radius[range]),
             )
         }));
-        // Sweep and prune along the axis the rods spread most: sort the rods
-        // by their boxes' low end, and pair only rods whose boxes overlap
-        // there (each pair is resolved both ways, node of one against the
-        // other's segments, in the order of the rods' indices).
-        let axis = spread_axis(&boxes);
-        let mut order = std::mem::take(&mut self.rod_order);
-        order.clear();
         // A rod whose state went non-finite touches nothing (validation
         // freezes its structure after this substep; it must not spread).
+        let mut order = std::mem::take(&mut self.rod_order);
+        order.clear();
         order.extend((0..rods).filter(|&r| {
             let ((lo, hi), radius) = boxes[r];
             (lo.x + lo.y + lo.z + hi.x + hi.y + hi.z + radius).is_finite()
         }));
-        order.sort_by(|&a, &b| {
-            boxes[a].0.0[axis]
-                .total_cmp(&boxes[b].0.0[axis])
-                .then(a.cmp(&b))
-        });
         let mut pairs = std::mem::take(&mut self.rod_pairs);
         pairs.clear();
-        for (k, &ra) in order.iter().enumerate() {
-            let ((_, a_hi), a_radius) = boxes[ra];
-            for &rb in &order[k + 1..] {
-                let ((b_lo, _), b_radius) = boxes[rb];
-                if b_lo[axis] > a_hi[axis] + a_radius + b_radius {
-                    break;
-                }
-                pairs.push((ra.min(rb), ra.max(rb)));
-                pairs.push((ra.max(rb), ra.min(rb)));
-            }
+        if order.len() > SWEEP_MAX_RODS {
+            let mut cells = std::mem::take(&mut self.rod_cells);
+            rod_pairs_by_cells(&boxes, &order, &mut cells, &mut pairs);
+            self.rod_cells = cells;
+        } else {
+            rod_pairs_by_sweep(&boxes, &mut order, &mut pairs);
         }
+        // Each pair is resolved both ways, node of one against the other's
+        // segments, in the order of the rods' indices.
         pairs.sort_unstable();
         for &(ra, rb) in &pairs {
             let (a, b) = (&self.rods[ra], &self.rods[rb]);
@@ -578,6 +566,105 @@ impl Buffers {
         self.rod_order = order;
         self.rod_pairs = pairs;
     }
+}
+
+/// Above this many rods the rod pairs are found by cells of space (a crowd
+/// of kites on a field spreads in two directions, where a sweep along one
+/// pairs every kite with the whole row beside it); up to it, by a sweep.
+pub(crate) const SWEEP_MAX_RODS: usize = 64;
+
+/// Sweep and prune along the axis the rods spread most: sorts `order` by
+/// the boxes' low end there and pushes both orders of every pair whose
+/// boxes (grown by their node radii) overlap along it.
+fn rod_pairs_by_sweep(
+    boxes: &[((Vector3, Vector3), f64)],
+    order: &mut [usize],
+    pairs: &mut Vec<(usize, usize)>,
+) {
+    let axis = spread_axis(boxes);
+    order.sort_by(|&a, &b| {
+        boxes[a].0.0[axis]
+            .total_cmp(&boxes[b].0.0[axis])
+            .then(a.cmp(&b))
+    });
+    // The sweep along a rod stops where no later rod can reach it, however
+    // wide that rod's nodes are.
+    let widest = order.iter().map(|&r| boxes[r].1).fold(0.0, f64::max);
+    for (k, &ra) in order.iter().enumerate() {
+        let ((_, a_hi), a_radius) = boxes[ra];
+        let reach = a_hi[axis] + a_radius + widest;
+        for &rb in &order[k + 1..] {
+            let ((b_lo, _), b_radius) = boxes[rb];
+            if b_lo[axis] > reach {
+                break;
+            }
+            if b_lo[axis] > a_hi[axis] + a_radius + b_radius {
+                continue;
+            }
+            pairs.push((ra.min(rb), ra.max(rb)));
+            pairs.push((ra.max(rb), ra.min(rb)));
+        }
+    }
+}
+
+/// The rod pairs whose boxes overlap (grown by their node radii, as
+/// [`boxes_overlap`] tests them), both orders, found by cells of space as
+/// wide as the widest grown box: two boxes that overlap share a cell. Each
+/// rod of `order` goes into the cells its box meets (at most two along each
+/// axis), `cells` holding `(cell, rod)` sorted; the pairs come out sorted,
+/// each once.
+fn rod_pairs_by_cells(
+    boxes: &[((Vector3, Vector3), f64)],
+    order: &[usize],
+    cells: &mut Vec<(u64, usize)>,
+    pairs: &mut Vec<(usize, usize)>,
+) {
+    // Each box is grown by its radius and by a little more than rounding
+    // could take off the test's sums.
+    let grown = |r: usize| {
+        let ((lo, hi), radius) = boxes[r];
+        let size = lo.abs().max().max(hi.abs().max());
+        let pad = radius + 1e-9 * (1.0 + size);
+        (lo.add_scalar(-pad), hi.add_scalar(pad))
+    };
+    let width = order
+        .iter()
+        .map(|&r| {
+            let (lo, hi) = grown(r);
+            (hi - lo).max()
+        })
+        .fold(f64::MIN_POSITIVE, f64::max);
+    cells.clear();
+    for &r in order {
+        let (lo, hi) = grown(r);
+        let cell = |x: f64| (x / width).floor() as i64;
+        for i in cell(lo.x)..=cell(hi.x) {
+            for j in cell(lo.y)..=cell(hi.y) {
+                for k in cell(lo.z)..=cell(hi.z) {
+                    // (Two cells may share a key: that only adds pairs the
+                    // box test then drops.)
+                    let key = (i as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15)
+                        ^ (j as u64).wrapping_mul(0xC2B2_AE3D_27D4_EB4F)
+                        ^ (k as u64).wrapping_mul(0x1656_67B1_9E37_79F9);
+                    cells.push((key, r));
+                }
+            }
+        }
+    }
+    cells.sort_unstable();
+    for run in cells.chunk_by(|a, b| a.0 == b.0) {
+        for (n, &(_, ra)) in run.iter().enumerate() {
+            for &(_, rb) in &run[n + 1..] {
+                let reach = boxes[ra].1 + boxes[rb].1;
+                if ra != rb && boxes_overlap(boxes[ra].0, boxes[rb].0, reach) {
+                    pairs.push((ra.min(rb), ra.max(rb)));
+                    pairs.push((ra.max(rb), ra.min(rb)));
+                }
+            }
+        }
+    }
+    pairs.sort_unstable();
+    pairs.dedup();
 }
 
 /// The bounding box (lowest and highest corner) of a node set.
@@ -677,5 +764,89 @@ fn two_mut<T>(items: &mut [T], a: usize, b: usize) -> (&mut T, &mut T) {
     } else {
         let (left, right) = items.split_at_mut(a);
         (&mut right[0], &mut left[b])
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::{RngExt, SeedableRng};
+
+    type RodBox = ((Vector3, Vector3), f64);
+
+    /// The pairs the sweep finds that the contact pass keeps (their boxes
+    /// overlap), sorted.
+    fn swept(boxes: &[RodBox]) -> Vec<(usize, usize)> {
+        let mut order: Vec<usize> = (0..boxes.len()).collect();
+        let mut pairs = Vec::new();
+        rod_pairs_by_sweep(boxes, &mut order, &mut pairs);
+        pairs.retain(|&(a, b)| boxes_overlap(boxes[a].0, boxes[b].0, boxes[a].1 + boxes[b].1));
+        pairs.sort_unstable();
+        pairs
+    }
+
+    fn by_cells(boxes: &[RodBox]) -> Vec<(usize, usize)> {
+        let order: Vec<usize> = (0..boxes.len()).collect();
+        let (mut cells, mut pairs) = (Vec::new(), Vec::new());
+        rod_pairs_by_cells(boxes, &order, &mut cells, &mut pairs);
+        pairs
+    }
+
+    #[test]
+    fn cells_find_the_pairs_the_sweep_finds() {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(7);
+        // Rods of up to 2 m scattered in a 10 m cube (many overlaps), and
+        // boxes that just touch through their radii.
+        let mut boxes: Vec<RodBox> = (0..400)
+            .map(|_| {
+                let lo = Vector3::from_fn(|_, _| rng.random_range(-5.0..5.0));
+                let size = Vector3::from_fn(|_, _| rng.random_range(0.0..2.0));
+                ((lo, lo + size), rng.random_range(0.0..0.05))
+            })
+            .collect();
+        let lo = Vector3::new(100.0, 3.0, -7.0);
+        boxes.push(((lo, lo + Vector3::repeat(1.0)), 0.25));
+        let next = lo + Vector3::new(1.5, 0.0, 0.0);
+        boxes.push(((next, next + Vector3::repeat(1.0)), 0.25));
+        let pairs = by_cells(&boxes);
+        let sweep = swept(&boxes);
+        let only_cells: Vec<_> = pairs.iter().filter(|p| !sweep.contains(p)).collect();
+        let only_sweep: Vec<_> = sweep.iter().filter(|p| !pairs.contains(p)).collect();
+        assert!(
+            only_cells.is_empty() && only_sweep.is_empty(),
+            "{only_cells:?} {only_sweep:?}"
+        );
+        assert!(pairs.contains(&(400, 401)) && pairs.contains(&(401, 400)));
+        assert!(
+            pairs.len() > 400,
+            "{} pairs: the test must have overlaps",
+            pairs.len()
+        );
+    }
+
+    #[test]
+    fn a_field_of_kites_pairs_each_kites_rods_only() {
+        // Two crossing 1 m rods per kite, kites 20 m apart in a 30 x 30 grid
+        // far from the origin: each rod pairs with its kite's other rod.
+        let mut boxes = Vec::new();
+        for i in 0..30 {
+            for k in 0..30 {
+                let c = Vector3::new(5_000.0 + 20.0 * i as f64, 25.0, -3_000.0 + 20.0 * k as f64);
+                let spine = (
+                    c - Vector3::new(0.5, 0.0, 0.05),
+                    c + Vector3::new(0.5, 0.0, 0.05),
+                );
+                let spar = (
+                    c - Vector3::new(0.05, 0.0, 0.5),
+                    c + Vector3::new(0.05, 0.0, 0.5),
+                );
+                boxes.push((spine, 0.01));
+                boxes.push((spar, 0.01));
+            }
+        }
+        let pairs = by_cells(&boxes);
+        assert_eq!(pairs, swept(&boxes));
+        assert_eq!(pairs.len(), boxes.len());
+        assert!(pairs.iter().all(|&(a, b)| a / 2 == b / 2 && a != b));
     }
 }
