@@ -3,9 +3,7 @@
 //! configuration reaches, for the reference kite and the `bench-kite.md`
 //! workload, at several rod resolutions and with either integrator.
 
-use airtens_harness::{
-    SUBSTEPS, Steady, Workload, bench_app, bench_engine, healthy, many_kites_app, steady_turn,
-};
+use airtens_harness::{SUBSTEPS, Steady, Workload, bench_app, bench_engine, healthy, steady_turn};
 use airtens_physics::design::KiteDesign;
 use airtens_physics::sim::Integrator;
 use airtens_physics::structure::presets::BenchVariant;
@@ -301,96 +299,6 @@ pub fn step_table_markdown(rows: &[StepRow], reference: Option<(usize, f64, Stea
             dt * 1e3,
             s.angle,
             s.tension
-        );
-    }
-    md
-}
-
-/// One row of the scaling table.
-#[derive(Clone, Debug)]
-pub struct ScalingRow {
-    /// Kites in the world.
-    pub kites: usize,
-    /// Median wall microseconds per step per kite, all kites on one thread.
-    pub us_per_kite: f64,
-    /// The same with islands (kites stepped in parallel), and the islands used.
-    pub us_per_kite_islands: f64,
-    /// Islands the last measured tick used (0: it did not split).
-    pub islands: usize,
-    /// Live heap bytes of the whole app with its kites (if a counter is given).
-    pub app_bytes: Option<usize>,
-}
-
-/// Time per step per kite as kites are added (and, with `live_bytes`, the
-/// heap each kite holds).
-pub fn scaling_table(
-    design: &KiteDesign,
-    nodes: usize,
-    counts: &[usize],
-    dt: f64,
-    steps: usize,
-    repeats: usize,
-    live_bytes: Option<&dyn Fn() -> usize>,
-) -> Vec<ScalingRow> {
-    counts
-        .iter()
-        .map(|&count| {
-            let before = live_bytes.map(|f| f());
-            let mut app = many_kites_app(design, nodes, count, Integrator::ImplicitRods, dt);
-            app.update();
-            let bytes = match (before, live_bytes) {
-                (Some(b), Some(f)) => Some(f().saturating_sub(b)),
-                _ => None,
-            };
-            let per_run = (steps / count).max(SUBSTEPS as usize);
-            // One thread and islands alternate run by run, so that the
-            // machine's noise falls on both alike.
-            let (mut one, mut islands) = (Vec::new(), Vec::new());
-            for _ in 0..repeats {
-                for (parallel, out) in [(false, &mut one), (true, &mut islands)] {
-                    app.world_mut().resource_mut::<PhysicsSettings>().islands = parallel;
-                    out.push(plugin_step_cost(&mut app, per_run) / count as f64);
-                }
-            }
-            let (us, us_islands) = (median(one), median(islands));
-            ScalingRow {
-                kites: count,
-                us_per_kite: us,
-                us_per_kite_islands: us_islands,
-                islands: app.world().resource::<SimulationClock>().islands,
-                app_bytes: bytes,
-            }
-        })
-        .collect()
-}
-
-/// The scaling table as markdown: time per step per kite against one kite,
-/// and the heap each added kite takes (`(bytes(k) - bytes(1)) / (k - 1)`).
-pub fn scaling_markdown(rows: &[ScalingRow]) -> String {
-    let mut md = String::from(
-        "| kites | us/step per kite, one thread | vs 1 kite | islands | us/step per kite, islands | speed-up | heap per added kite (KiB) |\n|---|---|---|---|---|---|---|\n",
-    );
-    let one = rows.iter().find(|r| r.kites == 1);
-    for r in rows {
-        let ratio = one.map_or("-".to_owned(), |o| {
-            format!("{:.2}", r.us_per_kite / o.us_per_kite)
-        });
-        let heap = match (one.and_then(|o| o.app_bytes), r.app_bytes) {
-            (Some(b1), Some(b)) if r.kites > 1 => {
-                format!(
-                    "{:.1}",
-                    (b as f64 - b1 as f64) / (r.kites - 1) as f64 / 1024.0
-                )
-            }
-            _ => "-".to_owned(),
-        };
-        md += &format!(
-            "| {} | {:.2} | {ratio} | {} | {:.2} | {:.2} | {heap} |\n",
-            r.kites,
-            r.us_per_kite,
-            r.islands,
-            r.us_per_kite_islands,
-            r.us_per_kite / r.us_per_kite_islands
         );
     }
     md

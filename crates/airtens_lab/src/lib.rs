@@ -10,6 +10,7 @@
 pub mod bench;
 pub mod changes;
 pub mod checked;
+pub mod crowd;
 pub mod eights;
 pub mod envelope;
 pub mod experiments;

@@ -56,6 +56,9 @@ impl Bench {
         if b.pumping {
             return pumping_bench(lab, b);
         }
+        if b.crowd {
+            return crowd_bench(lab, b);
+        }
         let plan = BenchPlan {
             design: lab.design.clone(),
             resolutions: b.resolutions.clone(),
@@ -87,22 +90,6 @@ impl Bench {
             plan.repeats, plan.steps, SUBSTEPS
         );
         md += &step_table_markdown(&rows, reference);
-        eprintln!("timing many kites");
-        let scaling = scaling_table(
-            &lab.design,
-            b.scaling_nodes,
-            &b.kites,
-            b.implicit_dt,
-            plan.steps,
-            plan.repeats,
-            Some(&live_bytes),
-        );
-        md += &format!(
-            "\nMany kites (reference kite, N = {}, implicit rods, dt = {} ms):\n\n",
-            b.scaling_nodes,
-            b.implicit_dt * 1e3
-        );
-        md += &scaling_markdown(&scaling);
         if !b.no_wind_table {
             eprintln!("timing the winds");
             let winds = wind_table(
@@ -156,9 +143,61 @@ impl Bench {
             lab.design.name, plan.repeats
         );
         md += &analysis_table(&lab.design, &[10, 20], plan.repeats);
+        md += "\n";
+        md += &crowd_section(lab, b)?;
         std::fs::write(lab.out.join("bench.md"), &md).map_err(|e| e.to_string())?;
         print!("{md}");
         println!("wrote {}", lab.out.join("bench.md").display());
+        crowd_verdict(&md)
+    }
+}
+
+/// `bench --crowd`: the crowd table alone, written to `crowd.md`.
+fn crowd_bench(lab: &Lab, b: &BenchArgs) -> Result<(), String> {
+    let md = crowd_section(lab, b)?;
+    std::fs::write(lab.out.join("crowd.md"), &md).map_err(|e| e.to_string())?;
+    print!("{md}");
+    println!("wrote {}", lab.out.join("crowd.md").display());
+    crowd_verdict(&md)
+}
+
+/// The crowd table (`--kites` kites at N = `--crowd-nodes`) as markdown,
+/// ending in its machine-readable line.
+fn crowd_section(lab: &Lab, b: &BenchArgs) -> Result<String, String> {
+    use airtens_lab::crowd::*;
+    let rows = crowd_table(
+        &lab.design,
+        b.crowd_nodes,
+        &b.kites,
+        b.steps,
+        b.repeats.max(1),
+        Some(&live_bytes),
+        |what| eprintln!("crowd: {what}"),
+    );
+    let empty = empty_frame_seconds(200);
+    let mut md = format!(
+        "Crowds ({}, N = {}, through the plugin at its defaults: the step it chooses, Bevy's 64 Hz \
+         tick; full right input; anchors in rows of 100, 20 m apart across the wind, rows 60 m apart; \
+         medians of {} runs of whole ticks (`App::update`, which with no kite takes {:.3} ms here), \
+         one thread and islands on both cores alternating; the heap against the same app with no \
+         kite, after {} ticks):\n\n",
+        lab.design.name,
+        b.crowd_nodes,
+        b.repeats.max(1),
+        empty * 1e3,
+        1 + WARM_UP_TICKS,
+    );
+    md += &crowd_markdown(&rows);
+    let line = crowd_line(&rows).ok_or("no crowd to time: give --kites")?;
+    md += &format!("\n{line}\n");
+    Ok(md)
+}
+
+/// Fails if a crowd went unhealthy (the table marks it).
+fn crowd_verdict(md: &str) -> Result<(), String> {
+    if md.contains("(went unhealthy)") {
+        Err("a world went unhealthy (see the table)".to_owned())
+    } else {
         Ok(())
     }
 }
@@ -186,10 +225,21 @@ pub struct BenchArgs {
     /// Skip the search for the largest stable step.
     #[arg(long)]
     pub no_stability_search: bool,
-    /// Kites per world for the scaling table.
+    /// Kites per world for the crowd table (the last table; the last line is
+    /// `<most> kites: <factor>x real time`).
     #[arg(long, value_delimiter = ',', default_value = "1,8,64,256", value_parser = count(1usize, 1_000_000))]
     pub kites: Vec<usize>,
-    /// Nodes per rod in the scaling and wind tables.
+    /// Nodes per rod in the crowd table.
+    #[arg(long, default_value_t = 10, value_parser = count(3usize, 200))]
+    pub crowd_nodes: usize,
+    /// Only the crowd table: `--kites` kites of the design at N =
+    /// `--crowd-nodes` through the plugin at its defaults (the chosen step,
+    /// islands): spawn time, cost per kite-step on one thread and with
+    /// islands, real-time factor, heap per kite. The last line is `<kites>
+    /// kites: <factor>x real time`.
+    #[arg(long)]
+    pub crowd: bool,
+    /// Nodes per rod in the wind, obstacle and tether tables.
     #[arg(long, default_value_t = 20, value_parser = count(3usize, 200))]
     pub scaling_nodes: usize,
     /// Skip the table of step cost per wind model.
