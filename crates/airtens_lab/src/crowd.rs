@@ -13,12 +13,13 @@ use bevy_airtens::PhysicsTimings;
 use bevy_airtens::prelude::*;
 use std::time::Instant;
 
-/// Kites across the wind in a row of the crowd's grid, and the spacing
-/// across and along the wind, m (the reference kite flies about 17 m
-/// downwind of its anchor on its 30 m line).
-const CROWD_ROW: usize = 100;
-const CROWD_ACROSS: f64 = 20.0;
-const CROWD_ALONG: f64 = 60.0;
+/// Kites across the wind in a row of the crowd's grid.
+pub const CROWD_ROW: usize = 100;
+/// Spacing of the anchors across the wind, m.
+pub const CROWD_ACROSS: f64 = 20.0;
+/// Spacing of the rows along the wind, m (the reference kite flies about
+/// 17 m downwind of its anchor).
+pub const CROWD_ALONG: f64 = 60.0;
 
 /// Ticks flown before timing (half a simulated second).
 pub const WARM_UP_TICKS: usize = 32;

@@ -404,3 +404,50 @@ fn pumping_cycles_report_their_power_against_loyd() {
     assert_eq!(code, 2, "{stderr}");
     assert!(stderr.contains("--speeds"), "{stderr}");
 }
+
+#[test]
+fn the_crowd_bench_writes_its_table_and_ends_on_the_machine_readable_line() {
+    let dir = scratch("crowd");
+    let out = Command::new(env!("CARGO_BIN_EXE_airtens_lab"))
+        .args([
+            "--out",
+            dir.to_str().unwrap(),
+            "bench",
+            "--crowd",
+            "--kites",
+            "1,3",
+            "--crowd-nodes",
+            "5",
+            "--repeats",
+            "1",
+            "--steps",
+            "1",
+        ])
+        .current_dir(concat!(env!("CARGO_MANIFEST_DIR"), "/../.."))
+        .output()
+        .expect("the lab runs");
+    let (stdout, stderr) = (
+        String::from_utf8_lossy(&out.stdout),
+        String::from_utf8_lossy(&out.stderr),
+    );
+    assert!(out.status.success(), "{stderr}");
+    // `<kites> kites: <factor>x real time`, for the largest crowd.
+    let last = stdout.lines().last().unwrap_or_default();
+    let factor = last
+        .strip_prefix("3 kites: ")
+        .and_then(|r| r.strip_suffix("x real time"))
+        .expect(last);
+    assert!(factor.parse::<f64>().unwrap() > 0.0, "{last}");
+    let md = std::fs::read_to_string(dir.join("crowd.md")).unwrap();
+    for kites in ["1", "3"] {
+        let row = md
+            .lines()
+            .find(|l| l.starts_with(&format!("| {kites} |")))
+            .expect(kites);
+        let cells: Vec<&str> = row.split('|').map(str::trim).collect();
+        // One step a tick at the chosen step, and a heap per kite measured.
+        assert_eq!(cells[3], "1", "{row}");
+        assert!(cells[8].parse::<f64>().unwrap() > 1.0, "{row}");
+        assert!(!row.contains("unhealthy"), "{row}");
+    }
+}

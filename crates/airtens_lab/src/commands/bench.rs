@@ -143,27 +143,31 @@ impl Bench {
             lab.design.name, plan.repeats
         );
         md += &analysis_table(&lab.design, &[10, 20], plan.repeats);
+        let (crowd, line) = crowd_section(lab, b)?;
         md += "\n";
-        md += &crowd_section(lab, b)?;
+        md += &crowd;
         std::fs::write(lab.out.join("bench.md"), &md).map_err(|e| e.to_string())?;
         print!("{md}");
         println!("wrote {}", lab.out.join("bench.md").display());
+        println!("{line}");
         crowd_verdict(&md)
     }
 }
 
-/// `bench --crowd`: the crowd table alone, written to `crowd.md`.
+/// `bench --crowd`: the crowd table alone, written to `crowd.md`; the last
+/// line printed is the crowd's machine-readable one.
 fn crowd_bench(lab: &Lab, b: &BenchArgs) -> Result<(), String> {
-    let md = crowd_section(lab, b)?;
+    let (md, line) = crowd_section(lab, b)?;
     std::fs::write(lab.out.join("crowd.md"), &md).map_err(|e| e.to_string())?;
     print!("{md}");
     println!("wrote {}", lab.out.join("crowd.md").display());
+    println!("{line}");
     crowd_verdict(&md)
 }
 
-/// The crowd table (`--kites` kites at N = `--crowd-nodes`) as markdown,
-/// ending in its machine-readable line.
-fn crowd_section(lab: &Lab, b: &BenchArgs) -> Result<String, String> {
+/// The crowd table (`--kites` kites at N = `--crowd-nodes`) as markdown
+/// ending in its machine-readable line, and that line.
+fn crowd_section(lab: &Lab, b: &BenchArgs) -> Result<(String, String), String> {
     use airtens_lab::crowd::*;
     let rows = crowd_table(
         &lab.design,
@@ -177,10 +181,10 @@ fn crowd_section(lab: &Lab, b: &BenchArgs) -> Result<String, String> {
     let empty = empty_frame_seconds(200);
     let mut md = format!(
         "Crowds ({}, N = {}, through the plugin at its defaults: the step it chooses, Bevy's 64 Hz \
-         tick; full right input; anchors in rows of 100, 20 m apart across the wind, rows 60 m apart; \
-         medians of {} runs of whole ticks (`App::update`, which with no kite takes {:.3} ms here), \
-         one thread and islands on both cores alternating; the heap against the same app with no \
-         kite, after {} ticks):\n\n",
+         tick; full right input; anchors in rows of {CROWD_ROW}, {CROWD_ACROSS} m apart across the \
+         wind, rows {CROWD_ALONG} m apart; medians of {} runs of whole ticks (`App::update`, which \
+         with no kite takes {:.3} ms here), one thread and islands on both cores alternating; the \
+         heap against the same app with no kite, after {} ticks):\n\n",
         lab.design.name,
         b.crowd_nodes,
         b.repeats.max(1),
@@ -190,7 +194,7 @@ fn crowd_section(lab: &Lab, b: &BenchArgs) -> Result<String, String> {
     md += &crowd_markdown(&rows);
     let line = crowd_line(&rows).ok_or("no crowd to time: give --kites")?;
     md += &format!("\n{line}\n");
-    Ok(md)
+    Ok((md, line))
 }
 
 /// Fails if a crowd went unhealthy (the table marks it).
