@@ -26,7 +26,10 @@ pub(crate) struct CableLink {
     k_dt2: f64,
     /// The structure.
     group: usize,
-    /// `A0^-1 w`, by particle index.
+    /// The structure's first particle: `y`'s indices count from it, so that
+    /// moving the structure moves only this.
+    base: usize,
+    /// `A0^-1 w`, by particle index from `base`.
     y: Vec<(usize, Vector3)>,
 }
 
@@ -183,6 +186,7 @@ impl Buffers {
                         s: 0.0,
                         k_dt2: 0.0,
                         group: 0,
+                        base: 0,
                         y: Vec::new(),
                     });
                 }
@@ -193,6 +197,7 @@ impl Buffers {
                 link.s = s;
                 link.k_dt2 = k_dt2;
                 link.group = self.group[a.i];
+                link.base = self.group_start[link.group];
                 link.y.clear();
             }
         }
@@ -221,7 +226,7 @@ impl Buffers {
                 (b.i, 1.0 - b.w),
                 (b.j, b.w),
             ];
-            let u = link.u;
+            let (u, base) = (link.u, link.base);
             let mut y = std::mem::take(&mut links.links[li].y);
             let mut done: [Option<usize>; 4] = [None; 4];
             for (e, &(p, _)) in entries.iter().enumerate() {
@@ -252,7 +257,13 @@ impl Buffers {
                     }
                     r.solver
                         .solve(&mut links.rhs, &self.inv_mass[range], &r.constants, dt);
-                    y.extend(links.rhs.iter().enumerate().map(|(k, v)| (r.first + k, *v)));
+                    y.extend(
+                        links
+                            .rhs
+                            .iter()
+                            .enumerate()
+                            .map(|(k, v)| (r.first + k - base, *v)),
+                    );
                 } else if chain != usize::MAX {
                     let t = &self.tethers[chain];
                     let nodes = &t.chain_nodes;
@@ -265,7 +276,7 @@ impl Buffers {
                     }
                     if let Some(solver) = &t.chain {
                         solver.solve(nodes, &self.inv_mass, &mut links.rhs);
-                        y.extend(nodes.iter().zip(&links.rhs).map(|(&i, v)| (i, *v)));
+                        y.extend(nodes.iter().zip(&links.rhs).map(|(&i, v)| (i - base, *v)));
                     }
                 } else if self.inv_mass[p] > 0.0 {
                     let weight: f64 = entries
@@ -275,7 +286,7 @@ impl Buffers {
                         .sum();
                     let m = free_particle_matrix(self.inv_mass[p], &self.coupling[p], dt);
                     if let Some(c) = m.cholesky() {
-                        y.push((p, c.solve(&(u * weight))));
+                        y.push((p - base, c.solve(&(u * weight))));
                     }
                 }
             }
@@ -322,12 +333,13 @@ fn factor_link_groups(links: &mut CableLinks) {
         links.seen.clear();
         links.seen.resize(m, usize::MAX);
         for bcol in 0..m {
-            let column = &links.links[start + bcol].y;
+            let (column, base) = (&links.links[start + bcol].y, links.links[start + bcol].base);
             for &(p, v) in column {
-                links.scatter[p] = v;
+                links.scatter[base + p] = v;
             }
             if sparse {
                 for &(p, _) in column {
+                    let p = base + p;
                     let from = touch.partition_point(|t| t.0 < p);
                     for &(_, arow) in touch[from..].iter().take_while(|t| t.0 == p) {
                         if links.seen[arow] != bcol {
@@ -342,7 +354,7 @@ fn factor_link_groups(links: &mut CableLinks) {
                 }
             }
             for &(p, _) in column {
-                links.scatter[p] = Vector3::zeros();
+                links.scatter[base + p] = Vector3::zeros();
             }
         }
         // Symmetrise (W^T A0^-1 W is symmetric up to rounding).
@@ -397,7 +409,7 @@ impl Buffers {
             for (a, l) in group.iter().enumerate() {
                 let alpha = k[a] + q[a];
                 for &(p, v) in &l.y {
-                    self.dv[p] -= v * alpha;
+                    self.dv[l.base + p] -= v * alpha;
                 }
             }
         }
@@ -477,9 +489,7 @@ impl CableLink {
                 .expect("a shifted index stays in range")
         };
         self.ends = self.ends.map(|p| p.shifted(particles));
-        for (p, _) in &mut self.y {
-            *p = moved(*p, particles);
-        }
+        self.base = moved(self.base, particles);
         self.group = moved(self.group, groups);
     }
 }
