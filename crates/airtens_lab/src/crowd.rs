@@ -110,11 +110,16 @@ pub fn crowd_table(
     live_bytes: Option<&dyn Fn() -> usize>,
     mut progress: impl FnMut(&str),
 ) -> Vec<CrowdRow> {
+    // The heap of an app with no kite, measured as the crowds' are (after
+    // a first app made what the process keeps once: task pools, registries).
     let empty = live_bytes.map(|f| {
-        let app = stepped_app(DEFAULT_TICK, StepMode::default());
-        let bytes = f();
-        drop(app);
-        bytes
+        drop(stepped_app(DEFAULT_TICK, StepMode::default()));
+        let before = f();
+        let mut app = stepped_app(DEFAULT_TICK, StepMode::default());
+        for _ in 0..=WARM_UP_TICKS {
+            app.update();
+        }
+        f().saturating_sub(before)
     });
     let mut rows = Vec::new();
     for &count in counts {
