@@ -26,10 +26,8 @@ pub(crate) struct CableLink {
     k_dt2: f64,
     /// The structure.
     group: usize,
-    /// The structure's first particle: `y`'s indices count from it, so that
-    /// moving the structure moves only this.
-    base: usize,
-    /// `A0^-1 w`, by particle index from `base`.
+    /// `A0^-1 w`, by particle index from the structure's first particle
+    /// (so that moving the structure moves none of them).
     y: Vec<(usize, Vector3)>,
 }
 
@@ -126,7 +124,7 @@ impl Buffers {
         self.collect_links(&mut links, dt);
         self.links_stale = false;
         self.solve_link_columns(&mut links, dt);
-        factor_link_groups(&mut links);
+        factor_link_groups(&mut links, &self.group_start);
         self.cable_links = links;
     }
 
@@ -186,7 +184,6 @@ impl Buffers {
                         s: 0.0,
                         k_dt2: 0.0,
                         group: 0,
-                        base: 0,
                         y: Vec::new(),
                     });
                 }
@@ -197,7 +194,6 @@ impl Buffers {
                 link.s = s;
                 link.k_dt2 = k_dt2;
                 link.group = self.group[a.i];
-                link.base = self.group_start[link.group];
                 link.y.clear();
             }
         }
@@ -226,7 +222,7 @@ impl Buffers {
                 (b.i, 1.0 - b.w),
                 (b.j, b.w),
             ];
-            let (u, base) = (link.u, link.base);
+            let (u, base) = (link.u, self.group_start[link.group]);
             let mut y = std::mem::take(&mut links.links[li].y);
             let mut done: [Option<usize>; 4] = [None; 4];
             for (e, &(p, _)) in entries.iter().enumerate() {
@@ -297,7 +293,7 @@ impl Buffers {
 
 /// One capacitance matrix per structure, factorised (storage kept between
 /// refreshes: no allocation once the sizes have been seen).
-fn factor_link_groups(links: &mut CableLinks) {
+fn factor_link_groups(links: &mut CableLinks, group_start: &[usize]) {
     let mut groups = std::mem::take(&mut links.groups);
     let mut used = 0;
     let mut start = 0;
@@ -308,7 +304,7 @@ fn factor_link_groups(links: &mut CableLinks) {
                 .iter()
                 .take_while(|l| l.group == group)
                 .count();
-        let m = end - start;
+        let (m, base) = (end - start, group_start[group]);
         if groups.len() <= used {
             groups.push(LinkGroup::default());
         }
@@ -333,7 +329,7 @@ fn factor_link_groups(links: &mut CableLinks) {
         links.seen.clear();
         links.seen.resize(m, usize::MAX);
         for bcol in 0..m {
-            let (column, base) = (&links.links[start + bcol].y, links.links[start + bcol].base);
+            let column = &links.links[start + bcol].y;
             for &(p, v) in column {
                 links.scatter[base + p] = v;
             }
@@ -394,6 +390,9 @@ impl Buffers {
                 continue;
             }
             let group = &list[g.first..g.first + m];
+            // (A group's links are one structure's: its `y` count from its
+            // first particle.)
+            let base = self.group_start[group[0].group];
             q.clear();
             k.clear();
             for l in group {
@@ -409,7 +408,7 @@ impl Buffers {
             for (a, l) in group.iter().enumerate() {
                 let alpha = k[a] + q[a];
                 for &(p, v) in &l.y {
-                    self.dv[l.base + p] -= v * alpha;
+                    self.dv[base + p] -= v * alpha;
                 }
             }
         }
@@ -489,7 +488,6 @@ impl CableLink {
                 .expect("a shifted index stays in range")
         };
         self.ends = self.ends.map(|p| p.shifted(particles));
-        self.base = moved(self.base, particles);
         self.group = moved(self.group, groups);
     }
 }
