@@ -506,8 +506,10 @@ impl Buffers {
             rod_pairs_by_sweep(&boxes, &mut order, &mut pairs);
         }
         // Each pair is resolved both ways, node of one against the other's
-        // segments, in the order of the rods' indices.
+        // segments, in the order of the rods' indices (once: cells may meet
+        // a pair more than once).
         pairs.sort_unstable();
+        pairs.dedup();
         for &(ra, rb) in &pairs {
             let (a, b) = (&self.rods[ra], &self.rods[rb]);
             let (ia, na) = (a.first, a.count);
@@ -571,7 +573,7 @@ impl Buffers {
 /// Above this many rods the rod pairs are found by cells of space (a crowd
 /// of kites on a field spreads in two directions, where a sweep along one
 /// pairs every kite with the whole row beside it); up to it, by a sweep.
-pub(crate) const SWEEP_MAX_RODS: usize = 64;
+const SWEEP_MAX_RODS: usize = 64;
 
 /// Sweep and prune along the axis the rods spread most: sorts `order` by
 /// the boxes' low end there and pushes both orders of every pair whose
@@ -611,8 +613,8 @@ fn rod_pairs_by_sweep(
 /// [`boxes_overlap`] tests them), both orders, found by cells of space as
 /// wide as the widest grown box: two boxes that overlap share a cell. Each
 /// rod of `order` goes into the cells its box meets (at most two along each
-/// axis), `cells` holding `(cell, rod)` sorted; the pairs come out sorted,
-/// each once.
+/// axis), `cells` holding `(cell, rod)` sorted; a pair that shares several
+/// cells is pushed for each (the caller sorts and deduplicates).
 fn rod_pairs_by_cells(
     boxes: &[((Vector3, Vector3), f64)],
     order: &[usize],
@@ -663,8 +665,6 @@ fn rod_pairs_by_cells(
             }
         }
     }
-    pairs.sort_unstable();
-    pairs.dedup();
 }
 
 /// The bounding box (lowest and highest corner) of a node set.
@@ -785,10 +785,14 @@ mod tests {
         pairs
     }
 
+    /// The pairs the cells find, sorted, each once (as the contact pass
+    /// takes them).
     fn by_cells(boxes: &[RodBox]) -> Vec<(usize, usize)> {
         let order: Vec<usize> = (0..boxes.len()).collect();
         let (mut cells, mut pairs) = (Vec::new(), Vec::new());
         rod_pairs_by_cells(boxes, &order, &mut cells, &mut pairs);
+        pairs.sort_unstable();
+        pairs.dedup();
         pairs
     }
 
