@@ -5,16 +5,34 @@
 use std::path::PathBuf;
 use std::process::Command;
 
-fn lab(args: &[&str]) -> (i32, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_airtens_lab"))
+/// The lab run with `args` from the workspace's root.
+fn run_lab(args: &[&str]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_airtens_lab"))
         .args(args)
         .current_dir(concat!(env!("CARGO_MANIFEST_DIR"), "/../.."))
         .output()
-        .expect("the lab runs");
+        .expect("the lab runs")
+}
+
+/// The lab's exit code and stderr.
+fn lab(args: &[&str]) -> (i32, String) {
+    let out = run_lab(args);
     (
         out.status.code().unwrap_or(-1),
         String::from_utf8_lossy(&out.stderr).into_owned(),
     )
+}
+
+/// Runs the lab, which must succeed (its stderr in the panic if not), and
+/// returns what it printed.
+fn lab_prints(args: &[&str]) -> String {
+    let out = run_lab(args);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    String::from_utf8_lossy(&out.stdout).into_owned()
 }
 
 fn scratch(name: &str) -> PathBuf {
@@ -283,29 +301,20 @@ fn the_collision_study_runs_at_its_own_step_and_refuses_too_few_cases() {
 #[test]
 fn the_world_bench_writes_its_table_and_ends_on_the_machine_readable_line() {
     let dir = scratch("world");
-    let out = Command::new(env!("CARGO_BIN_EXE_airtens_lab"))
-        .args([
-            "--out",
-            dir.to_str().unwrap(),
-            "--turbulence-cells",
-            "256,16,16",
-            "bench",
-            "--world",
-            "--repeats",
-            "1",
-            "--world-seconds",
-            "0.25",
-            "--world-turn-seconds",
-            "1.5",
-        ])
-        .current_dir(concat!(env!("CARGO_MANIFEST_DIR"), "/../.."))
-        .output()
-        .expect("the lab runs");
-    let (stdout, stderr) = (
-        String::from_utf8_lossy(&out.stdout),
-        String::from_utf8_lossy(&out.stderr),
-    );
-    assert!(out.status.success(), "{stderr}");
+    let stdout = lab_prints(&[
+        "--out",
+        dir.to_str().unwrap(),
+        "--turbulence-cells",
+        "256,16,16",
+        "bench",
+        "--world",
+        "--repeats",
+        "1",
+        "--world-seconds",
+        "0.25",
+        "--world-turn-seconds",
+        "1.5",
+    ]);
     let last = stdout.lines().last().unwrap_or_default();
     // `world: <factor>x real time at dt <step> ms`, the step the chosen one.
     let rest = last.strip_prefix("world: ").expect(last);
@@ -408,29 +417,20 @@ fn pumping_cycles_report_their_power_against_loyd() {
 #[test]
 fn the_crowd_bench_writes_its_table_and_ends_on_the_machine_readable_line() {
     let dir = scratch("crowd");
-    let out = Command::new(env!("CARGO_BIN_EXE_airtens_lab"))
-        .args([
-            "--out",
-            dir.to_str().unwrap(),
-            "bench",
-            "--crowd",
-            "--kites",
-            "1,3",
-            "--crowd-nodes",
-            "5",
-            "--repeats",
-            "1",
-            "--steps",
-            "1",
-        ])
-        .current_dir(concat!(env!("CARGO_MANIFEST_DIR"), "/../.."))
-        .output()
-        .expect("the lab runs");
-    let (stdout, stderr) = (
-        String::from_utf8_lossy(&out.stdout),
-        String::from_utf8_lossy(&out.stderr),
-    );
-    assert!(out.status.success(), "{stderr}");
+    let stdout = lab_prints(&[
+        "--out",
+        dir.to_str().unwrap(),
+        "bench",
+        "--crowd",
+        "--kites",
+        "1,3",
+        "--crowd-nodes",
+        "5",
+        "--repeats",
+        "1",
+        "--steps",
+        "1",
+    ]);
     // `<kites> kites: <factor>x real time`, for the largest crowd.
     let last = stdout.lines().last().unwrap_or_default();
     let factor = last
