@@ -193,3 +193,129 @@ fn the_mode_viewer_draws_the_kite_along_its_mode_and_gives_it_back() {
     assert!(!app.world().resource::<PhysicsSettings>().paused);
     assert!(offsets(&mut app) < 0.05, "drawn where it flies again");
 }
+
+/// The vertex positions of a batched mesh.
+fn mesh_positions(app: &mut App, kind: bevy_airtens_render::BatchedMesh) -> Vec<Vec3> {
+    use bevy::mesh::VertexAttributeValues;
+    let world = app.world_mut();
+    let handle = world
+        .query::<(&bevy_airtens_render::BatchedMesh, &Mesh3d)>()
+        .iter(world)
+        .find(|(k, _)| **k == kind)
+        .map(|(_, mesh)| mesh.0.clone())
+        .expect("the batched mesh");
+    let meshes = world.resource::<Assets<Mesh>>();
+    match meshes
+        .get(&handle)
+        .unwrap()
+        .attribute(Mesh::ATTRIBUTE_POSITION)
+    {
+        Some(VertexAttributeValues::Float32x3(p)) => {
+            p.iter().map(|&v| Vec3::from_array(v)).collect()
+        }
+        other => panic!("positions: {other:?}"),
+    }
+}
+
+#[test]
+fn a_crowd_is_drawn_batched_and_back_by_entities_when_it_thins() {
+    use bevy_airtens_render::{BatchedLayout, BatchedMesh, DrawStyle, RenderSettings, TUBE_SIDES};
+    let mut app = common::default_plugins_app();
+    app.world_mut()
+        .resource_mut::<RenderSettings>()
+        .batch_above_kites = 2;
+    let design = common::reference_design().with_nodes(5);
+    let kites: Vec<Entity> = (0..3)
+        .map(|i| {
+            app.world_mut()
+                .spawn_kite_design(&design, DVec3::new(0.0, 0.0, 20.0 * i as f64), DVec3::X)
+                .unwrap()
+        })
+        .collect();
+    for _ in 0..10 {
+        app.update();
+    }
+    let count = |app: &mut App| {
+        let world = app.world_mut();
+        (
+            world.query::<&RodSegmentVisual>().iter(world).count(),
+            world.query::<&FoilVisual>().iter(world).count(),
+            world.query::<&BatchedMesh>().iter(world).count(),
+        )
+    };
+    // Three kites, more than two: batched, no visual per element.
+    assert_eq!(*app.world().resource::<DrawStyle>(), DrawStyle::Batched);
+    assert_eq!(count(&mut app), (0, 0, 2));
+
+    // Every rod's tube: a ring of TUBE_SIDES around each drawn node, in the
+    // layout's order; every sail: its drawn corners.
+    let check = |app: &mut App| {
+        let rods = mesh_positions(app, BatchedMesh::Rods);
+        let sails = mesh_positions(app, BatchedMesh::Sails);
+        let world = app.world();
+        let layout = world.resource::<BatchedLayout>();
+        let drawn = |e: Entity| world.get::<InterpolatedPosition>(e).unwrap().drawn;
+        let mut vertex = 0;
+        for &(rod, nodes) in &layout.rods {
+            let rod = world.get::<Rod>(rod).unwrap();
+            assert_eq!(rod.nodes.len(), nodes);
+            for &node in &rod.nodes {
+                let ring = &rods[vertex..vertex + TUBE_SIDES];
+                let centre = ring.iter().sum::<Vec3>() / TUBE_SIDES as f32;
+                assert!(
+                    (centre - drawn(node)).length() < 1e-5,
+                    "a ring around its node"
+                );
+                vertex += TUBE_SIDES;
+            }
+        }
+        assert_eq!(vertex, rods.len());
+        assert_eq!(layout.foils.len() * 3, sails.len());
+        for (k, &foil) in layout.foils.iter().enumerate() {
+            let foil = world.get::<Foil>(foil).unwrap();
+            for (c, corner) in foil.corners.iter().enumerate() {
+                let Attachment::Particle(p) = *corner else {
+                    continue;
+                };
+                assert!(
+                    (sails[3 * k + c] - drawn(p)).length() < 1e-6,
+                    "a sail's corner"
+                );
+            }
+        }
+        layout.rods.len()
+    };
+    assert_eq!(check(&mut app), 3 * design.rods.len());
+
+    // A kite fewer: the meshes are laid out again for two kites, which is
+    // not more than two: drawn by entities again, each element's visuals
+    // spawned afresh and the batched meshes hidden.
+    app.world_mut().entity_mut(kites[0]).despawn();
+    app.update();
+    app.update();
+    assert_eq!(*app.world().resource::<DrawStyle>(), DrawStyle::Entities);
+    let world = app.world_mut();
+    let segments: usize = world
+        .query::<&Rod>()
+        .iter(world)
+        .map(|r| r.nodes.len() - 1)
+        .sum();
+    let foils = world.query::<&Foil>().iter(world).count();
+    assert_eq!(count(&mut app), (segments, foils, 2));
+    let world = app.world_mut();
+    assert!(
+        world
+            .query_filtered::<&Visibility, With<BatchedMesh>>()
+            .iter(world)
+            .all(|v| *v == Visibility::Hidden)
+    );
+
+    // And batched again, on the two kites left.
+    app.world_mut()
+        .resource_mut::<RenderSettings>()
+        .batch_above_kites = 0;
+    app.update();
+    app.update();
+    assert_eq!(count(&mut app), (0, 0, 2));
+    assert_eq!(check(&mut app), 2 * design.rods.len());
+}

@@ -1,11 +1,12 @@
-//! Checks screenshots of the `kite` and `park` examples as a person would:
-//! the kite's sails, its tether and the panel are visible against the sky,
-//! in the park the player and a tree too, and the picture is not blank.
+//! Checks screenshots of the `kite`, `park` and `festival` examples as a
+//! person would: the kite's sails, its tether and the panel are visible
+//! against the sky, in the park the player and a tree too, at the festival
+//! hundreds of sails, and the picture is not blank.
 //! `.ci/run` renders them under xvfb with software Vulkan
 //! (`kite --screenshot out/ci/kite.png --frames N`, which also writes where
 //! the sails, tether and landmarks project to, `kite.points`), then runs
-//! these tests with `AIRTENS_SCREENSHOT` and `AIRTENS_PARK_SCREENSHOT` set to
-//! the PNGs.
+//! these tests with `AIRTENS_SCREENSHOT`, `AIRTENS_PARK_SCREENSHOT` and
+//! `AIRTENS_FESTIVAL_SCREENSHOT` set to the PNGs.
 
 use image::{Rgb, RgbImage};
 use std::collections::HashSet;
@@ -196,5 +197,39 @@ fn park_example_screenshot_shows_the_player_a_tree_and_the_kite() {
         green * 2 >= crowns.len(),
         "{green} of {} crowns on screen look like leaves",
         crowns.len()
+    );
+}
+
+#[test]
+#[ignore = "needs the festival example's screenshot; .ci/run renders it under xvfb and runs this"]
+fn festival_example_screenshot_shows_hundreds_of_sails_and_the_panel() {
+    let shot = load("AIRTENS_FESTIVAL_SCREENSHOT");
+    shot.not_blank();
+    // The festival's panel: a dark window in the top-left corner.
+    let dark = (20..200)
+        .flat_map(|x| (40..100).map(move |y| (x, y)))
+        .filter(|&(x, y)| {
+            let p = shot.img.get_pixel(x, y);
+            u32::from(p[0]) + u32::from(p[1]) + u32::from(p[2]) < 180
+        })
+        .count();
+    assert!(dark * 2 > 180 * 60, "panel region dark in {dark} pixels");
+    // The sails on screen, outside the panel, drawn by the batched mesh:
+    // most of them differ from the sky around their centres.
+    let sails: Vec<(f32, f32)> = shot
+        .rows("foil")
+        .into_iter()
+        .map(|f| (num(&f[1]), num(&f[2])))
+        .filter(|&(x, y)| shot.on_screen(x, y) && !(x < 420.0 && y < 200.0))
+        .collect();
+    assert!(sails.len() >= 400, "sails on screen: {}", sails.len());
+    let seen = sails
+        .iter()
+        .filter(|&&(x, y)| farthest_near(&shot.img, x, y, 1, &[shot.sky]) > 40)
+        .count();
+    assert!(
+        seen * 10 >= sails.len() * 7,
+        "{seen} of {} sails on screen differ from the sky",
+        sails.len()
     );
 }

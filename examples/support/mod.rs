@@ -305,13 +305,15 @@ pub struct Options {
     /// Fly pumping cycles from the start (the panel's "pumping"; the power
     /// kite unless `--design` says otherwise).
     pub pumping: bool,
+    /// Kites in the crowd (the festival).
+    pub kites: Option<usize>,
 }
 
 impl Options {
     /// Reads `--screenshot PATH`, `--frames N`, `--speed X`, `--steer U`,
     /// `--wind steady|noise|gusts|turbulence`, `--shear EXPONENT`, `--wind-field`,
     /// `--design allround|reference|FILE`, `--show-mode FRAME`, `--hold DEGREES`,
-    /// `--figure-eight`, `--dt SECONDS`, `--pumping`.
+    /// `--figure-eight`, `--dt SECONDS`, `--pumping`, `--kites N`.
     pub fn from_args() -> Options {
         let mut options = Options {
             frames: 60,
@@ -353,6 +355,7 @@ impl Options {
                 "--hold" => options.hold = Some(parse(&arg, &value())),
                 "--figure-eight" => options.figure_eight = true,
                 "--pumping" => options.pumping = true,
+                "--kites" => options.kites = Some(parse(&arg, &value())),
                 "--dt" => {
                     let dt: f64 = parse(&arg, &value());
                     if !(dt > 0.0 && dt.is_finite()) {
@@ -366,7 +369,7 @@ impl Options {
                         "unknown option {other}; options: --screenshot PATH --frames N --speed X \
                          --steer U --wind steady|noise|gusts|turbulence --shear EXPONENT --wind-field \
                          --design allround|reference|power|FILE --show-mode FRAME --hold DEGREES \
-                         --figure-eight --dt SECONDS --pumping"
+                         --figure-eight --dt SECONDS --pumping --kites N"
                     );
                     std::process::exit(2)
                 }

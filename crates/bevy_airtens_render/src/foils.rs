@@ -48,12 +48,13 @@ fn write_triangle(mesh: &mut Mesh, corners: [Vec3; 3]) {
     mesh.insert_attribute(Mesh::ATTRIBUTE_NORMAL, vec![n; 3]);
 }
 
-/// Spawns a triangle for each new foil.
+/// Spawns a triangle for each foil that has none (a new foil, or every foil
+/// when drawing returns from batched to entities).
 pub(crate) fn spawn_foil_visuals(
     mut commands: Commands,
     assets: Res<RenderAssets>,
     mut meshes: ResMut<Assets<Mesh>>,
-    foils: Query<Entity, Added<Foil>>,
+    foils: Query<Entity, (With<Foil>, Without<crate::Visuals>)>,
 ) {
     for foil in &foils {
         let mesh = meshes.add(triangle_mesh([Vec3::ZERO, Vec3::X, Vec3::Z]));

@@ -5,6 +5,9 @@
 //! and your own camera and lights.
 //!
 //! - Rods: a tube per segment and a ball per node, following the nodes.
+//! - Crowds: with more kites than [`RenderSettings::batch_above_kites`],
+//!   every rod and every sail is drawn from one shared mesh each
+//!   ([`DrawStyle::Batched`]), refilled each frame.
 //! - Cables and tethers: lines coloured by tension ([`tension_colour`]).
 //! - Foils: translucent double-sided triangles.
 //! - Scenery: anchor markers, a ground grid, a wind arrow.
@@ -24,6 +27,8 @@
 #![warn(missing_docs)]
 
 mod attach;
+mod batched;
+mod batched_geometry;
 mod camera;
 mod debug;
 mod foils;
@@ -41,6 +46,10 @@ mod visual;
 mod wind_field;
 
 pub use attach::drawn_point;
+pub use batched::{BatchedLayout, BatchedMesh, DrawStyle, prepare_batched_drawing};
+pub use batched_geometry::{
+    TUBE_SIDES, push_tube_indices, tube_index_count, tube_vertex_count, write_sail, write_tube,
+};
 pub use camera::{CameraMode, KiteCamera, KiteCameraPlugin, kite_centre};
 pub use debug::toggle_debug_layer;
 pub use foils::{FoilVisual, triangle_mesh, triangle_normal};

@@ -2,7 +2,7 @@
 //! and the order of its systems.
 
 use crate::interpolate::{InterpolatedPosition, interpolate, record_tick};
-use crate::{debug, foils, lines, rods, scene, wind_field};
+use crate::{batched, debug, foils, lines, rods, scene, wind_field};
 use bevy::app::{RunFixedMainLoop, RunFixedMainLoopSystems};
 use bevy::ecs::intern::Interned;
 use bevy::ecs::schedule::ScheduleLabel;
@@ -96,6 +96,11 @@ pub struct RenderSettings {
     pub wind_field_spacing: f32,
     /// Wind field: arrow length per m/s of wind, m.
     pub wind_field_arrow_scale: f32,
+    /// With more kites than this, rods and sails are drawn batched
+    /// ([`crate::DrawStyle::Batched`]): one mesh for every rod and one for
+    /// every sail, instead of an entity per rod segment, node and sail.
+    /// `0` always batches, `usize::MAX` never does.
+    pub batch_above_kites: usize,
 }
 
 impl Default for RenderSettings {
@@ -121,6 +126,7 @@ impl Default for RenderSettings {
             wind_field_points: UVec3::new(5, 4, 5),
             wind_field_spacing: 2.0,
             wind_field_arrow_scale: 0.25,
+            batch_above_kites: 32,
         }
     }
 }
@@ -134,6 +140,9 @@ pub struct AirtensGizmos;
 #[derive(Default, Reflect, GizmoConfigGroup)]
 pub struct PhysicsDebugGizmos;
 
+/// The rods' colour.
+pub(crate) const ROD_COLOUR: Color = Color::srgb(0.12, 0.12, 0.14);
+
 /// Meshes and materials shared by all visuals.
 #[derive(Resource, Reflect, Clone, Debug)]
 #[reflect(Resource)]
@@ -146,6 +155,9 @@ pub struct RenderAssets {
     pub anchor: Handle<Mesh>,
     /// Rod material.
     pub rod: Handle<StandardMaterial>,
+    /// Batched rods' material: white, coloured by the mesh's vertex colours
+    /// (the rod colour, or a rod's warning colour).
+    pub batched_rod: Handle<StandardMaterial>,
     /// Rod material near failure and past it
     /// ([`crate::MemberWarning`]).
     pub rod_warnings: [Handle<StandardMaterial>; 2],
@@ -163,7 +175,13 @@ impl FromWorld for RenderAssets {
         let anchor = meshes.add(Cuboid::new(0.4, 0.2, 0.4));
         let mut materials = world.resource_mut::<Assets<StandardMaterial>>();
         let rod = materials.add(StandardMaterial {
-            base_color: Color::srgb(0.12, 0.12, 0.14),
+            base_color: ROD_COLOUR,
+            perceptual_roughness: 0.4,
+            metallic: 0.2,
+            ..default()
+        });
+        let batched_rod = materials.add(StandardMaterial {
+            base_color: Color::WHITE,
             perceptual_roughness: 0.4,
             metallic: 0.2,
             ..default()
@@ -192,6 +210,7 @@ impl FromWorld for RenderAssets {
             ball,
             anchor,
             rod,
+            batched_rod,
             rod_warnings,
             foil,
             anchor_material,
@@ -215,6 +234,11 @@ impl Plugin for AirtensRenderPlugin {
             .register_type::<crate::RodNodeVisual>()
             .register_type::<crate::FoilVisual>()
             .register_type::<crate::AnchorVisual>()
+            .init_resource::<crate::DrawStyle>()
+            .init_resource::<crate::BatchedLayout>()
+            .register_type::<crate::DrawStyle>()
+            .register_type::<crate::BatchedLayout>()
+            .register_type::<crate::BatchedMesh>()
             .register_required_components::<Particle, InterpolatedPosition>()
             .init_gizmo_group::<AirtensGizmos>()
             .init_gizmo_group::<PhysicsDebugGizmos>()
@@ -245,9 +269,11 @@ impl Plugin for AirtensRenderPlugin {
             .add_systems(
                 PostUpdate,
                 (
+                    batched::choose_draw_style.before(AirtensRenderSystems::Spawn),
                     (
-                        rods::spawn_rod_visuals,
-                        foils::spawn_foil_visuals,
+                        (rods::spawn_rod_visuals, foils::spawn_foil_visuals)
+                            .run_if(batched::by_entities),
+                        batched::despawn_element_visuals.run_if(batched::batched),
                         scene::spawn_anchor_visuals,
                     )
                         .in_set(AirtensRenderSystems::Spawn),
@@ -255,8 +281,10 @@ impl Plugin for AirtensRenderPlugin {
                         .before(AirtensRenderSystems::Sync)
                         .after(AirtensRenderSystems::Spawn),
                     (
-                        rods::sync_rod_visuals,
-                        foils::sync_foil_visuals,
+                        (rods::sync_rod_visuals, foils::sync_foil_visuals)
+                            .run_if(batched::by_entities),
+                        batched::hide_batched_meshes.run_if(batched::by_entities),
+                        batched::prepare_batched_drawing.run_if(batched::batched),
                         scene::sync_anchor_visuals,
                     )
                         .in_set(AirtensRenderSystems::Sync),

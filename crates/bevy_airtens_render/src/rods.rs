@@ -45,11 +45,12 @@ pub fn segment_transform(a: Vec3, b: Vec3, radius: f32) -> Transform {
     }
 }
 
-/// Spawns the tubes and balls of new rods.
+/// Spawns the tubes and balls of rods that have none (new rods, or every
+/// rod when drawing returns from batched to entities).
 pub(crate) fn spawn_rod_visuals(
     mut commands: Commands,
     assets: Res<RenderAssets>,
-    rods: Query<(Entity, &Rod), Added<Rod>>,
+    rods: Query<(Entity, &Rod), Without<crate::Visuals>>,
 ) {
     for (entity, rod) in &rods {
         for index in 0..rod.nodes.len().saturating_sub(1) {

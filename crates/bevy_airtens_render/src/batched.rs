@@ -1,0 +1,485 @@
+//! Batched drawing for crowds of kites. With more kites than
+//! [`RenderSettings::batch_above_kites`], every rod is a tube in one shared
+//! mesh and every sail a triangle in another, refilled each frame from the
+//! drawn positions: two entities and two draws for the whole crowd, instead
+//! of an entity per rod segment, rod node and sail. Cables and tethers are
+//! gizmo lines in both styles, which Bevy already draws as one batch.
+
+use crate::batched_geometry::{
+    push_tube_indices, tube_index_count, tube_vertex_count, write_sail, write_tube,
+};
+use crate::foils::FoilVisual;
+use crate::interpolate::InterpolatedPosition;
+use crate::margins::{MemberWarning, MemberWarnings};
+use crate::plugin::{RenderAssets, RenderSettings};
+use crate::rods::{RodNodeVisual, RodSegmentVisual};
+use bevy::asset::RenderAssetUsages;
+use bevy::camera::visibility::NoFrustumCulling;
+use bevy::mesh::{Indices, PrimitiveTopology, VertexAttributeValues};
+use bevy::platform::collections::HashMap;
+use bevy::prelude::*;
+use bevy_airtens::{Attachment, Foil, Kite, Rod};
+
+/// How rods and sails are drawn now. The render plugin chooses it every
+/// frame from the number of kites and [`RenderSettings::batch_above_kites`];
+/// read it to know which visuals exist.
+#[derive(Resource, Reflect, Clone, Copy, Debug, Default, PartialEq, Eq)]
+#[reflect(Resource)]
+pub enum DrawStyle {
+    /// An entity per rod segment ([`RodSegmentVisual`]), rod node
+    /// ([`RodNodeVisual`]) and sail ([`FoilVisual`]).
+    #[default]
+    Entities,
+    /// Two entities ([`BatchedMesh`]) draw every rod and every sail.
+    Batched,
+}
+
+/// Marks the entity whose mesh draws every rod, or every sail, when drawing
+/// is batched ([`DrawStyle::Batched`]).
+#[derive(Component, Reflect, Clone, Copy, Debug, PartialEq, Eq)]
+#[reflect(Component)]
+pub enum BatchedMesh {
+    /// Every rod, a tube along its nodes, coloured by its warning.
+    Rods,
+    /// Every sail, a flat triangle.
+    Sails,
+}
+
+/// What the batched meshes hold now: the rods in order with their node
+/// counts, the foils in order, where each sail's corners are drawn from, and
+/// the two drawing entities.
+#[derive(Resource, Reflect, Default, Debug)]
+#[reflect(Resource)]
+pub struct BatchedLayout {
+    /// Each rod drawn and its number of nodes; its tube follows the tubes
+    /// of the rods before it, and its nodes the nodes before them in the
+    /// frame's list of drawn nodes.
+    pub rods: Vec<(Entity, usize)>,
+    /// Each foil drawn, one triangle each, in this order.
+    pub foils: Vec<Entity>,
+    /// Each sail's corners, resolved once per layout.
+    corners: Vec<[Corner; 3]>,
+    /// The warning each rod's colours were last written for
+    /// ([`UNWRITTEN`] after a layout).
+    rod_warnings: Vec<u8>,
+    /// The rods' entity and mesh, once made.
+    rod_mesh: Option<(Entity, Handle<Mesh>)>,
+    /// The sails' entity and mesh, once made.
+    sail_mesh: Option<(Entity, Handle<Mesh>)>,
+}
+
+impl BatchedLayout {
+    /// Forgets the rods and foils, so the next batched frame lays them out
+    /// afresh (what came and went in between is not tracked).
+    fn forget(&mut self) {
+        self.rods.clear();
+        self.foils.clear();
+        self.corners.clear();
+    }
+}
+
+/// Where a sail's corner is drawn: between two of the frame's drawn rod
+/// nodes (by their place in the list), at a particle that is no rod node,
+/// or nowhere (what it names is gone: the sail collapses to a point).
+#[derive(Reflect, Clone, Copy, Debug, PartialEq)]
+enum Corner {
+    /// `(1 - w) a + w b` of the drawn nodes.
+    Nodes { a: usize, b: usize, w: f32 },
+    /// A particle looked up each frame.
+    Particle(Entity),
+    /// Not drawn.
+    Missing,
+}
+
+/// A rod whose colours are not written since the layout.
+const UNWRITTEN: u8 = u8::MAX;
+
+/// Whether drawing is batched now (a run condition).
+pub(crate) fn batched(style: Res<DrawStyle>) -> bool {
+    *style == DrawStyle::Batched
+}
+
+/// Whether drawing is by entities now (a run condition).
+pub(crate) fn by_entities(style: Res<DrawStyle>) -> bool {
+    *style == DrawStyle::Entities
+}
+
+/// Chooses the style from the number of kites.
+pub(crate) fn choose_draw_style(
+    settings: Res<RenderSettings>,
+    kites: Query<(), With<Kite>>,
+    mut style: ResMut<DrawStyle>,
+) {
+    let wanted = if kites.iter().len() > settings.batch_above_kites {
+        DrawStyle::Batched
+    } else {
+        DrawStyle::Entities
+    };
+    style.set_if_neq(wanted);
+}
+
+/// The per-element visuals of rods and sails.
+type ElementVisuals = Or<(
+    With<RodSegmentVisual>,
+    With<RodNodeVisual>,
+    With<FoilVisual>,
+)>;
+
+/// Once drawing is batched, the per-element visuals of rods and sails go
+/// (they come back, spawned afresh, if it returns to entities).
+pub(crate) fn despawn_element_visuals(
+    mut commands: Commands,
+    visuals: Query<Entity, ElementVisuals>,
+) {
+    for visual in &visuals {
+        commands.entity(visual).despawn();
+    }
+}
+
+/// Hides the batched meshes while drawing is by entities, and forgets their
+/// layout.
+pub(crate) fn hide_batched_meshes(
+    mut layout: ResMut<BatchedLayout>,
+    mut meshes: Query<&mut Visibility, With<BatchedMesh>>,
+) {
+    if !layout.rods.is_empty() || !layout.foils.is_empty() {
+        layout.forget();
+    }
+    for mut visibility in &mut meshes {
+        visibility.set_if_neq(Visibility::Hidden);
+    }
+}
+
+/// A mesh with one degenerate triangle (never empty), kept in the main
+/// world so it can be refilled every frame; with vertex colours or not.
+fn empty_mesh(colours: bool) -> Mesh {
+    let mut mesh = Mesh::new(
+        PrimitiveTopology::TriangleList,
+        RenderAssetUsages::default(),
+    );
+    size_mesh(&mut mesh, 0, vec![], colours).put_back(&mut mesh);
+    mesh
+}
+
+/// The per-frame draw preparation of batched drawing (in
+/// [`crate::AirtensRenderSystems::Sync`] while [`DrawStyle::Batched`]):
+/// makes the two drawing entities once; lays the meshes out again when rods
+/// or foils came or went; then writes every tube's rings and every sail's
+/// corners at their drawn positions, and a rod's colours when its warning
+/// changed. Public so that it can be run and timed without a renderer.
+#[allow(clippy::too_many_arguments)]
+pub fn prepare_batched_drawing(
+    mut commands: Commands,
+    settings: Res<RenderSettings>,
+    assets: Res<RenderAssets>,
+    warnings: Res<MemberWarnings>,
+    mut layout: ResMut<BatchedLayout>,
+    mut meshes: ResMut<Assets<Mesh>>,
+    rods: Query<(Entity, &Rod)>,
+    foils: Query<(Entity, &Foil)>,
+    positions: Query<&InterpolatedPosition>,
+    mut removed_rods: RemovedComponents<Rod>,
+    mut removed_foils: RemovedComponents<Foil>,
+    mut visibility: Query<&mut Visibility, With<BatchedMesh>>,
+    mut drawn: Local<Vec<Vec3>>,
+) {
+    let layout = &mut *layout;
+    let mut spawn = |kind: BatchedMesh, material: &Handle<StandardMaterial>| {
+        let mesh = meshes.add(empty_mesh(kind == BatchedMesh::Rods));
+        let entity = commands
+            .spawn((
+                Name::new(match kind {
+                    BatchedMesh::Rods => "batched rods",
+                    BatchedMesh::Sails => "batched sails",
+                }),
+                kind,
+                Mesh3d(mesh.clone()),
+                MeshMaterial3d(material.clone()),
+                Transform::IDENTITY,
+                // One mesh spans the whole crowd: no box to cull it by.
+                NoFrustumCulling,
+            ))
+            .id();
+        (entity, mesh)
+    };
+    let (rod_entity, rod_mesh) = layout
+        .rod_mesh
+        .get_or_insert_with(|| spawn(BatchedMesh::Rods, &assets.batched_rod))
+        .clone();
+    let (sail_entity, sail_mesh) = layout
+        .sail_mesh
+        .get_or_insert_with(|| spawn(BatchedMesh::Sails, &assets.foil))
+        .clone();
+
+    // The drawn nodes of every laid-out rod, in order. Lay out again when
+    // the rods or foils are not those laid out: another count, one removed,
+    // or (found while gathering) a rod gone or with another number of nodes.
+    let removed = removed_rods.read().count() + removed_foils.read().count() > 0;
+    let mut fresh = removed
+        || rods.iter().len() != layout.rods.len()
+        || foils.iter().len() != layout.foils.len()
+        || !gather_nodes(&layout.rods, &rods, &positions, &mut drawn);
+    if fresh {
+        lay_out(layout, &rods, &foils);
+        gather_nodes(&layout.rods, &rods, &positions, &mut drawn);
+    }
+
+    if let Some(mut mesh) = meshes.get_mut(&rod_mesh) {
+        let mut buffers = MeshBuffers::take(&mut mesh);
+        if fresh || buffers.positions.len() != tube_vertices(&layout.rods) {
+            buffers = size_rod_mesh(&mut mesh, &layout.rods);
+            layout.rod_warnings = vec![UNWRITTEN; layout.rods.len()];
+            fresh = true;
+        }
+        write_tubes(layout, &drawn, &warnings, settings.rod_radius, &mut buffers);
+        buffers.put_back(&mut mesh);
+    }
+    if let Some(mut mesh) = meshes.get_mut(&sail_mesh) {
+        let mut buffers = MeshBuffers::take(&mut mesh);
+        if fresh || buffers.positions.len() != 3 * layout.foils.len().max(1) {
+            buffers = size_sail_mesh(&mut mesh, layout.foils.len());
+        }
+        write_sails(&layout.corners, &drawn, &positions, &mut buffers);
+        buffers.put_back(&mut mesh);
+    }
+
+    let shown = |on: bool| {
+        if on {
+            Visibility::Inherited
+        } else {
+            Visibility::Hidden
+        }
+    };
+    if let Ok(mut v) = visibility.get_mut(rod_entity) {
+        v.set_if_neq(shown(settings.rods && !layout.rods.is_empty()));
+    }
+    if let Ok(mut v) = visibility.get_mut(sail_entity) {
+        v.set_if_neq(shown(settings.foils && !layout.foils.is_empty()));
+    }
+}
+
+/// Lists the rods and foils now, and resolves each sail's corners to the
+/// drawn nodes they lie between.
+fn lay_out(
+    layout: &mut BatchedLayout,
+    rods: &Query<(Entity, &Rod)>,
+    foils: &Query<(Entity, &Foil)>,
+) {
+    layout.rods = rods.iter().map(|(e, r)| (e, r.nodes.len())).collect();
+    layout.foils = foils.iter().map(|(e, _)| e).collect();
+    // Each rod's first place in the list of drawn nodes, and each node's.
+    let mut first_node = HashMap::with_capacity(layout.rods.len());
+    let mut node_place = HashMap::new();
+    let mut place = 0;
+    for &(rod, count) in &layout.rods {
+        first_node.insert(rod, place);
+        if let Ok((_, r)) = rods.get(rod) {
+            for (k, &node) in r.nodes.iter().enumerate() {
+                node_place.insert(node, place + k);
+            }
+        }
+        place += count;
+    }
+    let corner = |attachment: &Attachment| match *attachment {
+        Attachment::Particle(p) => node_place
+            .get(&p)
+            .map_or(Corner::Particle(p), |&a| Corner::Nodes { a, b: a, w: 0.0 }),
+        Attachment::OnRod { rod, fraction } => {
+            let (Ok((_, r)), Some(&first)) = (rods.get(rod), first_node.get(&rod)) else {
+                return Corner::Missing;
+            };
+            if r.nodes.len() < 2 || r.spec.nodes != r.nodes.len() {
+                return Corner::Missing;
+            }
+            let (i, j, w) = r.spec.point_at(fraction);
+            Corner::Nodes {
+                a: first + i,
+                b: first + j,
+                w: w as f32,
+            }
+        }
+    };
+    layout.corners = layout
+        .foils
+        .iter()
+        .map(|&foil| {
+            foils.get(foil).map_or([Corner::Missing; 3], |(_, f)| {
+                f.corners.each_ref().map(&corner)
+            })
+        })
+        .collect();
+}
+
+/// Fills `drawn` with the drawn positions of every laid-out rod's nodes, in
+/// order (a node not drawn yet at the origin); `false` at a rod that is gone
+/// or has another number of nodes than laid out.
+fn gather_nodes(
+    laid_out: &[(Entity, usize)],
+    rods: &Query<(Entity, &Rod)>,
+    positions: &Query<&InterpolatedPosition>,
+    drawn: &mut Vec<Vec3>,
+) -> bool {
+    drawn.clear();
+    for &(rod, count) in laid_out {
+        match rods.get(rod) {
+            Ok((_, r)) if r.nodes.len() == count => drawn.extend(
+                r.nodes
+                    .iter()
+                    .map(|&node| positions.get(node).map_or(Vec3::ZERO, |p| p.drawn)),
+            ),
+            _ => return false,
+        }
+    }
+    true
+}
+
+/// Vertices of the tubes of `rods`.
+fn tube_vertices(rods: &[(Entity, usize)]) -> usize {
+    rods.iter()
+        .map(|&(_, n)| tube_vertex_count(n))
+        .sum::<usize>()
+        .max(3)
+}
+
+/// Writes every laid-out rod's tube around its drawn nodes, and its colours
+/// where its warning changed.
+fn write_tubes(
+    layout: &mut BatchedLayout,
+    drawn: &[Vec3],
+    warnings: &MemberWarnings,
+    radius: f32,
+    buffers: &mut MeshBuffers,
+) {
+    let (mut node, mut vertex) = (0, 0);
+    for (k, &(rod, count)) in layout.rods.iter().enumerate() {
+        let span = vertex..vertex + tube_vertex_count(count);
+        write_tube(
+            &drawn[node..node + count],
+            radius,
+            &mut buffers.positions[span.clone()],
+            &mut buffers.normals[span.clone()],
+        );
+        let warning = warnings.0.get(&rod).copied();
+        let code = warning.map_or(0, |w| w as u8 + 1);
+        if layout.rod_warnings[k] != code {
+            let colour = warning.map_or(crate::plugin::ROD_COLOUR, MemberWarning::colour);
+            buffers.colours[span.clone()].fill(LinearRgba::from(colour).to_f32_array());
+            layout.rod_warnings[k] = code;
+        }
+        node += count;
+        vertex = span.end;
+    }
+}
+
+/// Writes every sail at its corners (a sail with a corner not drawn
+/// collapses to a point).
+fn write_sails(
+    corners: &[[Corner; 3]],
+    drawn: &[Vec3],
+    positions: &Query<&InterpolatedPosition>,
+    buffers: &mut MeshBuffers,
+) {
+    let at = |corner: &Corner| match *corner {
+        Corner::Nodes { a, b, w } => Some(drawn[a].lerp(drawn[b], w)),
+        Corner::Particle(p) => positions.get(p).ok().map(|p| p.drawn),
+        Corner::Missing => None,
+    };
+    for (k, sail) in corners.iter().enumerate() {
+        let span = 3 * k..3 * k + 3;
+        match sail.each_ref().map(&at) {
+            [Some(a), Some(b), Some(c)] => write_sail(
+                [a, b, c],
+                &mut buffers.positions[span.clone()],
+                &mut buffers.normals[span],
+            ),
+            _ => buffers.positions[span].fill([0.0; 3]),
+        }
+    }
+}
+
+/// A mesh's positions, normals and colours, taken out to be written in
+/// place and put back (the vectors keep their memory from frame to frame).
+struct MeshBuffers {
+    positions: Vec<[f32; 3]>,
+    normals: Vec<[f32; 3]>,
+    colours: Vec<[f32; 4]>,
+}
+
+impl MeshBuffers {
+    /// Takes the attributes out of `mesh` (empty ones if it has none).
+    fn take(mesh: &mut Mesh) -> MeshBuffers {
+        let three = |values| match values {
+            Some(VertexAttributeValues::Float32x3(v)) => v,
+            _ => vec![],
+        };
+        let positions = three(mesh.remove_attribute(Mesh::ATTRIBUTE_POSITION));
+        let normals = three(mesh.remove_attribute(Mesh::ATTRIBUTE_NORMAL));
+        let colours = match mesh.remove_attribute(Mesh::ATTRIBUTE_COLOR) {
+            Some(VertexAttributeValues::Float32x4(v)) => v,
+            _ => vec![],
+        };
+        MeshBuffers {
+            positions,
+            normals,
+            colours,
+        }
+    }
+
+    /// Buffers of `vertices` zeroed vertices.
+    fn zeroed(vertices: usize) -> MeshBuffers {
+        MeshBuffers {
+            positions: vec![[0.0; 3]; vertices],
+            normals: vec![[0.0, 1.0, 0.0]; vertices],
+            colours: vec![[1.0; 4]; vertices],
+        }
+    }
+
+    /// Puts the attributes back into `mesh` (colours only if there are as
+    /// many as vertices: the sails have none).
+    fn put_back(self, mesh: &mut Mesh) {
+        let with_colours = self.colours.len() == self.positions.len();
+        mesh.insert_attribute(Mesh::ATTRIBUTE_POSITION, self.positions);
+        mesh.insert_attribute(Mesh::ATTRIBUTE_NORMAL, self.normals);
+        if with_colours {
+            mesh.insert_attribute(Mesh::ATTRIBUTE_COLOR, self.colours);
+        }
+    }
+}
+
+/// Sizes the rods' mesh for `rods` (entity, nodes) and writes its triangles:
+/// one tube per rod, each after the one before. A mesh with no rod keeps one
+/// degenerate triangle, so it is never empty. Returns its zeroed buffers.
+fn size_rod_mesh(mesh: &mut Mesh, rods: &[(Entity, usize)]) -> MeshBuffers {
+    let vertices: usize = rods.iter().map(|&(_, n)| tube_vertex_count(n)).sum();
+    let mut indices = Vec::with_capacity(rods.iter().map(|&(_, n)| tube_index_count(n)).sum());
+    let mut first = 0;
+    for &(_, n) in rods {
+        push_tube_indices(first as u32, n, &mut indices);
+        first += tube_vertex_count(n);
+    }
+    size_mesh(mesh, vertices, indices, true)
+}
+
+/// Sizes the sails' mesh for `sails` triangles; returns its zeroed buffers.
+fn size_sail_mesh(mesh: &mut Mesh, sails: usize) -> MeshBuffers {
+    size_mesh(mesh, 3 * sails, (0..3 * sails as u32).collect(), false)
+}
+
+/// Gives `mesh` `indices` (one degenerate triangle if none) and returns
+/// zeroed buffers of `vertices` (at least 3), with colours or not.
+fn size_mesh(
+    mesh: &mut Mesh,
+    vertices: usize,
+    mut indices: Vec<u32>,
+    colours: bool,
+) -> MeshBuffers {
+    let mut buffers = MeshBuffers::zeroed(vertices.max(3));
+    if !colours {
+        buffers.colours.clear();
+    }
+    if indices.is_empty() {
+        indices = vec![0, 1, 2];
+    }
+    mesh.insert_indices(Indices::U32(indices));
+    buffers
+}
