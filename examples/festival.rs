@@ -24,9 +24,7 @@ use bevy::prelude::*;
 use bevy_airtens_render::{AirtensRenderPlugin, DrawStyle, PanelWind};
 use bevy_egui::{EguiContexts, EguiPlugin, EguiPrimaryContextPass, egui};
 
-/// Kites across the wind in a row. 1,000 kites make 20 rows, and the
-/// engine's islands (two runs of whole kites, in spawn order, whose boxes
-/// must lie apart) split them between rows 10 and 11.
+/// Kites across the wind in a row (1,000 kites make 20 rows).
 const ROW: usize = 50;
 /// Anchors across the wind, m (the reference kite spans 5 m).
 const ACROSS: f32 = 15.0;

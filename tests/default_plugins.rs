@@ -286,6 +286,37 @@ fn a_crowd_is_drawn_batched_and_back_by_entities_when_it_thins() {
         layout.rods.len()
     };
     assert_eq!(check(&mut app), 3 * design.rods.len());
+    // Every cable's line: its ends where the entity style finds them.
+    let lines = |app: &mut App| {
+        use bevy::ecs::system::RunSystemOnce;
+        app.world_mut()
+            .run_system_once(
+                |layout: Res<BatchedLayout>,
+                 cables: Query<&Cable>,
+                 positions: Query<&InterpolatedPosition>,
+                 rods: Query<&Rod>| {
+                    let mut count = 0;
+                    for (entity, a, b, tension) in layout.cable_lines(&cables, &positions) {
+                        let cable = cables.get(entity).unwrap();
+                        let end = |e| bevy_airtens_render::drawn_point(e, &positions, &rods);
+                        assert!(
+                            (a - end(&cable.a).unwrap()).length() < 1e-5,
+                            "a cable's end"
+                        );
+                        assert!(
+                            (b - end(&cable.b).unwrap()).length() < 1e-5,
+                            "a cable's end"
+                        );
+                        assert_eq!(tension, cable.tension);
+                        count += 1;
+                    }
+                    assert_eq!(count, cables.iter().len(), "every cable drawn");
+                    count
+                },
+            )
+            .unwrap()
+    };
+    assert_eq!(lines(&mut app), 3 * design.cables.len());
 
     // A kite fewer: the meshes are laid out again for two kites, which is
     // not more than two: drawn by entities again, each element's visuals
@@ -318,4 +349,5 @@ fn a_crowd_is_drawn_batched_and_back_by_entities_when_it_thins() {
     app.update();
     assert_eq!(count(&mut app), (0, 0, 2));
     assert_eq!(check(&mut app), 2 * design.rods.len());
+    assert_eq!(lines(&mut app), 2 * design.cables.len());
 }

@@ -1,7 +1,7 @@
 //! Kites far apart stepped in parallel (islands): the same trajectory, bit
 //! for bit, as in the shared arrays; a kite going non-finite in an island
 //! frozen and reported as in the shared arrays; kites close together not
-//! split.
+//! split; a field whose middle falls inside a row split between rows.
 
 mod common;
 
@@ -11,17 +11,23 @@ use common::many_kites_app;
 use std::sync::Arc;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
-/// Six steered kites 20 m apart, with or without islands.
-fn six_kites(parallel: bool) -> App {
+/// `count` steered reference kites at N = 10 in a row 20 m apart, implicit,
+/// at 4 ms steps, with or without islands.
+fn kites_in_a_row(count: usize, parallel: bool) -> App {
     let mut app = many_kites_app(
         &common::reference_design(),
         10,
-        6,
+        count,
         Integrator::ImplicitRods,
         4e-3,
     );
     app.world_mut().resource_mut::<PhysicsSettings>().islands = parallel;
     app
+}
+
+/// Six steered kites 20 m apart, with or without islands.
+fn six_kites(parallel: bool) -> App {
+    kites_in_a_row(6, parallel)
 }
 
 fn islands(app: &App) -> usize {
@@ -102,6 +108,36 @@ fn a_kite_going_non_finite_in_an_island_is_frozen_as_in_the_shared_arrays() {
         "{in_islands:?}"
     );
     assert_eq!(in_islands, in_shared);
+    assert_eq!(
+        common::state_bits(&mut parallel),
+        common::state_bits(&mut shared)
+    );
+}
+
+/// Nine kites in three rows of three (rows 60 m apart along the wind,
+/// kites 20 m apart across it), spawned row by row: half of them ends
+/// inside the middle row.
+fn three_rows(parallel: bool) -> App {
+    let mut app = kites_in_a_row(1, parallel);
+    let design = common::reference_design().with_nodes(10);
+    for i in 1..9 {
+        let anchor = DVec3::new(60.0 * (i / 3) as f64, 0.0, 20.0 * (i % 3) as f64);
+        common::spawn_steering_right(&mut app, &design, anchor);
+    }
+    app
+}
+
+#[test]
+fn a_field_whose_middle_falls_inside_a_row_is_split_between_rows() {
+    let mut parallel = three_rows(true);
+    let mut shared = three_rows(false);
+    for _ in 0..20 {
+        parallel.update();
+        shared.update();
+    }
+    // The cut moves from the middle of the particles (inside the second
+    // row, where the two halves' boxes overlap) to a boundary between rows.
+    assert!(islands(&parallel) >= 2, "not split");
     assert_eq!(
         common::state_bits(&mut parallel),
         common::state_bits(&mut shared)

@@ -5,8 +5,8 @@
 use airtens::prelude::*;
 #[allow(unused_imports)]
 pub use airtens_harness::{
-    Flight, FlightRecord, Workload, bench_app, healthy, many_kites_app, run, state_bits,
-    state_hash, steady_turn, turn,
+    Flight, FlightRecord, Workload, bench_app, healthy, many_kites_app, run, spawn_steering_right,
+    state_bits, state_hash, steady_turn, turn,
 };
 use bevy::prelude::*;
 

@@ -16,4 +16,6 @@ pub use flight::{
     DEFAULT_TICK, Flight, FlightRecord, GIVEN_SUBSTEPS, Steady, SteeringProgram, StepsTaken,
     healthy, steady_turn, turn,
 };
-pub use workload::{SUBSTEPS, Workload, bench_app, bench_engine, many_kites_app};
+pub use workload::{
+    SUBSTEPS, Workload, bench_app, bench_engine, many_kites_app, spawn_steering_right,
+};

@@ -140,12 +140,18 @@ pub fn many_kites_app(
         .input = 1.0;
     let design = design.with_nodes(nodes);
     for i in 1..count {
-        let anchor = DVec3::new(0.0, 0.0, 20.0 * i as f64);
-        let world = app.world_mut();
-        let kite = world
-            .spawn_kite_design(&design, anchor, DVec3::X)
-            .expect("the design builds");
-        world.entity_mut(kite).insert(KiteSteering::new(1.0));
+        spawn_steering_right(&mut app, &design, DVec3::new(0.0, 0.0, 20.0 * i as f64));
     }
     app
+}
+
+/// Spawns `design` anchored at `anchor` in the wind along +x, steering
+/// right (full input).
+pub fn spawn_steering_right(app: &mut App, design: &KiteDesign, anchor: DVec3) -> Entity {
+    let world = app.world_mut();
+    let kite = world
+        .spawn_kite_design(design, anchor, DVec3::X)
+        .expect("the design builds");
+    world.entity_mut(kite).insert(KiteSteering::new(1.0));
+    kite
 }

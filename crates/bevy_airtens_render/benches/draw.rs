@@ -1,8 +1,12 @@
 //! The per-frame draw preparation of a crowd, headless: how long
 //! [`prepare_batched_drawing`] takes to refill the batched rods' and sails'
 //! meshes at 1,000 and 10,000 reference kites (N = 10), laid out as the
-//! `festival` example lays them out, at the positions of their first tick.
-//! No renderer and no window: the systems run on a headless app's world.
+//! `festival` example lays them out, at the positions of their first tick;
+//! and how long finding the cables' lines takes, batched
+//! ([`BatchedLayout::cable_lines`]) and by looking each end's attachment up
+//! ([`drawn_point`], as drawing by entities does). Gizmos' own cost of a
+//! line is not in it. No renderer and no window: the systems run on a
+//! headless app's world.
 //!
 //! ```text
 //! cargo bench -p bevy_airtens_render --bench draw [-- KITES,KITES,...]
@@ -14,7 +18,7 @@ use bevy::prelude::*;
 use bevy_airtens::prelude::*;
 use bevy_airtens::{ParticleHandle, PhysicsEngine};
 use bevy_airtens_render::{
-    BatchedLayout, InterpolatedPosition, MemberWarnings, RenderAssets, RenderSettings,
+    BatchedLayout, InterpolatedPosition, MemberWarnings, RenderAssets, RenderSettings, drawn_point,
     prepare_batched_drawing,
 };
 use std::time::Instant;
@@ -38,24 +42,53 @@ fn main() {
     ))
     .expect("the reference design loads")
     .with_nodes(10);
+    println!("Medians of {FRAMES} frames, one thread.\n");
     println!(
-        "| kites | vertices | triangles | prepare a frame, ms (median of {FRAMES}) | per kite, us |"
+        "| kites | vertices | triangles | batched meshes a frame (ms) | per kite (us) | cables | cables' lines, batched (ms) | by attachment lookups (ms) |"
     );
-    println!("|---|---|---|---|---|");
+    println!("|---|---|---|---|---|---|---|---|");
     for count in kites {
-        let (ms, vertices, triangles) = prepare_crowd(&design, count);
+        let c = prepare_crowd(&design, count);
         println!(
-            "| {count} | {vertices} | {triangles} | {ms:.2} | {:.2} |",
-            ms * 1e3 / count as f64
+            "| {count} | {} | {} | {:.2} | {:.2} | {} | {:.2} | {:.2} |",
+            c.vertices,
+            c.triangles,
+            c.prepare_ms,
+            c.prepare_ms * 1e3 / count as f64,
+            c.cables,
+            c.batched_lines_ms,
+            c.looked_up_lines_ms
         );
     }
 }
 
-/// A headless app with `count` kites after their first tick, the render
-/// plugin's resources beside them, and the median wall milliseconds of
-/// [`prepare_batched_drawing`] over [`FRAMES`] frames; with the meshes'
-/// vertices and triangles.
-fn prepare_crowd(design: &KiteDesign, count: usize) -> (f64, usize, usize) {
+/// What one crowd measured.
+struct Crowd {
+    vertices: usize,
+    triangles: usize,
+    prepare_ms: f64,
+    cables: usize,
+    batched_lines_ms: f64,
+    looked_up_lines_ms: f64,
+}
+
+/// The median wall milliseconds of [`FRAMES`] runs of `frame`.
+fn median_ms(mut frame: impl FnMut()) -> f64 {
+    let mut times: Vec<f64> = (0..FRAMES)
+        .map(|_| {
+            let start = Instant::now();
+            frame();
+            start.elapsed().as_secs_f64() * 1e3
+        })
+        .collect();
+    times.sort_by(f64::total_cmp);
+    times[FRAMES / 2]
+}
+
+/// A headless app with `count` kites after their first tick and the render
+/// plugin's resources beside them; what [`prepare_batched_drawing`] and the
+/// cables' lines cost a frame there.
+fn prepare_crowd(design: &KiteDesign, count: usize) -> Crowd {
     let mut app = stepped_app(DEFAULT_TICK, StepMode::default());
     let world = app.world_mut();
     for i in 0..count {
@@ -98,14 +131,43 @@ fn prepare_crowd(design: &KiteDesign, count: usize) -> (f64, usize, usize) {
     let prepare = world.register_system(prepare_batched_drawing);
     // The first frame makes the meshes and lays them out.
     world.run_system(prepare).expect("the preparation runs");
-    let mut times: Vec<f64> = (0..FRAMES)
-        .map(|_| {
-            let start = Instant::now();
-            world.run_system(prepare).expect("the preparation runs");
-            start.elapsed().as_secs_f64() * 1e3
-        })
-        .collect();
-    times.sort_by(f64::total_cmp);
+    let prepare_ms = median_ms(|| world.run_system(prepare).expect("the preparation runs"));
+    // The cables' lines both ways, summed so that they are not optimised
+    // away, and compared: the same lines.
+    let batched = world.register_system(
+        |layout: Res<BatchedLayout>,
+         cables: Query<&Cable>,
+         positions: Query<&InterpolatedPosition>| {
+            let lines = layout.cable_lines(&cables, &positions);
+            lines.fold((0, 0.0), |(n, l), (_, a, b, _)| (n + 1, l + a.distance(b)))
+        },
+    );
+    let looked_up = world.register_system(
+        |cables: Query<&Cable>, positions: Query<&InterpolatedPosition>, rods: Query<&Rod>| {
+            cables.iter().fold((0, 0.0), |(n, l), c| {
+                match (
+                    drawn_point(&c.a, &positions, &rods),
+                    drawn_point(&c.b, &positions, &rods),
+                ) {
+                    (Some(a), Some(b)) => (n + 1, l + a.distance(b)),
+                    _ => (n, l),
+                }
+            })
+        },
+    );
+    let (cables, length) = world.run_system(batched).expect("the lines");
+    let (cables_too, length_too) = world.run_system(looked_up).expect("the lines");
+    assert_eq!(cables, cables_too, "the same cables");
+    assert!(
+        (length - length_too).abs() <= 1e-4 * length_too,
+        "the same lines: {length} against {length_too} m"
+    );
+    let batched_lines_ms = median_ms(|| {
+        std::hint::black_box(world.run_system(batched).expect("the lines"));
+    });
+    let looked_up_lines_ms = median_ms(|| {
+        std::hint::black_box(world.run_system(looked_up).expect("the lines"));
+    });
     let meshes = world.resource::<Assets<Mesh>>();
     let (vertices, triangles) = meshes.iter().fold((0, 0), |(v, t), (_, mesh)| {
         (
@@ -113,5 +175,12 @@ fn prepare_crowd(design: &KiteDesign, count: usize) -> (f64, usize, usize) {
             t + mesh.indices().map_or(0, |i| i.len() / 3),
         )
     });
-    (times[FRAMES / 2], vertices, triangles)
+    Crowd {
+        vertices,
+        triangles,
+        prepare_ms,
+        cables,
+        batched_lines_ms,
+        looked_up_lines_ms,
+    }
 }

@@ -3,7 +3,8 @@
 //! mesh and every sail a triangle in another, refilled each frame from the
 //! drawn positions: two entities and two draws for the whole crowd, instead
 //! of an entity per rod segment, rod node and sail. Cables and tethers are
-//! gizmo lines in both styles, which Bevy already draws as one batch.
+//! gizmo lines in both styles, which Bevy draws as one batch; batched, a
+//! cable's ends are found once per layout among the drawn rod nodes.
 
 use crate::batched_geometry::{
     push_tube_indices, tube_index_count, tube_vertex_count, write_sail, write_tube,
@@ -11,14 +12,15 @@ use crate::batched_geometry::{
 use crate::foils::FoilVisual;
 use crate::interpolate::InterpolatedPosition;
 use crate::margins::{MemberWarning, MemberWarnings};
-use crate::plugin::{RenderAssets, RenderSettings};
+use crate::plugin::{AirtensGizmos, RenderAssets, RenderSettings};
 use crate::rods::{RodNodeVisual, RodSegmentVisual};
+use crate::tension::tension_colour;
 use bevy::asset::RenderAssetUsages;
 use bevy::camera::visibility::NoFrustumCulling;
 use bevy::mesh::{Indices, PrimitiveTopology, VertexAttributeValues};
 use bevy::platform::collections::HashMap;
 use bevy::prelude::*;
-use bevy_airtens::{Attachment, Foil, Kite, Rod};
+use bevy_airtens::{Attachment, Cable, Foil, Kite, Rod};
 
 /// How rods and sails are drawn now. The render plugin chooses it every
 /// frame from the number of kites and [`RenderSettings::batch_above_kites`];
@@ -57,8 +59,14 @@ pub struct BatchedLayout {
     pub rods: Vec<(Entity, usize)>,
     /// Each foil drawn, one triangle each, in this order.
     pub foils: Vec<Entity>,
+    /// Each cable drawn, in this order.
+    pub cables: Vec<Entity>,
     /// Each sail's corners, resolved once per layout.
     corners: Vec<[Corner; 3]>,
+    /// Each cable's ends, resolved once per layout.
+    cable_ends: Vec<[Corner; 2]>,
+    /// This frame's drawn positions of every laid-out rod's nodes, in order.
+    drawn: Vec<Vec3>,
     /// The warning each rod's colours were last written for
     /// ([`UNWRITTEN`] after a layout).
     rod_warnings: Vec<u8>,
@@ -74,7 +82,27 @@ impl BatchedLayout {
     fn forget(&mut self) {
         self.rods.clear();
         self.foils.clear();
+        self.cables.clear();
         self.corners.clear();
+        self.cable_ends.clear();
+    }
+
+    /// Each laid-out cable that is still there, with its ends' drawn
+    /// positions this frame and its tension (what the batched drawing draws
+    /// as lines; public so that it can be timed without a renderer).
+    pub fn cable_lines<'a>(
+        &'a self,
+        cables: &'a Query<&Cable>,
+        positions: &'a Query<&InterpolatedPosition>,
+    ) -> impl Iterator<Item = (Entity, Vec3, Vec3, f64)> + 'a {
+        self.cables
+            .iter()
+            .zip(&self.cable_ends)
+            .filter_map(move |(&entity, [a, b])| {
+                let tension = cables.get(entity).ok()?.tension;
+                let at = |c: &Corner| c.at(&self.drawn, positions);
+                Some((entity, at(a)?, at(b)?, tension))
+            })
     }
 }
 
@@ -89,6 +117,18 @@ enum Corner {
     Particle(Entity),
     /// Not drawn.
     Missing,
+}
+
+impl Corner {
+    /// Where it is drawn this frame, from the frame's drawn rod nodes (or
+    /// its particle's drawn position).
+    fn at(&self, drawn: &[Vec3], positions: &Query<&InterpolatedPosition>) -> Option<Vec3> {
+        match *self {
+            Corner::Nodes { a, b, w } => Some(drawn.get(a)?.lerp(*drawn.get(b)?, w)),
+            Corner::Particle(p) => positions.get(p).ok().map(|p| p.drawn),
+            Corner::Missing => None,
+        }
+    }
 }
 
 /// A rod whose colours are not written since the layout.
@@ -177,11 +217,14 @@ pub fn prepare_batched_drawing(
     mut meshes: ResMut<Assets<Mesh>>,
     rods: Query<(Entity, &Rod)>,
     foils: Query<(Entity, &Foil)>,
+    cables: Query<(Entity, &Cable)>,
     positions: Query<&InterpolatedPosition>,
-    mut removed_rods: RemovedComponents<Rod>,
-    mut removed_foils: RemovedComponents<Foil>,
+    mut removed: (
+        RemovedComponents<Rod>,
+        RemovedComponents<Foil>,
+        RemovedComponents<Cable>,
+    ),
     mut visibility: Query<&mut Visibility, With<BatchedMesh>>,
-    mut drawn: Local<Vec<Vec3>>,
 ) {
     let layout = &mut *layout;
     let mut spawn = |kind: BatchedMesh, material: &Handle<StandardMaterial>| {
@@ -214,13 +257,15 @@ pub fn prepare_batched_drawing(
     // The drawn nodes of every laid-out rod, in order. Lay out again when
     // the rods or foils are not those laid out: another count, one removed,
     // or (found while gathering) a rod gone or with another number of nodes.
-    let removed = removed_rods.read().count() + removed_foils.read().count() > 0;
-    let mut fresh = removed
+    let gone = removed.0.read().count() + removed.1.read().count() + removed.2.read().count();
+    let mut drawn = std::mem::take(&mut layout.drawn);
+    let mut fresh = gone > 0
         || rods.iter().len() != layout.rods.len()
         || foils.iter().len() != layout.foils.len()
+        || cables.iter().len() != layout.cables.len()
         || !gather_nodes(&layout.rods, &rods, &positions, &mut drawn);
     if fresh {
-        lay_out(layout, &rods, &foils);
+        lay_out(layout, &rods, &foils, &cables);
         gather_nodes(&layout.rods, &rods, &positions, &mut drawn);
     }
 
@@ -242,6 +287,7 @@ pub fn prepare_batched_drawing(
         write_sails(&layout.corners, &drawn, &positions, &mut buffers);
         buffers.put_back(&mut mesh);
     }
+    layout.drawn = drawn;
 
     let shown = |on: bool| {
         if on {
@@ -258,15 +304,17 @@ pub fn prepare_batched_drawing(
     }
 }
 
-/// Lists the rods and foils now, and resolves each sail's corners to the
-/// drawn nodes they lie between.
+/// Lists the rods, foils and cables now, and resolves each sail's corners
+/// and each cable's ends to the drawn nodes they lie between.
 fn lay_out(
     layout: &mut BatchedLayout,
     rods: &Query<(Entity, &Rod)>,
     foils: &Query<(Entity, &Foil)>,
+    cables: &Query<(Entity, &Cable)>,
 ) {
     layout.rods = rods.iter().map(|(e, r)| (e, r.nodes.len())).collect();
     layout.foils = foils.iter().map(|(e, _)| e).collect();
+    layout.cables = cables.iter().map(|(e, _)| e).collect();
     // Each rod's first place in the list of drawn nodes, and each node's.
     let mut first_node = HashMap::with_capacity(layout.rods.len());
     let mut node_place = HashMap::new();
@@ -308,6 +356,33 @@ fn lay_out(
             })
         })
         .collect();
+    layout.cable_ends = cables
+        .iter()
+        .map(|(_, c)| [corner(&c.a), corner(&c.b)])
+        .collect();
+}
+
+/// Draws every laid-out cable as a line between its ends' drawn positions,
+/// coloured by tension on [`RenderSettings::cable_scale`] or by its warning
+/// (the batched style's cables: no attachment looked up).
+pub(crate) fn draw_batched_cables(
+    settings: Res<RenderSettings>,
+    mut gizmos: Gizmos<AirtensGizmos>,
+    warnings: Res<MemberWarnings>,
+    layout: Res<BatchedLayout>,
+    cables: Query<&Cable>,
+    positions: Query<&InterpolatedPosition>,
+) {
+    if !settings.cables {
+        return;
+    }
+    for (entity, a, b, tension) in layout.cable_lines(&cables, &positions) {
+        let colour = warnings.0.get(&entity).map_or_else(
+            || tension_colour(tension, settings.cable_scale),
+            |w| w.colour(),
+        );
+        gizmos.line(a, b, colour);
+    }
 }
 
 /// Fills `drawn` with the drawn positions of every laid-out rod's nodes, in
@@ -379,11 +454,7 @@ fn write_sails(
     positions: &Query<&InterpolatedPosition>,
     buffers: &mut MeshBuffers,
 ) {
-    let at = |corner: &Corner| match *corner {
-        Corner::Nodes { a, b, w } => Some(drawn[a].lerp(drawn[b], w)),
-        Corner::Particle(p) => positions.get(p).ok().map(|p| p.drawn),
-        Corner::Missing => None,
-    };
+    let at = |corner: &Corner| corner.at(drawn, positions);
     for (k, sail) in corners.iter().enumerate() {
         let span = 3 * k..3 * k + 3;
         match sail.each_ref().map(&at) {
@@ -482,4 +553,49 @@ fn size_mesh(
     }
     mesh.insert_indices(Indices::U32(indices));
     buffers
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::batched_geometry::TUBE_SIDES;
+
+    fn colour_of(buffers: &MeshBuffers, vertex: usize) -> LinearRgba {
+        LinearRgba::from_f32_array(buffers.colours[vertex])
+    }
+
+    #[test]
+    fn a_rods_tube_takes_its_warning_colour_and_gives_it_back() {
+        let (a, b) = (
+            Entity::from_raw_u32(1).unwrap(),
+            Entity::from_raw_u32(2).unwrap(),
+        );
+        let mut layout = BatchedLayout {
+            rods: vec![(a, 3), (b, 4)],
+            rod_warnings: vec![UNWRITTEN; 2],
+            ..default()
+        };
+        let drawn: Vec<Vec3> = (0..7).map(|k| Vec3::new(k as f32, 0.0, 0.0)).collect();
+        let mut buffers = MeshBuffers::zeroed(tube_vertices(&layout.rods));
+        let mut warnings = MemberWarnings::default();
+        warnings.0.insert(b, MemberWarning::Near);
+        write_tubes(&mut layout, &drawn, &warnings, 0.1, &mut buffers);
+        let rod = LinearRgba::from(crate::plugin::ROD_COLOUR);
+        let near = LinearRgba::from(MemberWarning::Near.colour());
+        let past = LinearRgba::from(MemberWarning::Past.colour());
+        let (first_of_b, end) = (tube_vertex_count(3), tube_vertex_count(7));
+        assert!((0..first_of_b).all(|v| colour_of(&buffers, v) == rod));
+        assert!((first_of_b..end).all(|v| colour_of(&buffers, v) == near));
+        // The second rod's rings sit around its own nodes (3 to 6).
+        let ring = &buffers.positions[first_of_b..first_of_b + TUBE_SIDES];
+        let centre = ring.iter().map(|&p| Vec3::from_array(p)).sum::<Vec3>() / TUBE_SIDES as f32;
+        assert!((centre - drawn[3]).length() < 1e-6);
+        // Past its limit, then no warning: rewritten each time.
+        warnings.0.insert(b, MemberWarning::Past);
+        write_tubes(&mut layout, &drawn, &warnings, 0.1, &mut buffers);
+        assert!((first_of_b..end).all(|v| colour_of(&buffers, v) == past));
+        warnings.0.clear();
+        write_tubes(&mut layout, &drawn, &warnings, 0.1, &mut buffers);
+        assert!((0..end).all(|v| colour_of(&buffers, v) == rod));
+    }
 }

@@ -289,7 +289,8 @@ impl Plugin for AirtensRenderPlugin {
                     )
                         .in_set(AirtensRenderSystems::Sync),
                     (
-                        lines::draw_cables,
+                        lines::draw_cables.run_if(batched::by_entities),
+                        batched::draw_batched_cables.run_if(batched::batched),
                         lines::draw_tethers,
                         scene::draw_ground_grid,
                         scene::draw_wind_indicator,

@@ -42,6 +42,9 @@ struct Island {
     swept: (Vector3, Vector3),
 }
 
+/// A box: its lowest and highest corners, m.
+type Box3 = (Vector3, Vector3);
+
 /// The islands' storage, kept between advances so that splitting allocates
 /// little once the sizes have been seen.
 #[derive(Default)]
@@ -49,7 +52,10 @@ pub(crate) struct Islands {
     islands: Vec<Island>,
     winds: Vec<WindSample>,
     cuts: Vec<usize>,
-    boxes: Vec<(Vector3, Vector3)>,
+    /// Scratch of the cuts: boxes of the structures before and after each
+    /// boundary.
+    before: Vec<Box3>,
+    after: Vec<Box3>,
     warned: bool,
 }
 
@@ -100,7 +106,7 @@ impl Islands {
             pool.threads(),
             widest,
             &mut self.cuts,
-            &mut self.boxes,
+            (&mut self.before, &mut self.after),
         ) {
             return 0;
         }
@@ -151,30 +157,25 @@ impl Islands {
 
 /// Chooses where to split (structure indices, first 0 and last the count)
 /// into at most `threads` runs of about equal particle count, for an advance
-/// the caller found large enough. False if runs' boxes lie too close
-/// (`widest` is the largest particle radius).
+/// the caller found large enough. Each cut is the structure boundary nearest
+/// its share of the particles (within a quarter of the structures of it)
+/// where every structure before it lies apart from every structure after
+/// it, so the runs' boxes lie apart pairwise: a field of kites spawned row
+/// by row splits between two rows even when its middle falls inside one.
+/// False if no cut separates (`widest` is the largest particle radius);
+/// `before` and `after` are scratch.
 fn choose_cuts(
     b: &Buffers,
     steps: u64,
     threads: usize,
     widest: f64,
     cuts: &mut Vec<usize>,
-    boxes: &mut Vec<(Vector3, Vector3)>,
+    (before, after): (&mut Vec<Box3>, &mut Vec<Box3>),
 ) -> bool {
     let groups = b.group_start.len() - 1;
     let n = b.len();
     let runs = threads.min(groups);
-    cuts.clear();
-    cuts.push(0);
-    for k in 1..runs {
-        let target = k * n / runs;
-        let g = b.group_start.partition_point(|&p| p < target).min(groups);
-        if g > *cuts.last().expect("cuts") && g < groups {
-            cuts.push(g);
-        }
-    }
-    cuts.push(groups);
-    if cuts.len() < 3 {
+    if runs < 2 {
         return false;
     }
     let fastest = b.velocity.iter().map(|v| v.norm()).fold(0.0, f64::max);
@@ -182,19 +183,39 @@ fn choose_cuts(
     if !gap.is_finite() {
         return false;
     }
-    boxes.clear();
-    boxes.extend(
-        cuts.windows(2)
-            .map(|w| bounds(&b.position[b.group_start[w[0]]..b.group_start[w[1]]])),
-    );
-    for (i, a) in boxes.iter().enumerate() {
-        for c in &boxes[i + 1..] {
-            if boxes_overlap(*a, *c, gap) {
-                return false;
-            }
+    // The box of the structures before each boundary, and from it on.
+    let union = |(alo, ahi): Box3, (blo, bhi): Box3| (alo.inf(&blo), ahi.sup(&bhi));
+    let group_box = |g: usize| bounds(&b.position[b.group_start[g]..b.group_start[g + 1]]);
+    let empty = bounds(&[]);
+    before.clear();
+    before.push(empty);
+    for g in 0..groups {
+        let last = *before.last().expect("the empty box");
+        before.push(union(last, group_box(g)));
+    }
+    after.clear();
+    after.resize(groups + 1, empty);
+    for g in (0..groups).rev() {
+        after[g] = union(after[g + 1], group_box(g));
+    }
+    let separates = |g: usize| !boxes_overlap(before[g], after[g], gap);
+    let reach = (groups / (2 * runs)).max(1);
+    cuts.clear();
+    cuts.push(0);
+    for k in 1..runs {
+        let target = k * n / runs;
+        let g0 = b.group_start.partition_point(|&p| p < target).min(groups);
+        let last = *cuts.last().expect("cuts");
+        let nearest = (0..=reach)
+            .flat_map(|d| [g0.checked_sub(d), Some(g0 + d)])
+            .flatten()
+            .find(|&g| g > last && g < groups && separates(g));
+        if let Some(g) = nearest {
+            cuts.push(g);
         }
     }
-    true
+    cuts.push(groups);
+    cuts.len() >= 3
 }
 
 /// Whether any two islands' swept boxes came within contact range
