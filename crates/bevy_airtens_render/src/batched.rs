@@ -47,9 +47,9 @@ pub enum BatchedMesh {
     Sails,
 }
 
-/// What the batched meshes hold now: the rods in order with their node
-/// counts, the foils in order, where each sail's corners are drawn from, and
-/// the two drawing entities.
+/// What batched drawing draws now: the rods in order with their node
+/// counts, the foils and the cables in order, where each sail's corners and
+/// each cable's ends are drawn from, and the two drawing entities.
 #[derive(Resource, Reflect, Default, Debug)]
 #[reflect(Resource)]
 pub struct BatchedLayout {
@@ -77,8 +77,8 @@ pub struct BatchedLayout {
 }
 
 impl BatchedLayout {
-    /// Forgets the rods and foils, so the next batched frame lays them out
-    /// afresh (what came and went in between is not tracked).
+    /// Forgets the rods, foils and cables, so the next batched frame lays
+    /// them out afresh (what came and went in between is not tracked).
     fn forget(&mut self) {
         self.rods.clear();
         self.foils.clear();
@@ -106,9 +106,10 @@ impl BatchedLayout {
     }
 }
 
-/// Where a sail's corner is drawn: between two of the frame's drawn rod
-/// nodes (by their place in the list), at a particle that is no rod node,
-/// or nowhere (what it names is gone: the sail collapses to a point).
+/// Where a sail's corner or a cable's end is drawn: between two of the
+/// frame's drawn rod nodes (by their place in the list), at a particle that
+/// is no rod node, or nowhere (what it names is gone: the sail collapses to
+/// a point, the cable is not drawn).
 #[derive(Reflect, Clone, Copy, Debug, PartialEq)]
 enum Corner {
     /// `(1 - w) a + w b` of the drawn nodes.
@@ -182,7 +183,7 @@ pub(crate) fn hide_batched_meshes(
     mut layout: ResMut<BatchedLayout>,
     mut meshes: Query<&mut Visibility, With<BatchedMesh>>,
 ) {
-    if !layout.rods.is_empty() || !layout.foils.is_empty() {
+    if !(layout.rods.is_empty() && layout.foils.is_empty() && layout.cables.is_empty()) {
         layout.forget();
     }
     for mut visibility in &mut meshes {
@@ -203,10 +204,11 @@ fn empty_mesh(colours: bool) -> Mesh {
 
 /// The per-frame draw preparation of batched drawing (in
 /// [`crate::AirtensRenderSystems::Sync`] while [`DrawStyle::Batched`]):
-/// makes the two drawing entities once; lays the meshes out again when rods
-/// or foils came or went; then writes every tube's rings and every sail's
-/// corners at their drawn positions, and a rod's colours when its warning
-/// changed. Public so that it can be run and timed without a renderer.
+/// makes the two drawing entities once; lays the meshes and the cables out
+/// again when rods, foils or cables came or went; then writes every tube's
+/// rings and every sail's corners at their drawn positions, and a rod's
+/// colours when its warning changed. Public so that it can be run and timed
+/// without a renderer.
 #[allow(clippy::too_many_arguments)]
 pub fn prepare_batched_drawing(
     mut commands: Commands,
@@ -255,8 +257,9 @@ pub fn prepare_batched_drawing(
         .clone();
 
     // The drawn nodes of every laid-out rod, in order. Lay out again when
-    // the rods or foils are not those laid out: another count, one removed,
-    // or (found while gathering) a rod gone or with another number of nodes.
+    // the rods, foils or cables are not those laid out: another count, one
+    // removed, or (found while gathering) a rod gone or with another number
+    // of nodes.
     let gone = removed.0.read().count() + removed.1.read().count() + removed.2.read().count();
     let mut drawn = std::mem::take(&mut layout.drawn);
     let mut fresh = gone > 0
