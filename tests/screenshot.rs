@@ -160,6 +160,11 @@ impl Shot {
 #[ignore = "needs the kite example's screenshot; .ci/run renders it under xvfb and runs this"]
 fn kite_example_screenshot_shows_the_kite_tether_and_panel() {
     let shot = load("AIRTENS_SCREENSHOT");
+    // One kite: each rod segment, node and sail an entity of its own.
+    assert_eq!(
+        shot.rows("style"),
+        [&vec!["style".to_string(), "Entities".into()]]
+    );
     shot.sails_visible();
     shot.tether_visible();
     shot.panel_visible();
@@ -205,6 +210,11 @@ fn park_example_screenshot_shows_the_player_a_tree_and_the_kite() {
 fn festival_example_screenshot_shows_hundreds_of_sails_and_the_panel() {
     let shot = load("AIRTENS_FESTIVAL_SCREENSHOT");
     shot.not_blank();
+    // Drawn batched: two meshes for every rod and sail.
+    assert_eq!(
+        shot.rows("style"),
+        [&vec!["style".to_string(), "Batched".into()]]
+    );
     // The festival's panel: a dark window in the top-left corner.
     let dark = (20..200)
         .flat_map(|x| (40..100).map(move |y| (x, y)))

@@ -567,8 +567,8 @@ pub struct Landmark(pub &'static str);
 
 /// Renders `frames` frames (pausing the physics for the last few so the
 /// picture holds still), then saves the window, writes beside it where the
-/// kite's sails and tether and the [`Landmark`]s are on screen
-/// (`PATH.points`), and exits.
+/// kite's sails and tether and the [`Landmark`]s are on screen, and how
+/// rods and sails were drawn (`PATH.points`), and exits.
 #[allow(clippy::too_many_arguments)]
 fn screenshot_mode(
     mut commands: Commands,
@@ -582,6 +582,7 @@ fn screenshot_mode(
     anchors: Query<&GroundAnchor>,
     positions: Query<&InterpolatedPosition>,
     rods: Query<&Rod>,
+    style: Res<bevy_airtens_render::DrawStyle>,
 ) {
     mode.frame += 1;
     if mode.frame == mode.frames - 2 {
@@ -596,11 +597,14 @@ fn screenshot_mode(
     };
     let scale = window.scale_factor();
     let project = |p: Vec3| camera.world_to_viewport(eye, p).ok().map(|v| v * scale);
-    let mut lines = vec![format!(
-        "size {} {}",
-        window.physical_width(),
-        window.physical_height()
-    )];
+    let mut lines = vec![
+        format!(
+            "size {} {}",
+            window.physical_width(),
+            window.physical_height()
+        ),
+        format!("style {:?}", *style),
+    ];
     for foil in &foils {
         let corners = foil
             .corners
