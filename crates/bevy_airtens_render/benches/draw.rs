@@ -42,7 +42,9 @@ fn main() {
     ))
     .expect("the reference design loads")
     .with_nodes(10);
-    println!("Medians of {FRAMES} frames, one thread.\n");
+    println!(
+        "Medians of {FRAMES} frames; the meshes are filled on Bevy's compute task pool, the lines on one thread.\n"
+    );
     println!(
         "| kites | vertices | triangles | batched meshes a frame (ms) | per kite (us) | cables | cables' lines, batched (ms) | by attachment lookups (ms) |"
     );

@@ -206,9 +206,9 @@ fn empty_mesh(colours: bool) -> Mesh {
 /// [`crate::AirtensRenderSystems::Sync`] while [`DrawStyle::Batched`]):
 /// makes the two drawing entities once; lays the meshes and the cables out
 /// again when rods, foils or cables came or went; then writes every tube's
-/// rings and every sail's corners at their drawn positions, and a rod's
-/// colours when its warning changed. Public so that it can be run and timed
-/// without a renderer.
+/// rings (in runs of rods on Bevy's compute task pool) and every sail's
+/// corners at their drawn positions, and a rod's colours when its warning
+/// changed. Public so that it can be run and timed without a renderer.
 #[allow(clippy::too_many_arguments)]
 pub fn prepare_batched_drawing(
     mut commands: Commands,
@@ -217,10 +217,10 @@ pub fn prepare_batched_drawing(
     warnings: Res<MemberWarnings>,
     mut layout: ResMut<BatchedLayout>,
     mut meshes: ResMut<Assets<Mesh>>,
-    rods: Query<(Entity, &Rod)>,
+    rods: Query<(Entity, &'static Rod)>,
     foils: Query<(Entity, &Foil)>,
     cables: Query<(Entity, &Cable)>,
-    positions: Query<&InterpolatedPosition>,
+    positions: Query<&'static InterpolatedPosition>,
     mut removed: (
         RemovedComponents<Rod>,
         RemovedComponents<Foil>,
@@ -265,21 +265,36 @@ pub fn prepare_batched_drawing(
     let mut fresh = gone > 0
         || rods.iter().len() != layout.rods.len()
         || foils.iter().len() != layout.foils.len()
-        || cables.iter().len() != layout.cables.len()
-        || !gather_nodes(&layout.rods, &rods, &positions, &mut drawn);
-    if fresh {
-        lay_out(layout, &rods, &foils, &cables);
-        gather_nodes(&layout.rods, &rods, &positions, &mut drawn);
-    }
-
+        || cables.iter().len() != layout.cables.len();
+    let parts = TubeParts {
+        rods: &rods,
+        positions: &positions,
+        warnings: &warnings,
+        radius: settings.rod_radius,
+    };
     if let Some(mut mesh) = meshes.get_mut(&rod_mesh) {
         let mut buffers = MeshBuffers::take(&mut mesh);
         if fresh || buffers.positions.len() != tube_vertices(&layout.rods) {
+            fresh = true;
+        } else {
+            fresh = !parts.fill(
+                &layout.rods,
+                &mut layout.rod_warnings,
+                &mut drawn,
+                &mut buffers,
+            );
+        }
+        if fresh {
+            lay_out(layout, &rods, &foils, &cables);
             buffers = size_rod_mesh(&mut mesh, &layout.rods);
             layout.rod_warnings = vec![UNWRITTEN; layout.rods.len()];
-            fresh = true;
+            parts.fill(
+                &layout.rods,
+                &mut layout.rod_warnings,
+                &mut drawn,
+                &mut buffers,
+            );
         }
-        write_tubes(layout, &drawn, &warnings, settings.rod_radius, &mut buffers);
         buffers.put_back(&mut mesh);
     }
     if let Some(mut mesh) = meshes.get_mut(&sail_mesh) {
@@ -388,27 +403,121 @@ pub(crate) fn draw_batched_cables(
     }
 }
 
-/// Fills `drawn` with the drawn positions of every laid-out rod's nodes, in
-/// order (a node not drawn yet at the origin); `false` at a rod that is gone
-/// or has another number of nodes than laid out.
-fn gather_nodes(
-    laid_out: &[(Entity, usize)],
-    rods: &Query<(Entity, &Rod)>,
-    positions: &Query<&InterpolatedPosition>,
-    drawn: &mut Vec<Vec3>,
-) -> bool {
-    drawn.clear();
-    for &(rod, count) in laid_out {
-        match rods.get(rod) {
-            Ok((_, r)) if r.nodes.len() == count => drawn.extend(
-                r.nodes
-                    .iter()
-                    .map(|&node| positions.get(node).map_or(Vec3::ZERO, |p| p.drawn)),
-            ),
-            _ => return false,
+/// Rods one task of the batched preparation takes at once; with more rods
+/// than this the tasks run on Bevy's compute task pool.
+const RODS_PER_TASK: usize = 512;
+
+/// What the rods' tubes are filled from: the rods, the drawn positions,
+/// the warnings, the drawn radius.
+struct TubeParts<'a, 'w, 's> {
+    rods: &'a Query<'w, 's, (Entity, &'static Rod)>,
+    positions: &'a Query<'w, 's, &'static InterpolatedPosition>,
+    warnings: &'a MemberWarnings,
+    radius: f32,
+}
+
+/// A run of laid-out rods and the parts of the buffers that are theirs.
+struct TubeRun<'a> {
+    rods: &'a [(Entity, usize)],
+    written: &'a mut [u8],
+    drawn: &'a mut [Vec3],
+    out: TubeBuffers<'a>,
+}
+
+/// Where tubes are written: positions, normals and colours.
+struct TubeBuffers<'a> {
+    positions: &'a mut [[f32; 3]],
+    normals: &'a mut [[f32; 3]],
+    colours: &'a mut [[f32; 4]],
+}
+
+impl TubeParts<'_, '_, '_> {
+    /// Gathers the drawn positions of every laid-out rod's nodes into
+    /// `drawn`, in order (a node not drawn yet at the origin), and writes
+    /// each rod's tube and, where its warning changed, its colours; runs of
+    /// [`RODS_PER_TASK`] rods on the compute task pool when there are
+    /// several. `false` if a rod is gone or has another number of nodes than
+    /// laid out.
+    fn fill(
+        &self,
+        laid_out: &[(Entity, usize)],
+        written: &mut [u8],
+        drawn: &mut Vec<Vec3>,
+        buffers: &mut MeshBuffers,
+    ) -> bool {
+        drawn.clear();
+        drawn.resize(laid_out.iter().map(|&(_, n)| n).sum(), Vec3::ZERO);
+        let mut runs = Vec::with_capacity(laid_out.len().div_ceil(RODS_PER_TASK));
+        let (mut written, mut drawn) = (written, &mut drawn[..]);
+        let (mut positions, mut normals, mut colours) = (
+            &mut buffers.positions[..],
+            &mut buffers.normals[..],
+            &mut buffers.colours[..],
+        );
+        for rods in laid_out.chunks(RODS_PER_TASK) {
+            let nodes: usize = rods.iter().map(|&(_, n)| n).sum();
+            let vertices = tube_vertex_count(nodes);
+            let (w, rest) = std::mem::take(&mut written).split_at_mut(rods.len());
+            written = rest;
+            let (d, rest) = std::mem::take(&mut drawn).split_at_mut(nodes);
+            drawn = rest;
+            let (p, rest) = std::mem::take(&mut positions).split_at_mut(vertices);
+            positions = rest;
+            let (n, rest) = std::mem::take(&mut normals).split_at_mut(vertices);
+            normals = rest;
+            let (c, rest) = std::mem::take(&mut colours).split_at_mut(vertices);
+            colours = rest;
+            runs.push(TubeRun {
+                rods,
+                written: w,
+                drawn: d,
+                out: TubeBuffers {
+                    positions: p,
+                    normals: n,
+                    colours: c,
+                },
+            });
+        }
+        let fill = |run: TubeRun| self.fill_run(run);
+        match bevy::tasks::ComputeTaskPool::try_get() {
+            Some(pool) if runs.len() > 1 => {
+                let fill = &fill;
+                pool.scope(|scope| {
+                    for run in runs {
+                        scope.spawn(async move { fill(run) });
+                    }
+                })
+                .into_iter()
+                .all(|ok| ok)
+            }
+            _ => runs.into_iter().all(fill),
         }
     }
-    true
+
+    /// [`TubeParts::fill`] for one run of rods.
+    fn fill_run(&self, run: TubeRun) -> bool {
+        let mut node = 0;
+        for &(rod, count) in run.rods {
+            match self.rods.get(rod) {
+                Ok((_, r)) if r.nodes.len() == count => {
+                    for (slot, &n) in run.drawn[node..node + count].iter_mut().zip(&r.nodes) {
+                        *slot = self.positions.get(n).map_or(Vec3::ZERO, |p| p.drawn);
+                    }
+                }
+                _ => return false,
+            }
+            node += count;
+        }
+        write_tubes(
+            run.rods,
+            run.written,
+            run.drawn,
+            self.warnings,
+            self.radius,
+            run.out,
+        );
+        true
+    }
 }
 
 /// Vertices of the tubes of `rods`.
@@ -419,17 +528,18 @@ fn tube_vertices(rods: &[(Entity, usize)]) -> usize {
         .max(3)
 }
 
-/// Writes every laid-out rod's tube around its drawn nodes, and its colours
-/// where its warning changed.
+/// Writes each of `rods`' tube around its drawn nodes (`drawn`, rod after
+/// rod), and its colours where its warning is not the one `written` says.
 fn write_tubes(
-    layout: &mut BatchedLayout,
+    rods: &[(Entity, usize)],
+    written: &mut [u8],
     drawn: &[Vec3],
     warnings: &MemberWarnings,
     radius: f32,
-    buffers: &mut MeshBuffers,
+    buffers: TubeBuffers,
 ) {
     let (mut node, mut vertex) = (0, 0);
-    for (k, &(rod, count)) in layout.rods.iter().enumerate() {
+    for (k, &(rod, count)) in rods.iter().enumerate() {
         let span = vertex..vertex + tube_vertex_count(count);
         write_tube(
             &drawn[node..node + count],
@@ -439,10 +549,10 @@ fn write_tubes(
         );
         let warning = warnings.0.get(&rod).copied();
         let code = warning.map_or(0, |w| w as u8 + 1);
-        if layout.rod_warnings[k] != code {
+        if written[k] != code {
             let colour = warning.map_or(crate::plugin::ROD_COLOUR, MemberWarning::colour);
             buffers.colours[span.clone()].fill(LinearRgba::from(colour).to_f32_array());
-            layout.rod_warnings[k] = code;
+            written[k] = code;
         }
         node += count;
         vertex = span.end;
@@ -573,16 +683,21 @@ mod tests {
             Entity::from_raw_u32(1).unwrap(),
             Entity::from_raw_u32(2).unwrap(),
         );
-        let mut layout = BatchedLayout {
-            rods: vec![(a, 3), (b, 4)],
-            rod_warnings: vec![UNWRITTEN; 2],
-            ..default()
-        };
+        let rods = [(a, 3), (b, 4)];
+        let mut written = [UNWRITTEN; 2];
         let drawn: Vec<Vec3> = (0..7).map(|k| Vec3::new(k as f32, 0.0, 0.0)).collect();
-        let mut buffers = MeshBuffers::zeroed(tube_vertices(&layout.rods));
+        let mut buffers = MeshBuffers::zeroed(tube_vertices(&rods));
+        let mut write = |warnings: &MemberWarnings, buffers: &mut MeshBuffers| {
+            let out = TubeBuffers {
+                positions: &mut buffers.positions,
+                normals: &mut buffers.normals,
+                colours: &mut buffers.colours,
+            };
+            write_tubes(&rods, &mut written, &drawn, warnings, 0.1, out);
+        };
         let mut warnings = MemberWarnings::default();
         warnings.0.insert(b, MemberWarning::Near);
-        write_tubes(&mut layout, &drawn, &warnings, 0.1, &mut buffers);
+        write(&warnings, &mut buffers);
         let rod = LinearRgba::from(crate::plugin::ROD_COLOUR);
         let near = LinearRgba::from(MemberWarning::Near.colour());
         let past = LinearRgba::from(MemberWarning::Past.colour());
@@ -595,10 +710,10 @@ mod tests {
         assert!((centre - drawn[3]).length() < 1e-6);
         // Past its limit, then no warning: rewritten each time.
         warnings.0.insert(b, MemberWarning::Past);
-        write_tubes(&mut layout, &drawn, &warnings, 0.1, &mut buffers);
+        write(&warnings, &mut buffers);
         assert!((first_of_b..end).all(|v| colour_of(&buffers, v) == past));
         warnings.0.clear();
-        write_tubes(&mut layout, &drawn, &warnings, 0.1, &mut buffers);
+        write(&warnings, &mut buffers);
         assert!((0..end).all(|v| colour_of(&buffers, v) == rod));
     }
 }
