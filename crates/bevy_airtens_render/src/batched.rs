@@ -6,6 +6,7 @@
 //! gizmo lines in both styles, which Bevy draws as one batch; batched, a
 //! cable's ends are found once per layout among the drawn rod nodes.
 
+use crate::attach::nodes_at;
 use crate::batched_geometry::{
     push_tube_indices, tube_index_count, tube_vertex_count, write_sail, write_tube,
 };
@@ -274,7 +275,7 @@ pub fn prepare_batched_drawing(
     };
     if let Some(mut mesh) = meshes.get_mut(&rod_mesh) {
         let mut buffers = MeshBuffers::take(&mut mesh);
-        if fresh || buffers.positions.len() != tube_vertices(&layout.rods) {
+        if fresh || buffers.positions.len() != kept_vertices(tube_vertices(&layout.rods)) {
             fresh = true;
         } else {
             fresh = !parts.fill(
@@ -299,7 +300,7 @@ pub fn prepare_batched_drawing(
     }
     if let Some(mut mesh) = meshes.get_mut(&sail_mesh) {
         let mut buffers = MeshBuffers::take(&mut mesh);
-        if fresh || buffers.positions.len() != 3 * layout.foils.len().max(1) {
+        if fresh || buffers.positions.len() != kept_vertices(3 * layout.foils.len()) {
             buffers = size_sail_mesh(&mut mesh, layout.foils.len());
         }
         write_sails(&layout.corners, &drawn, &positions, &mut buffers);
@@ -354,15 +355,11 @@ fn lay_out(
             let (Ok((_, r)), Some(&first)) = (rods.get(rod), first_node.get(&rod)) else {
                 return Corner::Missing;
             };
-            if r.nodes.len() < 2 || r.spec.nodes != r.nodes.len() {
-                return Corner::Missing;
-            }
-            let (i, j, w) = r.spec.point_at(fraction);
-            Corner::Nodes {
+            nodes_at(r, fraction).map_or(Corner::Missing, |(i, j, w)| Corner::Nodes {
                 a: first + i,
                 b: first + j,
-                w: w as f32,
-            }
+                w,
+            })
         }
     };
     layout.corners = layout
@@ -522,10 +519,13 @@ impl TubeParts<'_, '_, '_> {
 
 /// Vertices of the tubes of `rods`.
 fn tube_vertices(rods: &[(Entity, usize)]) -> usize {
-    rods.iter()
-        .map(|&(_, n)| tube_vertex_count(n))
-        .sum::<usize>()
-        .max(3)
+    rods.iter().map(|&(_, n)| tube_vertex_count(n)).sum()
+}
+
+/// The vertices a batched mesh holds for `vertices` drawn ones: at least
+/// one triangle's, so that it is never empty.
+fn kept_vertices(vertices: usize) -> usize {
+    vertices.max(3)
 }
 
 /// Writes each of `rods`' tube around its drawn nodes (`drawn`, rod after
@@ -634,7 +634,7 @@ impl MeshBuffers {
 /// one tube per rod, each after the one before. A mesh with no rod keeps one
 /// degenerate triangle, so it is never empty. Returns its zeroed buffers.
 fn size_rod_mesh(mesh: &mut Mesh, rods: &[(Entity, usize)]) -> MeshBuffers {
-    let vertices: usize = rods.iter().map(|&(_, n)| tube_vertex_count(n)).sum();
+    let vertices = tube_vertices(rods);
     let mut indices = Vec::with_capacity(rods.iter().map(|&(_, n)| tube_index_count(n)).sum());
     let mut first = 0;
     for &(_, n) in rods {
@@ -657,7 +657,7 @@ fn size_mesh(
     mut indices: Vec<u32>,
     colours: bool,
 ) -> MeshBuffers {
-    let mut buffers = MeshBuffers::zeroed(vertices.max(3));
+    let mut buffers = MeshBuffers::zeroed(kept_vertices(vertices));
     if !colours {
         buffers.colours.clear();
     }

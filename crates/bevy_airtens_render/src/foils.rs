@@ -40,12 +40,10 @@ pub fn triangle_normal(corners: [Vec3; 3]) -> Vec3 {
 }
 
 fn write_triangle(mesh: &mut Mesh, corners: [Vec3; 3]) {
-    let n = triangle_normal(corners).to_array();
-    mesh.insert_attribute(
-        Mesh::ATTRIBUTE_POSITION,
-        corners.iter().map(|c| c.to_array()).collect::<Vec<_>>(),
-    );
-    mesh.insert_attribute(Mesh::ATTRIBUTE_NORMAL, vec![n; 3]);
+    let (mut positions, mut normals) = ([[0.0; 3]; 3], [[0.0; 3]; 3]);
+    crate::batched_geometry::write_sail(corners, &mut positions, &mut normals);
+    mesh.insert_attribute(Mesh::ATTRIBUTE_POSITION, positions.to_vec());
+    mesh.insert_attribute(Mesh::ATTRIBUTE_NORMAL, normals.to_vec());
 }
 
 /// Spawns a triangle for each foil that has none (a new foil, or every foil

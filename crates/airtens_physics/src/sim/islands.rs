@@ -183,20 +183,25 @@ fn choose_cuts(
     if !gap.is_finite() {
         return false;
     }
-    // The box of the structures before each boundary, and from it on.
+    // The box of the structures before each boundary, and from it on:
+    // each structure's box (in `after`, once), then their running unions.
     let union = |(alo, ahi): Box3, (blo, bhi): Box3| (alo.inf(&blo), ahi.sup(&bhi));
-    let group_box = |g: usize| bounds(&b.position[b.group_start[g]..b.group_start[g + 1]]);
     let empty = bounds(&[]);
+    after.clear();
+    after.extend(
+        b.group_start
+            .windows(2)
+            .map(|w| bounds(&b.position[w[0]..w[1]])),
+    );
+    after.push(empty);
     before.clear();
     before.push(empty);
-    for g in 0..groups {
+    for &group in &after[..groups] {
         let last = *before.last().expect("the empty box");
-        before.push(union(last, group_box(g)));
+        before.push(union(last, group));
     }
-    after.clear();
-    after.resize(groups + 1, empty);
     for g in (0..groups).rev() {
-        after[g] = union(after[g + 1], group_box(g));
+        after[g] = union(after[g + 1], after[g]);
     }
     let separates = |g: usize| !boxes_overlap(before[g], after[g], gap);
     let reach = (groups / (2 * runs)).max(1);
