@@ -39,7 +39,7 @@ pub fn run(app: &mut App, ticks: usize) {
 
 /// Runs every schedule of `app` on the calling thread. The lab runs many
 /// flights at once, one per thread, and times the plugin on one core; the
-/// physics may still split a tick into islands on the compute task pool.
+/// physics may still split a tick into islands on Bevy's task pools.
 pub fn single_threaded_schedules(app: &mut App) {
     let mut schedules = app.world_mut().resource_mut::<Schedules>();
     for (_, schedule) in schedules.iter_mut() {

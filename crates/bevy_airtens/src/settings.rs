@@ -48,7 +48,7 @@ pub struct PhysicsSettings {
     /// The engine's settings: the integrator, gravity (m/s^2), air density
     /// (kg/m^3), whether the ground `y = 0` exists and its material, rod
     /// contacts and their material, and whether structures far apart may
-    /// step in parallel on Bevy's compute task pool (`islands`, with the
+    /// step in parallel on Bevy's task pools (`islands`, with the
     /// `parallel` feature; the trajectory is the same either way, bit for
     /// bit). Its `dt` is set every tick from `step`.
     #[deref]

@@ -1,6 +1,6 @@
 //! `AirtensSystems::Step`: this tick's steps on the engine, the step chosen
 //! from the engine's stable step (or given), at the time scale asked for,
-//! with islands on Bevy's compute task pool.
+//! with islands on Bevy's task pools.
 
 use crate::clock::SimulationClock;
 use crate::engine::PhysicsEngine;
@@ -35,21 +35,41 @@ pub struct PhysicsTimings {
     pub ticks: u64,
 }
 
-/// Bevy's compute task pool as the engine's [`Parallel`].
+/// Bevy's task pools as the engine's [`Parallel`]: the first island runs on
+/// the calling thread, the others on the compute task pool. Under Bevy's
+/// multi-threaded executor the step itself runs on a compute thread, and on
+/// a machine with few cores that pool has only this one (Bevy's default on
+/// two cores): the other islands would wait for the first to finish. They
+/// then go to the async compute pool's threads instead (idle while nothing
+/// runs in the background; the calling thread runs any they have not
+/// started when its own island is done).
 #[cfg(feature = "parallel")]
 struct ComputePool;
 
 #[cfg(feature = "parallel")]
 impl Parallel for ComputePool {
     fn threads(&self) -> usize {
-        bevy::tasks::ComputeTaskPool::get_or_init(Default::default).thread_num() + 1
+        let compute = bevy::tasks::ComputeTaskPool::get_or_init(Default::default).thread_num();
+        let background =
+            bevy::tasks::AsyncComputeTaskPool::get_or_init(Default::default).thread_num();
+        if compute > 1 {
+            compute
+        } else {
+            compute + background
+        }
     }
 
     fn run(&self, jobs: &mut [&mut (dyn FnMut() + Send)]) {
         let Some((first, rest)) = jobs.split_first_mut() else {
             return;
         };
-        bevy::tasks::ComputeTaskPool::get().scope(|scope| {
+        let compute = bevy::tasks::ComputeTaskPool::get_or_init(Default::default);
+        let pool: &bevy::tasks::TaskPool = if compute.thread_num() > 1 {
+            compute
+        } else {
+            bevy::tasks::AsyncComputeTaskPool::get_or_init(Default::default)
+        };
+        pool.scope(|scope| {
             for job in rest.iter_mut() {
                 scope.spawn(async move { job() });
             }
@@ -176,5 +196,51 @@ pub(crate) fn start_tick_clock(mut start: ResMut<TickStart>) {
 pub(crate) fn stop_tick_clock(start: Res<TickStart>, mut timings: ResMut<PhysicsTimings>) {
     if let Some(at) = start.0 {
         timings.plugin_seconds = at.elapsed().as_secs_f64();
+    }
+}
+
+#[cfg(all(test, feature = "parallel"))]
+mod tests {
+    use super::*;
+    use std::sync::atomic::{AtomicBool, Ordering};
+    use std::time::{Duration, Instant};
+
+    /// Sets `mine`, then waits up to 5 s for `theirs`: true if the other job
+    /// ran meanwhile (on another thread; run one after the other, the first
+    /// job never sees the second).
+    fn meet(mine: &AtomicBool, theirs: &AtomicBool) -> bool {
+        mine.store(true, Ordering::SeqCst);
+        let start = Instant::now();
+        while start.elapsed() < Duration::from_secs(5) {
+            if theirs.load(Ordering::SeqCst) {
+                return true;
+            }
+            std::thread::yield_now();
+        }
+        false
+    }
+
+    #[test]
+    fn two_islands_run_at_once_from_a_compute_thread() {
+        // The pools Bevy's `TaskPoolPlugin` makes on two cores: one thread
+        // each (no other test here makes them).
+        let one = || bevy::tasks::TaskPoolBuilder::new().num_threads(1).build();
+        let compute = bevy::tasks::ComputeTaskPool::get_or_init(one);
+        bevy::tasks::AsyncComputeTaskPool::get_or_init(one);
+        assert!(ComputePool.threads() >= 2, "{} threads", ComputePool.threads());
+        // As under Bevy's multi-threaded executor: the step runs on one of
+        // the compute pool's threads.
+        let step = compute.spawn(async {
+            let (a, b) = (AtomicBool::new(false), AtomicBool::new(false));
+            let (mut met_a, mut met_b) = (false, false);
+            let mut first = || met_a = meet(&a, &b);
+            let mut second = || met_b = meet(&b, &a);
+            ComputePool.run(&mut [&mut first, &mut second]);
+            met_a && met_b
+        });
+        assert!(
+            bevy::tasks::block_on(step),
+            "the islands ran one after the other"
+        );
     }
 }

@@ -2,17 +2,23 @@
 //! wind, and rod contacts between them need them close. When an advance has
 //! enough work and the structures split into runs whose boxes lie far apart,
 //! each run (an island) is moved into arrays of its own and steps the whole
-//! advance on a thread of the [`Parallel`] given; then everything is moved
-//! back. An island steps exactly as the same structures do in the shared
-//! arrays (the layout keeps each structure's particles contiguous and its
-//! elements in order), so a trajectory is the same bit for bit with or
-//! without islands, and whatever the thread count.
+//! advance on a thread of the [`Parallel`] given. The islands then keep the
+//! structures from advance to advance (the simulation reads and writes each
+//! island's arrays in their place) for as long as their boxes stay apart and
+//! the world's structures do not change; only then is everything moved back
+//! into the shared arrays ([`Islands::release`]). An island steps exactly as
+//! the same structures do in the shared arrays (the layout keeps each
+//! structure's particles contiguous and its elements in order), so a
+//! trajectory is the same bit for bit with or without islands, and whatever
+//! the thread count.
 
 use super::buffers::{Buffers, particle_columns};
 use super::clock::StepClock;
 use super::contacts::{bounds, boxes_overlap};
+use super::elements::{Particle, ParticleId};
 use super::events::{Events, Warning};
 use super::force_law::ForceLaw;
+use super::ids::Slots;
 use super::parallel::Parallel;
 use super::settings::Settings;
 use super::validate::Frozen;
@@ -50,6 +56,10 @@ type Box3 = (Vector3, Vector3);
 #[derive(Default)]
 pub(crate) struct Islands {
     islands: Vec<Island>,
+    /// How many of `islands` hold the structures between advances (0: the
+    /// shared arrays hold them; else their element lists are empty and
+    /// their particle rows are stale).
+    held: usize,
     winds: Vec<WindSample>,
     cuts: Vec<usize>,
     /// Scratch of the cuts: boxes of the structures before and after each
@@ -92,31 +102,46 @@ impl Islands {
             laws,
             pool,
         } = step;
-        if !settings.islands || pool.threads() < 2 {
+        let allowed = settings.islands
+            && pool.threads() >= 2
+            && b.group_start.len() >= 3
+            && (b.len() as u64) * steps >= PARALLEL_MIN_WORK;
+        if self.held > 0 && !(allowed && self.held_apart(steps, b.dt)) {
+            self.release(b);
+        }
+        if !allowed {
             return 0;
         }
-        if b.group_start.len() < 3 || (b.len() as u64) * steps < PARALLEL_MIN_WORK {
-            return 0;
+        if self.held == 0 {
+            let widest = b.radius.iter().copied().fold(0.0, f64::max);
+            if !choose_cuts(
+                b,
+                steps,
+                pool.threads(),
+                widest,
+                &mut self.cuts,
+                (&mut self.before, &mut self.after),
+            ) {
+                return 0;
+            }
+            let count = self.cuts.len() - 1;
+            self.islands
+                .resize_with(self.islands.len().max(count), Island::default);
+            split(b, &self.cuts, &mut self.islands[..count]);
+            self.held = count;
+        }
+        let count = self.held;
+        for island in &mut self.islands[..count] {
+            island.buffers.obstacles.clone_from(&b.obstacles);
         }
         let dt = b.dt;
-        let widest = b.radius.iter().copied().fold(0.0, f64::max);
-        if !choose_cuts(
-            b,
-            steps,
-            pool.threads(),
-            widest,
-            &mut self.cuts,
-            (&mut self.before, &mut self.after),
-        ) {
-            return 0;
-        }
+        let widest = self.islands[..count]
+            .iter()
+            .flat_map(|island| island.buffers.radius.iter().copied())
+            .fold(0.0, f64::max);
         self.winds.clear();
         self.winds.extend((0..steps).map(|_| wind.step(dt)));
         let wind = &*wind;
-        let count = self.cuts.len() - 1;
-        self.islands
-            .resize_with(self.islands.len().max(count), Island::default);
-        split(b, &self.cuts, &mut self.islands[..count]);
 
         let winds = &self.winds[..];
         let mut runs: Vec<_> = self.islands[..count]
@@ -148,10 +173,89 @@ impl Islands {
                 f.group += island.first_group;
                 (f, time)
             }));
+            b.wind_failures.append(&mut island.buffers.wind_failures);
         }
-        merge(b, islands);
         b.wind = self.winds.last().expect("at least one step").velocity;
         count
+    }
+
+    /// Moves the structures the islands hold back into the shared arrays
+    /// (nothing if they hold none): before the shared arrays are stepped,
+    /// laid out again or read whole.
+    pub(crate) fn release(&mut self, b: &mut Buffers) {
+        let held = std::mem::take(&mut self.held);
+        merge(b, &mut self.islands[..held]);
+    }
+
+    /// Calls `f` with each array that holds structures now and the shared
+    /// index of its first structure: the held islands', in order, or the
+    /// shared arrays alone.
+    pub(crate) fn for_each_holder(
+        &mut self,
+        b: &mut Buffers,
+        mut f: impl FnMut(&mut Buffers, usize),
+    ) {
+        if self.held == 0 {
+            f(b, 0);
+        }
+        for island in &mut self.islands[..self.held] {
+            f(&mut island.buffers, island.first_group);
+        }
+    }
+
+    /// Copies the `touched` particles' state into the rows that hold them
+    /// (the shared arrays' or an island's), forces cleared; returns how many
+    /// rows it copied (see [`Buffers::load_touched_particles`]).
+    pub(crate) fn load_touched_particles(
+        &mut self,
+        b: &mut Buffers,
+        particles: &Slots<Particle>,
+        touched: &[ParticleId],
+    ) -> usize {
+        let islands = &mut self.islands[..self.held];
+        if islands.is_empty() {
+            return b.load_touched_particles(particles, touched);
+        }
+        let mut copied = 0;
+        for &id in touched {
+            let Some(&i) = b.slot_to_index.get(id.index() as usize) else {
+                continue;
+            };
+            let (true, Some(p)) = (b.ids.get(i) == Some(&id), particles.get(id)) else {
+                continue;
+            };
+            let k = islands.partition_point(|island| island.first <= i) - 1;
+            let island = &mut islands[k];
+            island.buffers.load_particle(i - island.first, p);
+            copied += 1;
+        }
+        for island in islands {
+            island.buffers.force.fill(Vector3::zeros());
+        }
+        copied
+    }
+
+    /// Whether the held islands' boxes still lie apart by the gap an
+    /// advance of `steps` steps of `dt` needs (see [`ISLAND_GAP`]).
+    fn held_apart(&self, steps: u64, dt: f64) -> bool {
+        let islands = &self.islands[..self.held];
+        let (mut widest, mut fastest) = (0.0f64, 0.0f64);
+        for d in islands.iter().map(|island| &island.buffers) {
+            widest = d.radius.iter().copied().fold(widest, f64::max);
+            fastest = d.velocity.iter().map(|v| v.norm()).fold(fastest, f64::max);
+        }
+        let gap = ISLAND_GAP + 2.0 * widest + 2.0 * fastest * steps as f64 * dt;
+        if !gap.is_finite() {
+            return false;
+        }
+        let boxes: Vec<Box3> = islands
+            .iter()
+            .map(|island| bounds(&island.buffers.position))
+            .collect();
+        boxes
+            .iter()
+            .enumerate()
+            .all(|(i, &a)| boxes[i + 1..].iter().all(|&c| !boxes_overlap(a, c, gap)))
     }
 }
 
@@ -259,8 +363,7 @@ fn split(b: &mut Buffers, cuts: &[usize], islands: &mut [Island]) {
         d.group_frozen.clear();
         d.group_frozen.extend_from_slice(&b.group_frozen[g0..g1]);
         d.group_names.clear();
-        d.group_names
-            .extend(b.group_names[g0..g1].iter_mut().map(std::mem::take));
+        d.group_names.extend_from_slice(&b.group_names[g0..g1]);
         d.dv.clear();
         d.dv.resize(p1 - p0, Vector3::zeros());
 
@@ -302,7 +405,9 @@ fn split(b: &mut Buffers, cuts: &[usize], islands: &mut [Island]) {
     debug_assert!(b.foils.is_empty() && b.tethers.is_empty());
 }
 
-/// Moves every island's state back into the shared arrays, in order.
+/// Moves every island's state back into the shared arrays, in order (every
+/// particle column: while islands hold them, the simulation writes the
+/// particles' inputs into the islands' rows).
 fn merge(b: &mut Buffers, islands: &mut [Island]) {
     for island in islands.iter_mut() {
         let (p0, g0) = (island.first, island.first_group);
@@ -313,19 +418,15 @@ fn merge(b: &mut Buffers, islands: &mut [Island]) {
                 b.$field[p0..p1].copy_from_slice(&d.$field);
             )*};
         }
-        copy_back!(position, velocity, force, inv_mass, pinned, coupling);
+        particle_columns!(copy_back);
         let g1 = g0 + d.group_frozen.len();
         b.group_frozen[g0..g1].copy_from_slice(&d.group_frozen);
-        for (to, from) in b.group_names[g0..g1].iter_mut().zip(&mut d.group_names) {
-            *to = std::mem::take(from);
-        }
         d.shift_elements(p0 as isize);
         b.rods.append(&mut d.rods);
         b.cables.append(&mut d.cables);
         b.foils.append(&mut d.foils);
         b.tethers.append(&mut d.tethers);
         b.cable_links.append_from(&mut d.cable_links, p0, g0);
-        b.wind_failures.append(&mut d.wind_failures);
         b.coupling_age = d.coupling_age;
         b.coupling_dt = d.coupling_dt;
     }

@@ -750,7 +750,7 @@ impl Buffers {
     }
 
     /// Copies one particle into row `i`.
-    fn load_particle(&mut self, i: usize, p: &Particle) {
+    pub(crate) fn load_particle(&mut self, i: usize, p: &Particle) {
         let b = self;
         b.position[i] = p.position;
         b.velocity[i] = p.velocity;
@@ -769,6 +769,7 @@ impl Buffers {
     /// Copies the elements' parameters into the arrays, and the settings;
     /// the positions now are where a structure going non-finite returns to.
     pub(crate) fn load_elements(&mut self, e: &Elements, settings: &Settings) {
+        self.load_settings(settings);
         let b = self;
         b.tick_start_position.clone_from(&b.position);
         for r in &mut b.rods {
@@ -799,10 +800,14 @@ impl Buffers {
                 t.anchor_velocity = tether.anchor_velocity;
             }
         }
-        b.gravity = settings.gravity;
-        b.air_density = settings.air_density;
-        b.integrator = settings.integrator;
-        b.dt = settings.dt;
+    }
+
+    /// Copies the settings the step reads.
+    pub(crate) fn load_settings(&mut self, settings: &Settings) {
+        self.gravity = settings.gravity;
+        self.air_density = settings.air_density;
+        self.integrator = settings.integrator;
+        self.dt = settings.dt;
     }
 
     /// Copies the state and the outputs back into the elements.

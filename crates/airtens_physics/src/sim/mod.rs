@@ -712,6 +712,7 @@ impl Simulation {
         let mut new_particles = 0;
         if self.dirty {
             self.dirty = false;
+            self.islands.release(&mut self.buffers);
             match self.follow_changes() {
                 Some(added) => new_particles = added,
                 None => {
@@ -741,16 +742,23 @@ impl Simulation {
             // The arrays hold what the last advance stored; only the
             // particles handed out since may differ.
             self.particles_taken_in = new_particles
-                + self
-                    .buffers
-                    .load_touched_particles(&self.elements.particles, &self.touched_particles);
+                + self.islands.load_touched_particles(
+                    &mut self.buffers,
+                    &self.elements.particles,
+                    &self.touched_particles,
+                );
         }
         self.touched_particles.clear();
-        let given = if self.buffers.given_finite() {
-            Vec::new()
-        } else {
-            self.buffers.freeze_groups()
-        };
+        let mut given = Vec::new();
+        self.islands
+            .for_each_holder(&mut self.buffers, |b, first_group| {
+                if !b.given_finite() {
+                    given.extend(b.freeze_groups().into_iter().map(|mut f| {
+                        f.group += first_group;
+                        f
+                    }));
+                }
+            });
         for f in given {
             self.report_frozen(
                 f,
@@ -759,7 +767,11 @@ impl Simulation {
                 "was given a non-finite state",
             );
         }
-        self.buffers.load_elements(&self.elements, &self.settings);
+        self.buffers.load_settings(&self.settings);
+        let (elements, settings) = (&self.elements, &self.settings);
+        self.islands.for_each_holder(&mut self.buffers, |b, _| {
+            b.load_elements(elements, settings)
+        });
         self.refuse_bad_winches();
         self.refresh_obstacles();
         let sweep = self.settings.dt * steps as f64;
@@ -827,16 +839,23 @@ impl Simulation {
         let since = self.time - self.stable_at;
         let fresh_groups = self.fresh_groups.take();
         if self.stable_due || since >= ESTIMATE_EVERY || since.is_nan() {
-            self.stable = self.buffers.stable_step(self.settings.ground);
+            let (ground, mut stable) = (self.settings.ground, StableStep::default());
+            self.islands.for_each_holder(&mut self.buffers, |b, _| {
+                stable = stable.min(b.stable_step(ground));
+            });
+            self.stable = stable;
             self.stable_at = self.time;
             self.stable_due = false;
         } else if let Some(g) = fresh_groups {
             // Structures appended since: the others' estimate stands.
+            self.islands.release(&mut self.buffers);
             let fresh = self.buffers.take_groups_from(g);
             self.stable = self.stable.min(fresh.stable_step(self.settings.ground));
             self.buffers.append(fresh);
         }
-        self.buffers.store(&mut self.elements);
+        let elements = &mut self.elements;
+        self.islands
+            .for_each_holder(&mut self.buffers, |b, _| b.store(elements));
         let mean_wind = self.wind.spec.mean();
         let (elements, time, wind) = (&self.elements, self.time, &self.wind);
         let sample = wind.last_sample();
@@ -881,23 +900,22 @@ impl Simulation {
     /// then holds its length), saying why once: the next store writes the
     /// tether back without it.
     fn refuse_bad_winches(&mut self) {
-        for t in &mut self.buffers.tethers {
-            let Some(why) = t.winch.as_ref().and_then(|w| w.machine.problem()) else {
-                continue;
-            };
-            t.winch = None;
-            let label = self
-                .elements
-                .tethers
-                .get(t.id)
-                .map_or("", |e| e.label.as_str());
-            self.events.errors.push(SimulationError {
-                kind: ErrorKind::InvalidTether,
-                element: ElementId::Tether(t.id),
-                time: self.time,
-                message: format!("tether '{label}': {why}; its winch is off"),
-            });
-        }
+        let (elements, events, time) = (&self.elements, &mut self.events, self.time);
+        self.islands.for_each_holder(&mut self.buffers, |b, _| {
+            for t in &mut b.tethers {
+                let Some(why) = t.winch.as_ref().and_then(|w| w.machine.problem()) else {
+                    continue;
+                };
+                t.winch = None;
+                let label = elements.tethers.get(t.id).map_or("", |e| e.label.as_str());
+                events.errors.push(SimulationError {
+                    kind: ErrorKind::InvalidTether,
+                    element: ElementId::Tether(t.id),
+                    time,
+                    message: format!("tether '{label}': {why}; its winch is off"),
+                });
+            }
+        });
     }
 
     fn refresh_obstacles(&mut self) {
@@ -999,32 +1017,39 @@ impl Simulation {
             .try_normalize(1e-12)
             .unwrap_or_else(crate::Vector3::z);
         let [_, width, height] = spec.grid.extent();
-        let b = &self.buffers;
-        for g in 0..b.group_start.len().saturating_sub(1) {
-            let range = b.group_start[g]..b.group_start[g + 1];
-            let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
-            for x in &b.position[range] {
-                let c = [x.dot(&across), x.y];
-                for k in 0..2 {
-                    lo[k] = lo[k].min(c[k]);
-                    hi[k] = hi[k].max(c[k]);
+        let mut too_small = None;
+        self.islands.for_each_holder(&mut self.buffers, |b, _| {
+            for g in 0..b.group_start.len().saturating_sub(1) {
+                if too_small.is_some() {
+                    return;
+                }
+                let range = b.group_start[g]..b.group_start[g + 1];
+                let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
+                for x in &b.position[range] {
+                    let c = [x.dot(&across), x.y];
+                    for k in 0..2 {
+                        lo[k] = lo[k].min(c[k]);
+                        hi[k] = hi[k].max(c[k]);
+                    }
+                }
+                let size = [hi[0] - lo[0], hi[1] - lo[1]];
+                if size[0] > 0.5 * width || size[1] > 0.5 * height {
+                    too_small = Some((b.group_names[g].clone(), size));
                 }
             }
-            let size = [hi[0] - lo[0], hi[1] - lo[1]];
-            if size[0] > 0.5 * width || size[1] > 0.5 * height {
-                refuse(
-                    &mut self.events,
-                    self.time,
-                    format!(
-                        "the wind's turbulence grid ({width} m across, {height} m up) is too small \
-                         for {} ({:.1} m across, {:.1} m up): it must be at least twice as wide \
-                         and as high; the turbulence is off",
-                        b.group_names[g], size[0], size[1]
-                    ),
-                );
-                self.wind.set_turbulence(None);
-                return;
-            }
+        });
+        if let Some((name, size)) = too_small {
+            refuse(
+                &mut self.events,
+                self.time,
+                format!(
+                    "the wind's turbulence grid ({width} m across, {height} m up) is too small \
+                     for {name} ({:.1} m across, {:.1} m up): it must be at least twice as wide \
+                     and as high; the turbulence is off",
+                    size[0], size[1]
+                ),
+            );
+            self.wind.set_turbulence(None);
         }
     }
 

@@ -1,6 +1,6 @@
 //! How islands reach other threads: a [`Parallel`] runs a handful of jobs to
 //! completion, on whatever threads it has. The core has no thread pool of its
-//! own; the Bevy plugin passes one over Bevy's compute task pool, a plain
+//! own; the Bevy plugin passes one over Bevy's task pools, a plain
 //! program [`ScopedThreads`] (or [`Serial`], which never splits).
 
 /// Runs jobs to completion, possibly at the same time.
