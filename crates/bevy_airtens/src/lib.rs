@@ -91,6 +91,7 @@ pub use rod::Rod;
 pub use settings::{PhysicsSettings, SPEED_RANGE, StepMode, next_speed};
 pub use spawn::{AirtensWorldExt, Structure, spawn_blueprint};
 pub use step::PhysicsTimings;
+pub use step::work_pool;
 pub use telemetry::{
     CRASH_HOLD, FlightState, KiteCrashed, KiteFlight, KiteSample, KiteTelemetry, MarginKind,
     MemberMargin,

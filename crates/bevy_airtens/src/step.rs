@@ -35,14 +35,25 @@ pub struct PhysicsTimings {
     pub ticks: u64,
 }
 
-/// Bevy's task pools as the engine's [`Parallel`]: the first island runs on
-/// the calling thread, the others on the compute task pool. Under Bevy's
-/// multi-threaded executor the step itself runs on a compute thread, and on
-/// a machine with few cores that pool has only this one (Bevy's default on
-/// two cores): the other islands would wait for the first to finish. They
-/// then go to the async compute pool's threads instead (idle while nothing
-/// runs in the background; the calling thread runs any they have not
-/// started when its own island is done).
+/// The task pool to spread work over from inside a system: Bevy's compute
+/// task pool, or its async compute pool when the compute pool has a single
+/// thread. Under Bevy's multi-threaded executor a system runs on a compute
+/// thread, and `TaskPoolPlugin` gives that pool one thread on a machine with
+/// two cores: work spawned on it would wait for the system to finish, then
+/// run one piece after another. The async compute pool's threads are idle
+/// unless the game runs background tasks, and a scope's calling thread runs
+/// whatever they have not started when its own part is done.
+pub fn work_pool() -> &'static bevy::tasks::TaskPool {
+    let compute = bevy::tasks::ComputeTaskPool::get_or_init(Default::default);
+    if compute.thread_num() > 1 {
+        compute
+    } else {
+        bevy::tasks::AsyncComputeTaskPool::get_or_init(Default::default)
+    }
+}
+
+/// [`work_pool`] as the engine's [`Parallel`]: the first island runs on the
+/// calling thread, the others on the pool's threads.
 #[cfg(feature = "parallel")]
 struct ComputePool;
 
@@ -50,12 +61,10 @@ struct ComputePool;
 impl Parallel for ComputePool {
     fn threads(&self) -> usize {
         let compute = bevy::tasks::ComputeTaskPool::get_or_init(Default::default).thread_num();
-        let background =
-            bevy::tasks::AsyncComputeTaskPool::get_or_init(Default::default).thread_num();
         if compute > 1 {
             compute
         } else {
-            compute + background
+            compute + work_pool().thread_num()
         }
     }
 
@@ -63,13 +72,7 @@ impl Parallel for ComputePool {
         let Some((first, rest)) = jobs.split_first_mut() else {
             return;
         };
-        let compute = bevy::tasks::ComputeTaskPool::get_or_init(Default::default);
-        let pool: &bevy::tasks::TaskPool = if compute.thread_num() > 1 {
-            compute
-        } else {
-            bevy::tasks::AsyncComputeTaskPool::get_or_init(Default::default)
-        };
-        pool.scope(|scope| {
+        work_pool().scope(|scope| {
             for job in rest.iter_mut() {
                 scope.spawn(async move { job() });
             }
@@ -227,7 +230,11 @@ mod tests {
         let one = || bevy::tasks::TaskPoolBuilder::new().num_threads(1).build();
         let compute = bevy::tasks::ComputeTaskPool::get_or_init(one);
         bevy::tasks::AsyncComputeTaskPool::get_or_init(one);
-        assert!(ComputePool.threads() >= 2, "{} threads", ComputePool.threads());
+        assert!(
+            ComputePool.threads() >= 2,
+            "{} threads",
+            ComputePool.threads()
+        );
         // As under Bevy's multi-threaded executor: the step runs on one of
         // the compute pool's threads.
         let step = compute.spawn(async {

@@ -476,7 +476,7 @@ impl TubeParts<'_, '_, '_> {
             });
         }
         let fill = |run: TubeRun| self.fill_run(run);
-        match bevy::tasks::ComputeTaskPool::try_get() {
+        match bevy::tasks::ComputeTaskPool::try_get().map(|_| bevy_airtens::work_pool()) {
             Some(pool) if runs.len() > 1 => {
                 let fill = &fill;
                 pool.scope(|scope| {
