@@ -708,6 +708,21 @@ impl Simulation {
     /// kites measured.
     pub fn advance_in(&mut self, steps: u64, pool: &dyn Parallel) -> &Events {
         self.events.clear();
+        self.take_in(steps);
+        self.step_advance(steps, pool);
+        self.report_wind_failures();
+        self.estimate_stable_step();
+        let elements = &mut self.elements;
+        self.islands
+            .for_each_holder(&mut self.buffers, |b, _| b.store(elements));
+        self.measure_advance();
+        &self.events
+    }
+
+    /// Takes in what changed since the last advance of `steps` steps: the
+    /// layout, the obstacles, the kites' steering, the particles handed
+    /// out, the elements' parameters and the settings, each checked.
+    fn take_in(&mut self, steps: u64) {
         let mut compiled = false;
         let mut new_particles = 0;
         if self.dirty {
@@ -788,6 +803,11 @@ impl Simulation {
         if !self.wind.is_uniform() {
             self.check_wind();
         }
+    }
+
+    /// Runs the advance's steps: in islands on `pool` if they allow it,
+    /// else in the shared arrays.
+    fn step_advance(&mut self, steps: u64, pool: &dyn Parallel) {
         let dt = self.settings.dt;
         self.clock.take(dt, self.steps, self.time);
         let mut frozen = Vec::new();
@@ -835,7 +855,11 @@ impl Simulation {
                 self.time = self.clock.time_at(self.steps);
             }
         }
-        self.report_wind_failures();
+    }
+
+    /// Estimates the stable step again when it is due, or for the
+    /// structures appended since the last estimate.
+    fn estimate_stable_step(&mut self) {
         let since = self.time - self.stable_at;
         let fresh_groups = self.fresh_groups.take();
         if self.stable_due || since >= ESTIMATE_EVERY || since.is_nan() {
@@ -853,9 +877,10 @@ impl Simulation {
             self.stable = self.stable.min(fresh.stable_step(self.settings.ground));
             self.buffers.append(fresh);
         }
-        let elements = &mut self.elements;
-        self.islands
-            .for_each_holder(&mut self.buffers, |b, _| b.store(elements));
+    }
+
+    /// Measures every kite after an advance (its sample, state and crash).
+    fn measure_advance(&mut self) {
         let mean_wind = self.wind.spec.mean();
         let (elements, time, wind) = (&self.elements, self.time, &self.wind);
         let sample = wind.last_sample();
@@ -871,7 +896,6 @@ impl Simulation {
             let crash = kite.measure(id, elements, time, &mean_wind, &wind_at, &touching);
             crashes.extend(crash);
         });
-        &self.events
     }
 
     /// A copy of the elements, kites, wind, settings and clock, without the
