@@ -363,9 +363,8 @@ impl PathGrid {
     }
 
     /// [`Self::nearest`] to the point of unit vector `unit` (see
-    /// [`WindowPoint::unit`]): the window's cosines in one or two runs of
-    /// the columns (it may wrap past the loop's end), then the first
-    /// largest.
+    /// [`WindowPoint::unit`]): the first largest of the window's cosines,
+    /// in one or two runs of the columns (it may wrap past the loop's end).
     fn nearest_unit(&self, unit: &Vector3, from: f64) -> f64 {
         const MOST: usize = 128;
         if !from.is_finite() {
@@ -377,26 +376,25 @@ impl PathGrid {
         let (x, rest) = self.columns.split_at(n);
         let (y, z) = rest.split_at(n);
         let start = first.rem_euclid(n as i64) as usize;
-        let mut cosines = [f64::NEG_INFINITY; MOST];
         let head = count.min(n - start);
+        let (mut largest, mut at) = (f64::NEG_INFINITY, None);
         for (runs, (from_index, length)) in [(0, (start, head)), (head, (0, count - head))] {
-            let out = &mut cosines[runs..runs + length];
-            let (x, y, z) = (
-                &x[from_index..from_index + length],
-                &y[from_index..from_index + length],
-                &z[from_index..from_index + length],
-            );
-            for (((c, x), y), z) in out.iter_mut().zip(x).zip(y).zip(z) {
-                *c = cosine(unit, &Vector3::new(*x, *y, *z));
+            let range = from_index..from_index + length;
+            let points = x[range.clone()]
+                .iter()
+                .zip(&y[range.clone()])
+                .zip(&z[range]);
+            for (k, ((x, y), z)) in points.enumerate() {
+                let c = cosine(unit, &Vector3::new(*x, *y, *z));
+                // (A NaN is never larger: the first largest number wins.)
+                if c > largest {
+                    (largest, at) = (c, Some(runs + k));
+                }
             }
         }
-        let cosines = &cosines[..count];
-        let largest = cosines.iter().copied().fold(f64::NEG_INFINITY, f64::max);
-        match cosines.iter().position(|&c| c == largest) {
-            Some(k) if largest > f64::NEG_INFINITY => {
-                (first + k as i64) as f64 * TAU / GRID_POINTS as f64
-            }
-            _ => from,
+        match at {
+            Some(k) => (first + k as i64) as f64 * TAU / GRID_POINTS as f64,
+            None => from,
         }
     }
 }
