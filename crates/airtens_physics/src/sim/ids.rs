@@ -156,6 +156,23 @@ impl<T> Slots<T> {
         }
     }
 
+    /// Every live element, mutably, in the order they were added (the order
+    /// [`Self::for_each_mut`] visits them), to share out among threads.
+    pub(crate) fn values_mut(&mut self) -> Vec<(Id<T>, &mut T)> {
+        let mut by_slot: Vec<(u32, Option<&mut T>)> = self
+            .entries
+            .iter_mut()
+            .map(|(generation, value)| (*generation, value.as_mut()))
+            .collect();
+        self.order
+            .iter()
+            .filter_map(|&id| match &mut by_slot[id.index as usize] {
+                (g, value) if *g == id.generation => Some((id, value.take()?)),
+                _ => None,
+            })
+            .collect()
+    }
+
     /// Number of live elements.
     pub fn len(&self) -> usize {
         self.order.len() - self.dead

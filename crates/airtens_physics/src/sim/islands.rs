@@ -203,6 +203,32 @@ impl Islands {
         }
     }
 
+    /// Calls `f` with each array that holds structures now, as
+    /// [`Self::for_each_holder`] does, each held island's on a thread of
+    /// `pool`.
+    pub(crate) fn each_holder_in(
+        &mut self,
+        b: &mut Buffers,
+        pool: &dyn Parallel,
+        f: &(dyn Fn(&mut Buffers) + Sync),
+    ) {
+        if self.held < 2 || pool.threads() < 2 {
+            return self.for_each_holder(b, |b, _| f(b));
+        }
+        let mut runs: Vec<_> = self.islands[..self.held]
+            .iter_mut()
+            .map(|island| {
+                let d = &mut island.buffers;
+                move || f(d)
+            })
+            .collect();
+        let mut jobs: Vec<&mut (dyn FnMut() + Send)> = runs
+            .iter_mut()
+            .map(|r| r as &mut (dyn FnMut() + Send))
+            .collect();
+        pool.run(&mut jobs);
+    }
+
     /// Copies the `touched` particles' state into the rows that hold them
     /// (the shared arrays' or an island's), forces cleared; returns how many
     /// rows it copied (see [`Buffers::load_touched_particles`]).

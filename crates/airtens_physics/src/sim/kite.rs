@@ -436,7 +436,7 @@ impl Kite {
         e: &Elements,
         time: f64,
         mean_wind: &Vector3,
-        wind_at: &dyn Fn(&Vector3) -> Vector3,
+        wind_at: &(dyn Fn(&Vector3) -> Vector3 + Sync),
         touching: &Touching,
     ) -> Option<KiteCrash> {
         let parts = &self.parts;

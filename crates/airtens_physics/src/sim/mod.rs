@@ -102,6 +102,11 @@ pub struct BlueprintIds {
     pub tethers: Vec<TetherId>,
 }
 
+/// Kites per thread below which measuring them after an advance stays on
+/// the calling thread (handing a run to another thread costs about what
+/// measuring this many does).
+const MEASURE_PER_THREAD: usize = 128;
+
 /// A tensegrity simulation: elements, wind, settings and the stepping state.
 #[derive(Default)]
 pub struct Simulation {
@@ -708,21 +713,22 @@ impl Simulation {
     /// kites measured.
     pub fn advance_in(&mut self, steps: u64, pool: &dyn Parallel) -> &Events {
         self.events.clear();
-        self.take_in(steps);
+        self.take_in(steps, pool);
         self.step_advance(steps, pool);
         self.report_wind_failures();
         self.estimate_stable_step();
         let elements = &mut self.elements;
         self.islands
             .for_each_holder(&mut self.buffers, |b, _| b.store(elements));
-        self.measure_advance();
+        self.measure_advance(pool);
         &self.events
     }
 
     /// Takes in what changed since the last advance of `steps` steps: the
     /// layout, the obstacles, the kites' steering, the particles handed
-    /// out, the elements' parameters and the settings, each checked.
-    fn take_in(&mut self, steps: u64) {
+    /// out, the elements' parameters and the settings, each checked (each
+    /// island's parameters read on a thread of `pool`).
+    fn take_in(&mut self, steps: u64, pool: &dyn Parallel) {
         let mut compiled = false;
         let mut new_particles = 0;
         if self.dirty {
@@ -784,7 +790,7 @@ impl Simulation {
         }
         self.buffers.load_settings(&self.settings);
         let (elements, settings) = (&self.elements, &self.settings);
-        self.islands.for_each_holder(&mut self.buffers, |b, _| {
+        self.islands.each_holder_in(&mut self.buffers, pool, &|b| {
             b.load_elements(elements, settings)
         });
         self.refuse_bad_winches();
@@ -879,8 +885,10 @@ impl Simulation {
         }
     }
 
-    /// Measures every kite after an advance (its sample, state and crash).
-    fn measure_advance(&mut self) {
+    /// Measures every kite after an advance (its sample, state and crash),
+    /// in runs of kites on the threads of `pool` when there are many; the
+    /// crashes in the kites' order either way.
+    fn measure_advance(&mut self, pool: &dyn Parallel) {
         let mean_wind = self.wind.spec.mean();
         let (elements, time, wind) = (&self.elements, self.time, &self.wind);
         let sample = wind.last_sample();
@@ -892,10 +900,39 @@ impl Simulation {
             ..
         } = &mut self.events;
         let touching = kite::Touching::new(ground_contacts, obstacle_contacts);
-        self.kites.for_each_mut(|id, kite| {
-            let crash = kite.measure(id, elements, time, &mean_wind, &wind_at, &touching);
-            crashes.extend(crash);
-        });
+        let threads = pool.threads().min(self.kites.len() / MEASURE_PER_THREAD);
+        if threads < 2 {
+            self.kites.for_each_mut(|id, kite| {
+                let crash = kite.measure(id, elements, time, &mean_wind, &wind_at, &touching);
+                crashes.extend(crash);
+            });
+            return;
+        }
+        let mut kites = self.kites.values_mut();
+        let per = kites.len().div_ceil(threads);
+        let mut found: Vec<Vec<KiteCrash>> = vec![Vec::new(); threads];
+        let mut runs: Vec<_> = kites
+            .chunks_mut(per)
+            .zip(&mut found)
+            .map(|(run, found)| {
+                let (touching, wind_at, mean_wind) = (&touching, &wind_at, &mean_wind);
+                move || {
+                    for (id, kite) in run.iter_mut() {
+                        found.extend(
+                            kite.measure(*id, elements, time, mean_wind, wind_at, touching),
+                        );
+                    }
+                }
+            })
+            .collect();
+        let mut jobs: Vec<&mut (dyn FnMut() + Send)> = runs
+            .iter_mut()
+            .map(|r| r as &mut (dyn FnMut() + Send))
+            .collect();
+        pool.run(&mut jobs);
+        drop(jobs);
+        drop(runs);
+        crashes.extend(found.into_iter().flatten());
     }
 
     /// A copy of the elements, kites, wind, settings and clock, without the
