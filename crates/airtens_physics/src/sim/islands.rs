@@ -29,6 +29,12 @@ use crate::wind::{WindSample, WindState};
 /// (below that, handing work to another thread costs more than it saves).
 pub const PARALLEL_MIN_WORK: u64 = 256;
 
+/// Kites (structures) per thread below which the work an advance does once
+/// per kite (reading the elements' parameters, measuring the kites) stays on
+/// the calling thread: handing a share to another thread costs about what
+/// that work does for this many.
+pub(crate) const SHARE_PER_THREAD: usize = 128;
+
 /// Islands' boxes at the start of an advance must be this far apart, plus
 /// twice the largest particle radius and twice the distance the fastest
 /// particle covers in the advance at its speed, m.
@@ -63,7 +69,7 @@ pub(crate) struct Islands {
     winds: Vec<WindSample>,
     cuts: Vec<usize>,
     /// Scratch of the cuts: boxes of the structures before and after each
-    /// boundary.
+    /// boundary (`before` also holds the held islands' boxes).
     before: Vec<Box3>,
     after: Vec<Box3>,
     warned: bool,
@@ -205,14 +211,16 @@ impl Islands {
 
     /// Calls `f` with each array that holds structures now, as
     /// [`Self::for_each_holder`] does, each held island's on a thread of
-    /// `pool`.
+    /// `pool` when they hold at least [`SHARE_PER_THREAD`] structures each
+    /// on average.
     pub(crate) fn each_holder_in(
         &mut self,
         b: &mut Buffers,
         pool: &dyn Parallel,
         f: &(dyn Fn(&mut Buffers) + Sync),
     ) {
-        if self.held < 2 || pool.threads() < 2 {
+        let structures = b.group_start.len().saturating_sub(1);
+        if self.held < 2 || pool.threads() < 2 || structures < SHARE_PER_THREAD * self.held {
             return self.for_each_holder(b, |b, _| f(b));
         }
         let mut runs: Vec<_> = self.islands[..self.held]
@@ -263,7 +271,7 @@ impl Islands {
 
     /// Whether the held islands' boxes still lie apart by the gap an
     /// advance of `steps` steps of `dt` needs (see [`ISLAND_GAP`]).
-    fn held_apart(&self, steps: u64, dt: f64) -> bool {
+    fn held_apart(&mut self, steps: u64, dt: f64) -> bool {
         let islands = &self.islands[..self.held];
         let (mut widest, mut fastest) = (0.0f64, 0.0f64);
         for d in islands.iter().map(|island| &island.buffers) {
@@ -274,10 +282,13 @@ impl Islands {
         if !gap.is_finite() {
             return false;
         }
-        let boxes: Vec<Box3> = islands
-            .iter()
-            .map(|island| bounds(&island.buffers.position))
-            .collect();
+        let boxes = &mut self.before;
+        boxes.clear();
+        boxes.extend(
+            islands
+                .iter()
+                .map(|island| bounds(&island.buffers.position)),
+        );
         boxes
             .iter()
             .enumerate()

@@ -102,11 +102,6 @@ pub struct BlueprintIds {
     pub tethers: Vec<TetherId>,
 }
 
-/// Kites per thread below which measuring them after an advance stays on
-/// the calling thread (handing a run to another thread costs about what
-/// measuring this many does).
-const MEASURE_PER_THREAD: usize = 128;
-
 /// A tensegrity simulation: elements, wind, settings and the stepping state.
 #[derive(Default)]
 pub struct Simulation {
@@ -900,7 +895,9 @@ impl Simulation {
             ..
         } = &mut self.events;
         let touching = kite::Touching::new(ground_contacts, obstacle_contacts);
-        let threads = pool.threads().min(self.kites.len() / MEASURE_PER_THREAD);
+        let threads = pool
+            .threads()
+            .min(self.kites.len() / islands::SHARE_PER_THREAD);
         if threads < 2 {
             self.kites.for_each_mut(|id, kite| {
                 let crash = kite.measure(id, elements, time, &mean_wind, &wind_at, &touching);
