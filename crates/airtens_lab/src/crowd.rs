@@ -98,8 +98,8 @@ pub fn empty_frame_seconds(updates: usize) -> f64 {
 }
 
 /// Rows for crowds of `counts` kites: each timed over `steps` kite-steps a
-/// run (at least 4 ticks), `repeats` runs on one thread alternating with as
-/// many with islands. `live_bytes` (if given) reads the live heap;
+/// run (at least 4 ticks, after one untimed tick in the run's mode),
+/// `repeats` runs on one thread alternating with as many with islands. `live_bytes` (if given) reads the live heap;
 /// `progress` hears of each crowd.
 pub fn crowd_table(
     design: &KiteDesign,
@@ -141,6 +141,10 @@ pub fn crowd_table(
         for _ in 0..repeats.max(1) {
             for (parallel, out) in [(false, &mut one), (true, &mut islands)] {
                 app.world_mut().resource_mut::<PhysicsSettings>().islands = parallel;
+                // One tick untimed: switching moves the kites into the
+                // islands or back, which a world that stays one way never
+                // pays again.
+                app.update();
                 let (mut wall, mut steps_run) = (0.0, 0);
                 for _ in 0..ticks {
                     let start = Instant::now();

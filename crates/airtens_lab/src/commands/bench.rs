@@ -183,8 +183,9 @@ fn crowd_section(lab: &Lab, b: &BenchArgs) -> Result<(String, String), String> {
         "Crowds ({}, N = {}, through the plugin at its defaults: the step it chooses, Bevy's 64 Hz \
          tick; full right input; anchors in rows of {CROWD_ROW}, {CROWD_ACROSS} m apart across the \
          wind, rows {CROWD_ALONG} m apart; medians of {} runs of whole ticks (`App::update`, which \
-         with no kite takes {:.3} ms here), one thread and islands on both cores alternating; the \
-         heap against the same app with no kite, after {} ticks):\n\n",
+         with no kite takes {:.3} ms here), one thread and islands on both cores alternating, each \
+         run after an untimed tick in its mode; the heap against the same app with no kite, after \
+         {} ticks):\n\n",
         lab.design.name,
         b.crowd_nodes,
         b.repeats.max(1),
