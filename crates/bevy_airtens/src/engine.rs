@@ -457,6 +457,7 @@ impl PhysicsEngine {
         entities: &[Entity],
         carried: &HashMap<Entity, sim::Particle>,
     ) {
+        let mut structures = StructureLabels::default();
         for &e in entities {
             let Some(p) = world.get::<Particle>(e) else {
                 continue;
@@ -475,7 +476,7 @@ impl PhysicsEngine {
                 particle.force = old.force;
                 particle.frozen = old.frozen;
             }
-            name_particle(world, e, &mut particle);
+            name_particle(world, e, &mut particle, &mut structures);
             let id = self.sim.add_particle(particle);
             self.record_particle(e, id);
         }
@@ -767,10 +768,12 @@ impl PhysicsEngine {
     /// (`crate::spawn_blueprint` and the kites' spawns: the engine added
     /// the structure, and its parts were spawned from what it returned).
     pub(crate) fn bind(&mut self, world: &mut World, parts: &[(Entity, ElementId)]) {
+        let mut structures = StructureLabels::default();
         for &(e, element) in parts {
             match element {
                 ElementId::Particle(id) => {
-                    name_particle(world, e, self.sim.particle_mut(id).expect("in the engine"));
+                    let particle = self.sim.particle_mut(id).expect("in the engine");
+                    name_particle(world, e, particle, &mut structures);
                     self.record_particle(e, id);
                     let held = world.get::<Particle>(e).map(Held::of).unwrap_or_default();
                     if let Some(mut handle) = world.get_mut::<ParticleHandle>(e) {
@@ -854,15 +857,36 @@ impl PhysicsEngine {
     }
 }
 
+/// The label of the structure (the named parent) of each particle named in
+/// a row, the last parent's kept: a kite's particles share one.
+#[derive(Default)]
+struct StructureLabels(Option<(Entity, Option<String>)>);
+
+impl StructureLabels {
+    /// The label of `e`'s named parent, if it has one.
+    fn of(&mut self, world: &World, e: Entity) -> Option<String> {
+        let parent = world.get::<ChildOf>(e)?.parent();
+        match &self.0 {
+            Some((last, label)) if *last == parent => label.clone(),
+            _ => {
+                let label = world.get::<Name>(parent).map(|_| label(world, parent));
+                self.0 = Some((parent, label.clone()));
+                label
+            }
+        }
+    }
+}
+
 /// Names `particle` after its entity `e` (and its structure, the root).
-fn name_particle(world: &World, e: Entity, particle: &mut sim::Particle) {
+fn name_particle(
+    world: &World,
+    e: Entity,
+    particle: &mut sim::Particle,
+    structures: &mut StructureLabels,
+) {
     particle.label = label(world, e);
     particle.user_data = e.to_bits();
-    particle.structure = world
-        .get::<ChildOf>(e)
-        .map(|c| c.parent())
-        .filter(|&p| world.get::<Name>(p).is_some())
-        .map(|p| label(world, p));
+    particle.structure = structures.of(world, e);
 }
 
 fn line_drag(t: &Tether) -> airtens_physics::forces::line::LineDrag {
