@@ -89,6 +89,7 @@ enum Command {
 }
 
 fn main() -> ExitCode {
+    exit_on_closed_stdout();
     let cli = Cli::parse_from(command_first(std::env::args_os().collect()));
     match run(cli) {
         Ok(()) => ExitCode::SUCCESS,
@@ -104,6 +105,29 @@ fn main() -> ExitCode {
             }
         },
     }
+}
+
+/// The shell's exit code for a program whose output pipe was closed
+/// (128 + SIGPIPE).
+const BROKEN_PIPE_EXIT: i32 = 141;
+
+/// A closed standard output (`airtens_lab bench | head`) makes printing
+/// panic: the program then says so in one line on stderr and exits with
+/// [`BROKEN_PIPE_EXIT`] (the files it wrote before stay; what it had still
+/// to do is not done). Every other panic is reported as usual.
+fn exit_on_closed_stdout() {
+    let report = std::panic::take_hook();
+    std::panic::set_hook(Box::new(move |info| {
+        let message = info.payload_as_str().unwrap_or_default();
+        // (The panic names the OS's error: "Broken pipe (os error 32)".)
+        if message.starts_with("failed printing to stdout")
+            && message.to_ascii_lowercase().contains("broken pipe")
+        {
+            eprintln!("error: standard output was closed (broken pipe); stopped");
+            std::process::exit(BROKEN_PIPE_EXIT);
+        }
+        report(info);
+    }));
 }
 
 /// The command line with the options given before the command moved after

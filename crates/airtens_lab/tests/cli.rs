@@ -451,3 +451,22 @@ fn the_crowd_bench_writes_its_table_and_ends_on_the_machine_readable_line() {
         assert!(!row.contains("unhealthy"), "{row}");
     }
 }
+
+#[test]
+fn a_closed_output_pipe_stops_the_lab_with_the_shells_code_and_one_line() {
+    let dir = scratch("broken_pipe");
+    let mut child = Command::new(env!("CARGO_BIN_EXE_airtens_lab"))
+        .args(["--out", dir.to_str().unwrap(), "foils"])
+        .current_dir(concat!(env!("CARGO_MANIFEST_DIR"), "/../.."))
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .expect("the lab runs");
+    // As `airtens_lab foils | head -0` does: nobody reads what it prints.
+    drop(child.stdout.take());
+    let out = child.wait_with_output().unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(141), "{stderr}");
+    assert!(stderr.contains("standard output was closed"), "{stderr}");
+    assert!(!stderr.contains("panicked"), "{stderr}");
+}
