@@ -440,22 +440,42 @@ fn split(b: &mut Buffers, cuts: &[usize], islands: &mut [Island]) {
     }
     debug_assert!(b.rods.is_empty() && b.cables.is_empty());
     debug_assert!(b.foils.is_empty() && b.tethers.is_empty());
+    // While the islands hold the structures nothing reads the shared rows
+    // but the handles (which find a particle's island): the rest is freed.
+    let ids = std::mem::take(&mut b.ids);
+    macro_rules! free {
+        ($($field:ident),*) => {$(
+            b.$field = Vec::new();
+        )*};
+    }
+    particle_columns!(free);
+    b.ids = ids;
 }
 
-/// Moves every island's state back into the shared arrays, in order (every
-/// particle column: while islands hold them, the simulation writes the
-/// particles' inputs into the islands' rows).
+/// Moves every island's state back into the shared arrays, in order: the
+/// islands hold every structure, so the particle rows (freed by [`split`];
+/// while islands hold them, the simulation writes the particles' inputs
+/// into the islands' rows) are the islands' rows one after the other.
 fn merge(b: &mut Buffers, islands: &mut [Island]) {
+    if islands.is_empty() {
+        return;
+    }
+    macro_rules! clear {
+        ($($field:ident),*) => {$(
+            b.$field.clear();
+        )*};
+    }
+    particle_columns!(clear);
     for island in islands.iter_mut() {
         let (p0, g0) = (island.first, island.first_group);
         let d = &mut island.buffers;
-        let p1 = p0 + d.position.len();
-        macro_rules! copy_back {
+        debug_assert_eq!(b.position.len(), p0, "the islands hold every row, in order");
+        macro_rules! append {
             ($($field:ident),*) => {$(
-                b.$field[p0..p1].copy_from_slice(&d.$field);
+                b.$field.extend_from_slice(&d.$field);
             )*};
         }
-        particle_columns!(copy_back);
+        particle_columns!(append);
         let g1 = g0 + d.group_frozen.len();
         b.group_frozen[g0..g1].copy_from_slice(&d.group_frozen);
         d.shift_elements(p0 as isize);
