@@ -6,15 +6,26 @@ use airtens_physics::Vector3;
 use airtens_physics::design::{KiteDesign, KitePose};
 use airtens_physics::sim::{KiteId, Parallel, ScopedThreads, Serial, Settings, Simulation};
 
-/// `count` reference kites at N = 5 in rows of 20, 20 m apart, with no air:
-/// they fall onto the ground together and crash in the same advances.
-fn falling_kites(count: usize) -> (Simulation, Vec<KiteId>) {
-    let design = KiteDesign::load(concat!(
+/// The reference design at N = 5.
+fn design() -> KiteDesign {
+    KiteDesign::load(concat!(
         env!("CARGO_MANIFEST_DIR"),
         "/../../assets/kites/reference.kite.ron"
     ))
     .unwrap()
-    .with_nodes(5);
+    .with_nodes(5)
+}
+
+/// A kite of `design` launched from `anchor`.
+fn add(sim: &mut Simulation, design: &KiteDesign, anchor: Vector3) -> KiteId {
+    let pose = KitePose::launch(design, anchor, Vector3::x());
+    sim.add_kite(&design.build(&pose, anchor).unwrap())
+}
+
+/// `count` reference kites at N = 5 in rows of 20, 20 m apart, with no air:
+/// they fall onto the ground together and crash in the same advances.
+fn falling_kites(count: usize) -> (Simulation, Vec<KiteId>) {
+    let design = design();
     let mut sim = Simulation::new(Settings {
         dt: 1.0 / 64.0,
         air_density: 0.0,
@@ -23,8 +34,7 @@ fn falling_kites(count: usize) -> (Simulation, Vec<KiteId>) {
     let kites = (0..count)
         .map(|k| {
             let anchor = Vector3::new(20.0 * (k / 20) as f64, 0.0, 20.0 * (k % 20) as f64);
-            let pose = KitePose::launch(&design, anchor, Vector3::x());
-            sim.add_kite(&design.build(&pose, anchor).unwrap())
+            add(&mut sim, &design, anchor)
         })
         .collect();
     (sim, kites)
@@ -60,16 +70,10 @@ fn kites_measured_on_two_threads_give_one_threads_samples_and_crashes_in_order()
         (&mut parallel, &mut parallel_kites),
         (&mut shared, &mut shared_kites),
     ] {
-        let design = KiteDesign::load(concat!(
-            env!("CARGO_MANIFEST_DIR"),
-            "/../../assets/kites/reference.kite.ron"
-        ))
-        .unwrap()
-        .with_nodes(5);
+        let design = design();
         for k in 0..40 {
             let anchor = Vector3::new(-40.0 - 20.0 * k as f64, 0.0, -40.0);
-            let pose = KitePose::launch(&design, anchor, Vector3::x());
-            kites.push(sim.add_kite(&design.build(&pose, anchor).unwrap()));
+            kites.push(add(sim, &design, anchor));
         }
     }
     let (samples_p, crashes_p) = fly(&mut parallel, &parallel_kites, &pool);
@@ -77,8 +81,8 @@ fn kites_measured_on_two_threads_give_one_threads_samples_and_crashes_in_order()
     assert_eq!(samples_p, samples_s);
     assert!(crashes_s.len() >= 200, "{} crashes", crashes_s.len());
     assert_eq!(crashes_p, crashes_s);
-    // The crashes came in the kites' order within each advance: the kites
-    // added last crashed after the first ones of the same advance.
+    // (The test shows something only if the kites' order is not their
+    // slots': the kites added last took the first slots.)
     assert_ne!(
         crashes_s.iter().map(|k| k.index()).collect::<Vec<_>>(),
         {
