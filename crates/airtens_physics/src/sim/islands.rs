@@ -19,7 +19,7 @@ use super::elements::{Particle, ParticleId};
 use super::events::{Events, Warning};
 use super::force_law::ForceLaw;
 use super::ids::Slots;
-use super::parallel::Parallel;
+use super::parallel::{Parallel, run_each};
 use super::settings::Settings;
 use super::validate::Frozen;
 use crate::Vector3;
@@ -52,6 +52,13 @@ struct Island {
     frozen: Vec<(Frozen, f64)>,
     /// Box of every position it took during the advance.
     swept: (Vector3, Vector3),
+}
+
+/// How far apart islands' boxes must lie for an advance of `steps` steps of
+/// `dt` (see [`ISLAND_GAP`]), with `widest` the largest particle radius and
+/// `fastest` the fastest particle's speed, m.
+fn island_gap(widest: f64, fastest: f64, steps: u64, dt: f64) -> f64 {
+    ISLAND_GAP + 2.0 * widest + 2.0 * fastest * steps as f64 * dt
 }
 
 /// A box: its lowest and highest corners, m.
@@ -150,17 +157,12 @@ impl Islands {
         let wind = &*wind;
 
         let winds = &self.winds[..];
-        let mut runs: Vec<_> = self.islands[..count]
-            .iter_mut()
-            .map(|island| move || island.run(winds, wind, settings, laws, (first_step, clock)))
-            .collect();
-        let mut jobs: Vec<&mut (dyn FnMut() + Send)> = runs
-            .iter_mut()
-            .map(|r| r as &mut (dyn FnMut() + Send))
-            .collect();
-        pool.run(&mut jobs);
-        drop(jobs);
-        drop(runs);
+        run_each(
+            pool,
+            self.islands[..count]
+                .iter_mut()
+                .map(|island| move || island.run(winds, wind, settings, laws, (first_step, clock))),
+        );
 
         let islands = &mut self.islands[..count];
         if !self.warned && swept_boxes_meet(islands, widest) {
@@ -223,18 +225,13 @@ impl Islands {
         if self.held < 2 || pool.threads() < 2 || structures < SHARE_PER_THREAD * self.held {
             return self.for_each_holder(b, |b, _| f(b));
         }
-        let mut runs: Vec<_> = self.islands[..self.held]
-            .iter_mut()
-            .map(|island| {
+        run_each(
+            pool,
+            self.islands[..self.held].iter_mut().map(|island| {
                 let d = &mut island.buffers;
                 move || f(d)
-            })
-            .collect();
-        let mut jobs: Vec<&mut (dyn FnMut() + Send)> = runs
-            .iter_mut()
-            .map(|r| r as &mut (dyn FnMut() + Send))
-            .collect();
-        pool.run(&mut jobs);
+            }),
+        );
     }
 
     /// Copies the `touched` particles' state into the rows that hold them
@@ -278,7 +275,7 @@ impl Islands {
             widest = d.radius.iter().copied().fold(widest, f64::max);
             fastest = d.velocity.iter().map(|v| v.norm()).fold(fastest, f64::max);
         }
-        let gap = ISLAND_GAP + 2.0 * widest + 2.0 * fastest * steps as f64 * dt;
+        let gap = island_gap(widest, fastest, steps, dt);
         if !gap.is_finite() {
             return false;
         }
@@ -320,7 +317,7 @@ fn choose_cuts(
         return false;
     }
     let fastest = b.velocity.iter().map(|v| v.norm()).fold(0.0, f64::max);
-    let gap = ISLAND_GAP + 2.0 * widest + 2.0 * fastest * steps as f64 * b.dt;
+    let gap = island_gap(widest, fastest, steps, b.dt);
     if !gap.is_finite() {
         return false;
     }

@@ -908,27 +908,15 @@ impl Simulation {
         let mut kites = self.kites.values_mut();
         let per = kites.len().div_ceil(threads);
         let mut found: Vec<Vec<KiteCrash>> = vec![Vec::new(); threads];
-        let mut runs: Vec<_> = kites
-            .chunks_mut(per)
-            .zip(&mut found)
-            .map(|(run, found)| {
-                let (touching, wind_at, mean_wind) = (&touching, &wind_at, &mean_wind);
-                move || {
-                    for (id, kite) in run.iter_mut() {
-                        found.extend(
-                            kite.measure(*id, elements, time, mean_wind, wind_at, touching),
-                        );
-                    }
+        let runs = kites.chunks_mut(per).zip(&mut found).map(|(run, found)| {
+            let (touching, wind_at, mean_wind) = (&touching, &wind_at, &mean_wind);
+            move || {
+                for (id, kite) in run.iter_mut() {
+                    found.extend(kite.measure(*id, elements, time, mean_wind, wind_at, touching));
                 }
-            })
-            .collect();
-        let mut jobs: Vec<&mut (dyn FnMut() + Send)> = runs
-            .iter_mut()
-            .map(|r| r as &mut (dyn FnMut() + Send))
-            .collect();
-        pool.run(&mut jobs);
-        drop(jobs);
-        drop(runs);
+            }
+        });
+        parallel::run_each(pool, runs);
         crashes.extend(found.into_iter().flatten());
     }
 

@@ -13,6 +13,17 @@ pub trait Parallel: Sync {
     fn run(&self, jobs: &mut [&mut (dyn FnMut() + Send)]);
 }
 
+/// Runs every closure of `runs` to completion on `pool` (see
+/// [`Parallel::run`]).
+pub(crate) fn run_each<F: FnMut() + Send>(pool: &dyn Parallel, runs: impl IntoIterator<Item = F>) {
+    let mut runs: Vec<F> = runs.into_iter().collect();
+    let mut jobs: Vec<&mut (dyn FnMut() + Send)> = runs
+        .iter_mut()
+        .map(|r| r as &mut (dyn FnMut() + Send))
+        .collect();
+    pool.run(&mut jobs);
+}
+
 /// Everything on the calling thread.
 #[derive(Clone, Copy, Debug, Default)]
 pub struct Serial;
